@@ -1,0 +1,16 @@
+// Common Eigen types of the core. Row-major matrices match NumPy's default C order so that
+// arrays cross the Python boundary without copies.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace lga {
+
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;  // column-major, for linear algebra
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using IndexVector = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
+using Index = Eigen::Index;
+
+}  // namespace lga

@@ -1,0 +1,6 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB LGA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(lga_tests ${LGA_TEST_SOURCES})
+target_link_libraries(lga_tests PRIVATE lga_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(lga_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,15 @@
+"""lga_cpp: Latent Goal Analysis (Rolf & Asada, "Where do goals come from?").
+
+A C++17 core with a scikit-learn style Python API: reward regressions from sufficient statistics,
+the decomposition of a reward into goal- and self-detection, online LGA with goal babbling, and the
+two experiments of the paper as command-line drivers (``lga recommend``, ``lga reach``).
+"""
+
+from __future__ import annotations
+
+from . import _core
+from .exceptions import NotFittedError, ParseError
+
+__version__ = _core.__version__
+
+__all__ = ["NotFittedError", "ParseError", "__version__"]

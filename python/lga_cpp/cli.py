@@ -1,0 +1,36 @@
+"""The ``lga`` command line: one sub-command per experiment driver.
+
+Each driver module exposes ``add_parser(subparsers)`` which registers its sub-command and sets
+``func`` to a callable taking the parsed arguments and returning an exit code. The drivers are thin:
+they build a config, call the experiment function (the same one the tests call) and write results.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Sequence
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from . import __version__
+    parser = argparse.ArgumentParser(prog="lga", description="Latent Goal Analysis (Rolf & Asada) experiments.")
+    parser.add_argument("--version", action="version", version=f"lga_cpp {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for module in _driver_modules():
+        module.add_parser(sub)
+    return parser
+
+
+def _driver_modules() -> list:
+    """The driver modules whose sub-commands ``lga`` offers, in help order."""
+    return []
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help(sys.stderr)
+        return 2
+    return int(args.func(args) or 0)

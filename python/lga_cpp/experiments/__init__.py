@@ -1,0 +1,1 @@
+"""Experiments as functions: the CLI and the tests call the same code."""
