@@ -24,6 +24,5 @@ void bind_errors(py::module_& m) {
   });
 }
 
-void bind_version(py::module_& m) { m.attr("__version__") = lga::version(); }
 
 }  // namespace lga_py

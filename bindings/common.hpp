@@ -40,8 +40,7 @@ inline Eigen::Map<const lga::IndexVector> as_index_vector(const Int64Array& a, c
   return Eigen::Map<const lga::IndexVector>(a.data(), a.shape(0));
 }
 
-// One declaration per bind_<class>.cpp; module.cpp calls them in dependency order.
-void bind_errors(py::module_& m);
-void bind_version(py::module_& m);
+// bind_<class>(m) for every bindings/bind_<class>.cpp is declared and called by the generated
+// bind_registry.inc (see bindings/CMakeLists.txt); nothing to add here for a new class.
 
 }  // namespace lga_py

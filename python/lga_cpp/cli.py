@@ -23,8 +23,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _driver_modules() -> list:
-    """The driver modules whose sub-commands ``lga`` offers, in help order."""
-    return []
+    """The driver modules whose sub-commands ``lga`` offers: every module of
+    ``lga_cpp.experiments`` that defines ``add_parser``, ordered by its ``CLI_ORDER`` (default 50)
+    then name. A new driver therefore registers itself by existing; no shared list to edit."""
+    import importlib
+    import pkgutil
+
+    from . import experiments
+
+    modules = []
+    for info in pkgutil.iter_modules(experiments.__path__):
+        module = importlib.import_module(f"{experiments.__name__}.{info.name}")
+        if hasattr(module, "add_parser"):
+            modules.append(module)
+    return sorted(modules, key=lambda m: (getattr(m, "CLI_ORDER", 50), m.__name__))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
