@@ -9,7 +9,15 @@ from __future__ import annotations
 
 from . import _core
 from .exceptions import NotFittedError, ParseError
+from .regression import BilinearRewardRegressor, QuadraticRewardRegressor, RewardStatistics
 
 __version__ = _core.__version__
 
-__all__ = ["NotFittedError", "ParseError", "__version__"]
+__all__ = [
+    "BilinearRewardRegressor",
+    "NotFittedError",
+    "ParseError",
+    "QuadraticRewardRegressor",
+    "RewardStatistics",
+    "__version__",
+]

@@ -1,0 +1,435 @@
+"""Reward regressions from sufficient statistics (spec lga_batch.md §4-5): RewardStatistics,
+QuadraticRewardRegressor, BilinearRewardRegressor, against plain NumPy references."""
+
+from __future__ import annotations
+
+import pickle
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from sklearn.base import clone
+
+from lga_cpp import BilinearRewardRegressor, NotFittedError, QuadraticRewardRegressor, RewardStatistics
+from lga_cpp import _core
+
+
+# ---- NumPy references ------------------------------------------------------------------------------
+def design(X, A, m, quadratic=True, one_hot=True):
+    """Z (N×q) in the layout of RewardStatistics: [Kcc upper, Kca, Kaa (diag if one-hot)] or vec(B)."""
+    X = np.asarray(X, dtype=float)
+    N, p = X.shape
+    Pa = np.eye(m)[A] if one_hot else np.asarray(A, dtype=float)
+    if not quadratic:
+        return np.einsum("ni,nk->nik", X, Pa).reshape(N, -1)
+    iu, ju = np.triu_indices(p)
+    cc = np.where(iu == ju, 1.0, 2.0) * X[:, iu] * X[:, ju]
+    ca = 2.0 * np.einsum("ni,nk->nik", X, Pa).reshape(N, -1)
+    if one_hot:
+        aa = Pa * Pa
+    else:
+        ku, lu = np.triu_indices(m)
+        aa = np.where(ku == lu, 1.0, 2.0) * Pa[:, ku] * Pa[:, lu]
+    return np.hstack([cc, ca, aa])
+
+
+def theta_to_K(theta, p, m, one_hot=True):
+    d = p + m
+    K = np.zeros((d, d))
+    iu, ju = np.triu_indices(p)
+    n = len(iu)
+    K[iu, ju] = theta[:n]
+    K[ju, iu] = theta[:n]
+    ca = theta[n:n + p * m].reshape(p, m)
+    K[:p, p:] = ca
+    K[p:, :p] = ca.T
+    rest = theta[n + p * m:]
+    if one_hot:
+        K[p + np.arange(m), p + np.arange(m)] = rest
+    else:
+        ku, lu = np.triu_indices(m)
+        K[p + ku, p + lu] = rest
+        K[p + lu, p + ku] = rest
+    return K
+
+
+def K_to_theta(K, p, m, one_hot=True):
+    iu, ju = np.triu_indices(p)
+    parts = [K[iu, ju], K[:p, p:].ravel()]
+    if one_hot:
+        parts.append(np.diag(K[p:, p:]))
+    else:
+        ku, lu = np.triu_indices(m)
+        parts.append(K[p + ku, p + lu])
+    return np.concatenate(parts)
+
+
+def click_log(rng, N=600, p=6, m=4, density=0.45):
+    """Binary contexts with a constant column 0, one-hot actions, rewards from a hidden quadratic model."""
+    X = (rng.random((N, p)) < density).astype(float)
+    X[:, 0] = 1.0
+    A = rng.integers(0, m, N)
+    Ktrue = rng.normal(size=(p + m, p + m))
+    Ktrue = Ktrue + Ktrue.T
+    phi = np.hstack([X, np.eye(m)[A]])
+    r = np.einsum("ni,ij,nj->n", phi, Ktrue, phi) + 0.1 * rng.normal(size=N)
+    return X, A, r
+
+
+def stats_of(X, A, r, m, design_name="quadratic", one_hot=True, n_threads=0):
+    s = RewardStatistics(design_name, X.shape[1], m, one_hot)
+    s.accumulate(X, A, r, n_threads)
+    return s
+
+
+# ---- statistics ------------------------------------------------------------------------------------
+@pytest.mark.parametrize("design_name", ["quadratic", "bilinear"])
+@pytest.mark.parametrize("kind", ["binary", "real", "dense-actions"])
+def test_statistics_equal_numpy_design(rng, design_name, kind):
+    X, A, r = click_log(rng, N=300)
+    m = 4
+    one_hot = kind != "dense-actions"
+    if kind != "binary":
+        X = X * rng.uniform(0.5, 1.5, size=X.shape)
+        X[:, 0] = 1.0
+    if not one_hot:
+        A = rng.normal(size=(len(r), 3))
+        m = 3
+    s = stats_of(X, A, r, m, design_name, one_hot)
+    Z = design(X, A, m, design_name == "quadratic", one_hot)
+    assert s.n_parameters == Z.shape[1]
+    np.testing.assert_allclose(s.gram, Z.T @ Z, rtol=1e-13, atol=1e-10)
+    np.testing.assert_allclose(s.moment, Z.T @ r, rtol=1e-13, atol=1e-10)
+    assert s.sum_squared_rewards == pytest.approx(r @ r, rel=1e-13)
+    assert s.n_events == len(r)
+    np.testing.assert_allclose(s.context_gram, X.T @ X, rtol=1e-13, atol=1e-10)
+    np.testing.assert_allclose(s.context_sum, X.sum(0), rtol=1e-13)
+    assert s.constant_feature == 0
+
+
+@pytest.mark.parametrize("values", ["binary", "real"])
+def test_sparse_and_dense_contexts_give_the_same_statistics(rng, values):
+    X, A, r = click_log(rng, N=400, p=8)
+    if values == "real":
+        X = X * rng.uniform(0.5, 2.0, size=X.shape)
+    dense = stats_of(X, A, r, 4)
+    csr = stats_of(sp.csr_matrix(X), A, r, 4)
+    np.testing.assert_allclose(csr.gram, dense.gram, rtol=1e-14, atol=1e-12)
+    np.testing.assert_allclose(csr.moment, dense.moment, rtol=1e-14, atol=1e-12)
+    np.testing.assert_allclose(csr.context_gram, dense.context_gram, rtol=1e-14)
+
+
+@pytest.mark.parametrize("design_name", ["quadratic", "bilinear"])
+def test_merged_shards_equal_the_whole(rng, design_name):
+    X, A, r = click_log(rng, N=500)
+    whole = stats_of(X, A, r, 4, design_name, n_threads=2)
+    a = stats_of(X[:173], A[:173], r[:173], 4, design_name, n_threads=1)
+    b = stats_of(sp.csr_matrix(X[173:]), A[173:], r[173:], 4, design_name)
+    a.merge(b)
+    assert a.n_events == whole.n_events
+    np.testing.assert_allclose(a.gram, whole.gram, rtol=1e-14, atol=1e-11)
+    np.testing.assert_allclose(a.moment, whole.moment, rtol=1e-13, atol=1e-11)
+    assert a.sum_squared_rewards == pytest.approx(whole.sum_squared_rewards, rel=1e-13)
+    # accumulate twice == merge of two
+    c = stats_of(X[:173], A[:173], r[:173], 4, design_name)
+    c.accumulate(X[173:], A[173:], r[173:])
+    np.testing.assert_allclose(c.gram, whole.gram, rtol=1e-14, atol=1e-11)
+
+
+def test_merge_rejects_other_dimensions(rng):
+    X, A, r = click_log(rng, N=50)
+    with pytest.raises(ValueError, match="same dimensions"):
+        stats_of(X, A, r, 4).merge(stats_of(X, A, r, 5))
+    with pytest.raises(ValueError, match="same design"):
+        stats_of(X, A, r, 4).merge(stats_of(X, A, r, 4, "bilinear"))
+
+
+def test_bytes_and_pickle_round_trip_and_corruption(rng):
+    X, A, r = click_log(rng, N=100, p=4, m=3)
+    s = stats_of(X, A, r, 3)
+    buf = s.to_bytes()
+    t = RewardStatistics.from_bytes(buf)
+    np.testing.assert_array_equal(t.gram, s.gram)
+    np.testing.assert_array_equal(t.moment, s.moment)
+    assert (t.n_events, t.design, t.n_action_features) == (s.n_events, s.design, 3)
+    u = pickle.loads(pickle.dumps(s))
+    np.testing.assert_array_equal(u.gram, s.gram)
+    np.testing.assert_array_equal(u.context_gram, s.context_gram)
+    with pytest.raises(ValueError, match="truncated"):
+        RewardStatistics.from_bytes(buf[:-9])
+    with pytest.raises(ValueError, match="truncated"):
+        RewardStatistics.from_bytes(buf[:20])
+    corrupt = bytearray(buf)
+    corrupt[len(buf) // 2] ^= 0x40
+    with pytest.raises(ValueError, match="checksum"):
+        RewardStatistics.from_bytes(bytes(corrupt))
+    with pytest.raises(ValueError, match="magic"):
+        RewardStatistics.from_bytes(b"not statistics at all")
+
+
+# ---- the quadratic model -----------------------------------------------------------------------------
+def test_quadratic_form_identity_and_min_norm_solution(rng):
+    X, A, r = click_log(rng)
+    m = 4
+    reg = QuadraticRewardRegressor().fit(X, A, r)
+    s = reg.statistics_
+    Z = design(X, A, m)
+    theta = K_to_theta(reg.K_, X.shape[1], m)
+    phi = np.hstack([X, np.eye(m)[A]])
+    # φᵀKφ = z·θ, and the model predicts exactly that
+    np.testing.assert_allclose(np.einsum("ni,ij,nj->n", phi, reg.K_, phi), Z @ theta, rtol=1e-11, atol=1e-9)
+    np.testing.assert_allclose(reg.predict(X, A), Z @ theta, rtol=1e-11, atol=1e-9)
+    # minimum-norm least squares (NumPy pseudo-inverse)
+    lstsq = np.linalg.lstsq(Z, r, rcond=None)[0]
+    np.testing.assert_allclose(theta, lstsq, rtol=0, atol=1e-7 * np.abs(lstsq).max())
+    assert reg.train_rmse_ == pytest.approx(np.sqrt(np.mean((Z @ lstsq - r) ** 2)), rel=1e-9)
+    assert np.linalg.matrix_rank(Z) < Z.shape[1]  # the problem is rank deficient (gauge freedom)
+    assert (reg.Kcc_.shape, reg.Kca_.shape, reg.Kaa_.shape) == ((6, 6), (6, 4), (4, 4))
+    np.testing.assert_array_equal(reg.Kaa_ - np.diag(np.diag(reg.Kaa_)), 0.0)
+    assert reg.n_context_features_ == 6 and reg.n_actions_ == 4 and reg.gauge_ == "minimum-norm"
+    assert reg.solver_ == "exact" and reg.constant_feature_ == 0 and s.n_events == len(r)
+
+
+def test_exact_solve_equals_long_run_gradient_descent_from_zero(rng):
+    X, A, r = click_log(rng, N=400, p=4, m=3, density=0.5)
+    reg = QuadraticRewardRegressor().fit(X, A, r)
+    Z = design(X, A, 3)
+    N = len(r)
+    G, b = Z.T @ Z / N, Z.T @ r / N
+    ev = np.linalg.eigvalsh(G)
+    lmax, lmin = ev[-1], ev[ev > 1e-10 * ev[-1]].min()
+    steps = int(np.log(1e-13) / np.log(1 - lmin / lmax)) + 1
+    assert steps < 300_000
+    theta = np.zeros(Z.shape[1])
+    for _ in range(steps):  # plain gradient descent on (1/2N)‖Zθ − r‖² from zero
+        theta -= (G @ theta - b) / lmax
+    np.testing.assert_allclose(K_to_theta(reg.K_, 4, 3), theta, rtol=0, atol=1e-8 * np.abs(theta).max())
+
+
+def test_paper_gradient_descent_on_statistics_equals_raw_events(rng):
+    p, m, N = 4, 3, 300
+    X = np.hstack([np.ones((N, 1)), rng.normal(size=(N, p - 1)) * [0.5, 1.0, 0.3] + [0.2, -0.1, 0.4]])
+    A = rng.integers(0, m, N)
+    r = rng.normal(size=N)
+    epochs, step, wepochs, wstep = 300, 0.01, 200, 0.005
+    reg = QuadraticRewardRegressor(solver="paper", epochs=epochs, step=step, whitened_epochs=wepochs,
+                                   whitened_step=wstep).fit(X, A, r)
+    # the reference: gradient descent on the raw events
+    Z = design(X, A, m)
+    theta = np.zeros(Z.shape[1])
+    for _ in range(epochs):
+        theta -= step * Z.T @ (Z @ theta - r) / N
+    T = reg.whitening_
+    Xw = X @ T.T  # ψc' = Tψc
+    np.testing.assert_allclose(Xw[:, 0], 1.0, atol=1e-12)
+    np.testing.assert_allclose(Xw[:, 1:].mean(0), 0.0, atol=1e-10)
+    np.testing.assert_allclose(np.cov(Xw[:, 1:].T, bias=True), np.eye(p - 1), atol=1e-10)
+    Tt = np.eye(p + m)
+    Tt[:p, :p] = T
+    Ti = np.linalg.inv(Tt)
+    Zw = design(Xw, A, m)
+    thw = K_to_theta(Ti.T @ theta_to_K(theta, p, m) @ Ti, p, m)  # K' with φ'ᵀK'φ' = φᵀKφ
+    for _ in range(wepochs):
+        thw -= wstep * Zw.T @ (Zw @ thw - r) / N
+    K = Tt.T @ theta_to_K(thw, p, m) @ Tt
+    np.testing.assert_allclose(reg.K_, K, rtol=1e-9, atol=1e-11)
+    assert len(reg.loss_history_) == epochs + wepochs
+    assert np.all(np.diff(reg.loss_history_[:epochs]) <= 1e-15)
+
+
+def test_paper_solver_reports_divergence(rng):
+    X, A, r = click_log(rng, N=200)
+    with pytest.raises(RuntimeError, match=r"step 0\.5 exceeds the stability bound 2/λmax"):
+        QuadraticRewardRegressor(solver="paper", step=0.5, epochs=200).fit(X, A, r)
+    with pytest.raises(RuntimeError, match="diverged"):
+        BilinearRewardRegressor(solver="paper", step=5.0, epochs=200).fit(X, A, r)
+
+
+def test_ranking_gauge_keeps_predictions_and_changes_Kca(rng):
+    X, A, r = click_log(rng)
+    mn = QuadraticRewardRegressor().fit(X, A, r)
+    rk = QuadraticRewardRegressor(gauge="ranking").fit(X, A, r)
+    m = 4
+    for a in range(m):
+        acts = np.full(len(r), a)
+        np.testing.assert_allclose(rk.predict(X, acts), mn.predict(X, acts), rtol=0, atol=1e-9)
+    assert np.abs(rk.Kca_ - mn.Kca_).max() > 1e-3
+    np.testing.assert_array_equal(rk.Kca_[0], 0.0)  # constant row moved into Kaa
+    np.testing.assert_allclose(rk.Kca_.sum(axis=1), 0.0, atol=1e-10)  # rows centred over actions
+    assert rk.gauge_ == "ranking"
+    # same ranking of actions, hence the same policy
+    np.testing.assert_array_equal(rk.scores(X).argmax(1), mn.scores(X).argmax(1))
+
+
+def test_scores_are_predictions_without_the_context_term(rng):
+    X, A, r = click_log(rng)
+    reg = QuadraticRewardRegressor().fit(sp.csr_matrix(X), A, r)
+    S = reg.scores(X)
+    assert S.shape == (len(r), 4)
+    kcc = np.einsum("ni,ij,nj->n", X, reg.Kcc_, X)
+    for a in range(4):
+        np.testing.assert_allclose(S[:, a] + kcc, reg.predict(X, np.full(len(r), a)), rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(reg.scores(sp.csr_matrix(X)), S, rtol=1e-14, atol=1e-12)
+
+
+def test_dense_action_features(rng):
+    N, p, m = 300, 4, 3
+    X = np.hstack([np.ones((N, 1)), rng.normal(size=(N, p - 1))])
+    Af = rng.normal(size=(N, m))
+    r = rng.normal(size=N)
+    reg = QuadraticRewardRegressor().fit(X, Af, r)
+    Z = design(X, Af, m, one_hot=False)
+    lstsq = np.linalg.lstsq(Z, r, rcond=None)[0]
+    np.testing.assert_allclose(reg.predict(X, Af), Z @ lstsq, rtol=1e-8, atol=1e-8)
+    assert reg.n_actions_ is None and reg.n_action_features_ == m
+    with pytest.raises(ValueError, match="one-hot"):
+        reg.scores(X)
+
+
+def test_partial_fit_and_fit_statistics_match_fit(rng):
+    X, A, r = click_log(rng)
+    whole = QuadraticRewardRegressor().fit(X, A, r)
+    inc = QuadraticRewardRegressor()
+    inc.partial_fit(X[:200], A[:200], r[:200], n_actions=4, refit=False)
+    assert not hasattr(inc, "K_")
+    inc.partial_fit(X[200:], A[200:], r[200:])
+    np.testing.assert_allclose(inc.K_, whole.K_, rtol=1e-7, atol=1e-7)
+    s1 = stats_of(X[:300], A[:300], r[:300], 4)
+    s1.merge(stats_of(X[300:], A[300:], r[300:], 4))
+    dist = QuadraticRewardRegressor().fit_statistics(s1)
+    np.testing.assert_allclose(dist.predict(X, A), whole.predict(X, A), rtol=1e-9, atol=1e-9)
+
+
+def test_bilinear_regressor(rng):
+    X, A, r = click_log(rng)
+    reg = BilinearRewardRegressor().fit(sp.csr_matrix(X), A, r, n_actions=4)
+    Z = design(X, A, 4, quadratic=False)
+    lstsq = np.linalg.lstsq(Z, r, rcond=None)[0]
+    np.testing.assert_allclose(reg.B_.ravel(), lstsq, rtol=0, atol=1e-8 * np.abs(lstsq).max())
+    np.testing.assert_allclose(reg.predict(X, A), np.einsum("ni,ik,nk->n", X, reg.B_, np.eye(4)[A]), atol=1e-10)
+    np.testing.assert_allclose(reg.scores(X), X @ reg.B_, rtol=1e-13, atol=1e-12)
+    assert reg.gauge_ == "minimum-norm" and reg.n_actions_ == 4
+    with pytest.raises(ValueError, match="design 'bilinear'"):
+        reg.fit_statistics(stats_of(X, A, r, 4))
+
+
+def test_bilinear_paper_solver_on_statistics_equals_raw_events(rng):
+    N, p, m = 200, 3, 2
+    X = np.hstack([np.ones((N, 1)), rng.normal(size=(N, p - 1)) + 0.3])
+    A = rng.integers(0, m, N)
+    r = rng.normal(size=N)
+    reg = BilinearRewardRegressor(solver="paper", epochs=200, whitened_epochs=100, whitened_step=0.01).fit(X, A, r)
+    Z = design(X, A, m, quadratic=False)
+    th = np.zeros(p * m)
+    for _ in range(200):
+        th -= 0.01 * Z.T @ (Z @ th - r) / N
+    T = reg.whitening_
+    Zw = design(X @ T.T, A, m, quadratic=False)
+    Bw = np.linalg.solve(T.T, th.reshape(p, m))  # B = TᵀB'
+    thw = Bw.ravel()
+    for _ in range(100):
+        thw -= 0.01 * Zw.T @ (Zw @ thw - r) / N
+    np.testing.assert_allclose(reg.B_, T.T @ thw.reshape(p, m), rtol=1e-9, atol=1e-11)
+
+
+def test_estimator_contract(rng):
+    X, A, r = click_log(rng, N=200)
+    reg = QuadraticRewardRegressor(ridge=0.1, gauge="ranking")
+    assert reg.get_params()["gauge"] == "ranking"
+    c = clone(reg)
+    assert c.get_params() == reg.get_params()
+    assert reg.fit(X, A, r) is reg
+    again = pickle.loads(pickle.dumps(reg))
+    np.testing.assert_array_equal(again.predict(X, A), reg.predict(X, A))
+    assert again.statistics_.n_events == 200
+    # ridge > 0 is the ridge solution: (G + ridge·N·I)θ = b
+    s = reg.statistics_
+    G, b = np.asarray(s.gram), np.asarray(s.moment)
+    theta = np.linalg.solve(G + 0.1 * 200 * np.eye(len(b)), b)
+    mn = QuadraticRewardRegressor(ridge=0.1).fit(X, A, r)
+    np.testing.assert_allclose(K_to_theta(mn.K_, 6, 4), theta, rtol=1e-9, atol=1e-12)
+
+
+# ---- errors ------------------------------------------------------------------------------------------
+def test_not_fitted():
+    for reg in (QuadraticRewardRegressor(), BilinearRewardRegressor()):
+        with pytest.raises(NotFittedError, match="not fitted"):
+            reg.predict(np.ones((2, 3)), np.zeros(2, dtype=int))
+        with pytest.raises(NotFittedError):
+            reg.scores(np.ones((2, 3)))
+        with pytest.raises(NotFittedError):
+            reg.refit()
+    with pytest.raises(NotFittedError, match="not fitted"):
+        _core.QuadraticRewardModel().K
+
+
+def test_bad_inputs_name_the_argument(rng):
+    X, A, r = click_log(rng, N=50)
+    reg = QuadraticRewardRegressor()
+    Xn = X.copy()
+    Xn[3, 2] = np.nan
+    with pytest.raises(ValueError, match=r"contexts contains a non-finite value \(nan\) at \[3, 2\]"):
+        reg.fit(Xn, A, r)
+    rn = r.copy()
+    rn[7] = np.inf
+    with pytest.raises(ValueError, match=r"rewards contains a non-finite value \(inf\) at \[7\]"):
+        reg.fit(X, A, rn)
+    with pytest.raises(ValueError, match="rewards must have one entry per event"):
+        reg.fit(X, A, r[:-1])
+    with pytest.raises(ValueError, match="actions must have one entry per event"):
+        reg.fit(X, A[:-1], r)
+    with pytest.raises(ValueError, match="contexts must be a 2-D array"):
+        reg.fit(X[:, 0], A, r)
+    with pytest.raises(ValueError, match="actions as integer indices must be 1-D"):
+        reg.fit(X, A[:, None], r)
+    with pytest.raises(ValueError, match="float array with 1 dimension"):
+        reg.fit(X, A.astype(float), r)
+    with pytest.raises(IndexError, match=r"actions\[0\] = 9 is out of range \[0, 4\)"):
+        reg.fit(X, np.r_[9, A[1:]], r, n_actions=4)
+    with pytest.raises(IndexError, match="out of range"):
+        reg.fit(X, np.r_[-1, A[1:]], r, n_actions=4)
+    with pytest.raises(ValueError, match="at least one"):
+        reg.fit(X[:0], A[:0], r[:0], n_actions=4)
+    with pytest.raises(ValueError, match="solver must be 'exact' or 'paper', got 'sgd'"):
+        QuadraticRewardRegressor(solver="sgd").fit(X, A, r)
+    with pytest.raises(ValueError, match="gauge must be 'minimum-norm' or 'ranking', got 'pretty'"):
+        QuadraticRewardRegressor(gauge="pretty").fit(X, A, r)
+    with pytest.raises(ValueError, match="ridge must be a finite number >= 0"):
+        QuadraticRewardRegressor(ridge=-1.0).fit(X, A, r)
+    with pytest.raises(ValueError, match="needs a constant context feature"):
+        QuadraticRewardRegressor(gauge="ranking").fit(X[:, 1:], A, r)
+    with pytest.raises(ValueError, match="constant_feature = 2 is not 1 in every event"):
+        QuadraticRewardRegressor(constant_feature=2).fit(X, A, r)
+    fitted = QuadraticRewardRegressor().fit(X, A, r)
+    with pytest.raises(ValueError, match="contexts must have 6 feature columns"):
+        fitted.predict(X[:, :5], A)
+    with pytest.raises(IndexError, match="out of range"):
+        fitted.predict(X, np.full(len(r), 4))
+    with pytest.raises(ValueError, match="design must be 'quadratic' or 'bilinear'"):
+        RewardStatistics("cubic", 3, 2, True)
+
+
+def test_bad_csr_inputs(rng):
+    s = RewardStatistics("quadratic", 4, 2, True)
+    A, r = np.array([0, 1]), np.array([1.0, 0.0])
+    unsorted = sp.csr_matrix((np.ones(3), np.array([2, 1, 0]), np.array([0, 2, 3])), shape=(2, 4))
+    assert not unsorted.has_sorted_indices
+    with pytest.raises(ValueError, match="strictly increasing within a row"):
+        s.accumulate(unsorted, A, r)
+    bad = sp.csr_matrix((np.ones(2), np.array([0, 1]), np.array([0, 1, 2])), shape=(2, 4))
+    bad.indices[1] = 7
+    with pytest.raises(ValueError, match=r"contexts.indices\[1\] = 7 is out of range \[0, 4\)"):
+        s.accumulate(bad, A, r)
+    nan = sp.csr_matrix((np.array([1.0, np.nan]), np.array([0, 1]), np.array([0, 1, 2])), shape=(2, 4))
+    with pytest.raises(ValueError, match="contexts.data contains a non-finite value"):
+        s.accumulate(nan, A, r)
+    with pytest.raises(ValueError, match="format 'csc'"):
+        s.accumulate(sp.csc_matrix(np.ones((2, 4))), A, r)
+    with pytest.raises(ValueError, match="contexts must have 4 feature columns"):
+        s.accumulate(np.ones((2, 3)), A, r)
+    with pytest.raises(ValueError, match="integer indices"):
+        s.accumulate(np.ones((2, 4)), np.ones((2, 2)), r)
+    # the estimator sorts unsorted CSR indices itself (and accepts non-binary values)
+    reg = QuadraticRewardRegressor().fit(unsorted * 2.0, A, r, n_actions=2)
+    np.testing.assert_allclose(reg.predict(unsorted.toarray() * 2.0, A), reg.predict(unsorted * 2.0, A), atol=1e-12)
+    assert s.n_events == 0
