@@ -215,39 +215,80 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
     std::vector<std::int64_t> act(p);
     std::vector<double> val(p);
     const std::int64_t *c2 = bin.c2.data(), *c3 = bin.c3.data(), *c4 = bin.c4.data();
-#pragma omp for schedule(static)
-    for (Index e = 0; e < N; ++e) {
-      const Index s = C.nonzeros(e, act.data(), val.data());
-      const std::int64_t a = A.index(e);
-      const double re = r[e];
-      double* t1 = tb + o_t1 + a * n1;
-      double* t2 = tb + o_t2 + a * n2;
-      double* t3 = tb + o_t3 + a * n3;
-      double* q1 = tb + o_r1 + a * n1;
-      double* q2 = tb + o_r2 + a * n2;
-      double* t4 = tb + o_t4;
-      tb[o_t0 + a] += 1.0;
-      tb[o_r0 + a] += re;
-      for (Index l = 0; l < s; ++l) {
-        const std::int64_t il = act[l];
-        t1[il] += 1.0;
-        q1[il] += re;
-        for (Index k = 0; k < l; ++k) {
-          const std::int64_t i2 = c2[il] + act[k];
-          t2[i2] += 1.0;
-          if (!quad) continue;
-          q2[i2] += re;
-          const std::int64_t b3 = c3[il] + c2[act[k]];
-          const std::int64_t b4 = c4[il] + c3[act[k]];
-          for (Index j = 0; j < k; ++j) {
-            t3[b3 + act[j]] += 1.0;
-            const std::int64_t b4j = b4 + c2[act[j]];
-            for (Index i = 0; i < j; ++i) t4[b4j + act[i]] += 1.0;
+    // Events are processed in chunks; within a chunk the (event, l) pairs are bucketed by the largest
+    // feature index il = act[l] of the enumerated subsets, so that all updates of one bucket fall into
+    // the small table regions that belong to il (cache-resident instead of scattered over ~100 MB).
+    const Index chunk = 16384;
+    std::vector<std::int64_t> ev_off, ev_act, ev_a, b_cnt(p + 1), b_ev, b_pos;
+    std::vector<double> ev_r;
+    Index lo_t, hi_t;
+    {
+      const Index per = (N + T - 1) / T;
+      lo_t = std::min<Index>(N, per * t);
+      hi_t = std::min<Index>(N, lo_t + per);
+    }
+    for (Index c0 = lo_t; c0 < hi_t; c0 += chunk) {
+      const Index c1 = std::min(hi_t, c0 + chunk), nc = c1 - c0;
+      ev_off.assign(nc + 1, 0);
+      ev_act.clear();
+      ev_a.resize(nc);
+      ev_r.resize(nc);
+      std::fill(b_cnt.begin(), b_cnt.end(), 0);
+      for (Index e = 0; e < nc; ++e) {
+        const Index s = C.nonzeros(c0 + e, act.data(), val.data());
+        const std::int64_t a = A.index(c0 + e);
+        const double re = r[c0 + e];
+        ev_a[e] = a;
+        ev_r[e] = re;
+        tb[o_t0 + a] += 1.0;
+        tb[o_r0 + a] += re;
+        r2t[t] += re * re;
+        r1t[t] += re;
+        for (Index l = 0; l < s; ++l) {
+          ev_act.push_back(act[l]);
+          ++b_cnt[act[l] + 1];
+        }
+        ev_off[e + 1] = static_cast<std::int64_t>(ev_act.size());
+      }
+      for (Index i = 0; i < p; ++i) b_cnt[i + 1] += b_cnt[i];
+      b_ev.resize(ev_act.size());
+      b_pos.resize(ev_act.size());
+      {
+        std::vector<std::int64_t> fill(b_cnt.begin(), b_cnt.end() - 1);
+        for (Index e = 0; e < nc; ++e)
+          for (std::int64_t k = ev_off[e]; k < ev_off[e + 1]; ++k) {
+            const std::int64_t slot = fill[ev_act[k]]++;
+            b_ev[slot] = e;
+            b_pos[slot] = k - ev_off[e];
+          }
+      }
+      for (Index il = 0; il < p; ++il) {
+        for (std::int64_t slot = b_cnt[il]; slot < b_cnt[il + 1]; ++slot) {
+          const Index e = b_ev[slot], l = b_pos[slot];
+          const std::int64_t* ac = ev_act.data() + ev_off[e];
+          const std::int64_t a = ev_a[e];
+          const double re = ev_r[e];
+          double* t2 = tb + o_t2 + a * n2;
+          double* t3 = tb + o_t3 + a * n3;
+          double* q2 = tb + o_r2 + a * n2;
+          double* t4 = tb + o_t4;
+          tb[o_t1 + a * n1 + il] += 1.0;
+          tb[o_r1 + a * n1 + il] += re;
+          for (Index k = 0; k < l; ++k) {
+            const std::int64_t i2 = c2[il] + ac[k];
+            t2[i2] += 1.0;
+            if (!quad) continue;
+            q2[i2] += re;
+            const std::int64_t b3 = c3[il] + c2[ac[k]];
+            const std::int64_t b4 = c4[il] + c3[ac[k]];
+            for (Index j = 0; j < k; ++j) {
+              t3[b3 + ac[j]] += 1.0;
+              const std::int64_t b4j = b4 + c2[ac[j]];
+              for (Index i = 0; i < j; ++i) t4[b4j + ac[i]] += 1.0;
+            }
           }
         }
       }
-      r2t[t] += re * re;
-      r1t[t] += re;
     }
   }
   // Merge the per-thread tables into tab[0].
