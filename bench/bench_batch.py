@@ -16,6 +16,7 @@ and prints the ratio. Run: ``PYTHONPATH=python python3 bench/bench_batch.py [n_e
 
 from __future__ import annotations
 
+import os
 import resource
 import sys
 import time
@@ -87,13 +88,15 @@ def run(n_events=R6B_EVENTS, numpy_events=20_000, numpy_solve_size=3000, full_nu
     out["nnz_per_event"] = X.nnz / n_events
 
     stats = RewardStatistics("quadratic", X.shape[1], m, True)
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     stats.accumulate(X, a, r, n_threads)
     out["lga_accumulate_s"] = time.perf_counter() - t
+    out["lga_accumulate_cpu_s"] = time.process_time() - c
     reg = QuadraticRewardRegressor(solver="exact")
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     reg.fit_statistics(stats)
     out["lga_solve_s"] = time.perf_counter() - t
+    out["lga_solve_cpu_s"] = time.process_time() - c
     out["lga_total_s"] = out["lga_accumulate_s"] + out["lga_solve_s"]
     out["n_parameters"] = stats.n_parameters
     out["train_rmse"] = reg.train_rmse_
@@ -101,11 +104,12 @@ def run(n_events=R6B_EVENTS, numpy_events=20_000, numpy_solve_size=3000, full_nu
 
     # NumPy/SciPy peer on a subsample, scaled linearly in N.
     ns = min(numpy_events, n_events)
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     Z = numpy_design(X[:ns], a[:ns], m)
     ZtZ = (Z.T @ Z).toarray()
     Ztr = Z.T @ r[:ns]
     t_acc = (time.perf_counter() - t) * n_events / ns
+    out["numpy_accumulate_cpu_s"] = (time.process_time() - c) * n_events / ns
     keep = np.flatnonzero(np.diag(ZtZ) > 0)
     q = stats.n_parameters if full_numpy_solve else None
     # dense solve of the (G + λI) system
@@ -113,10 +117,11 @@ def run(n_events=R6B_EVENTS, numpy_events=20_000, numpy_solve_size=3000, full_nu
     A = ZtZ[np.ix_(keep[:qs], keep[:qs])] * (n_events / ns)
     lam = 1e-8 * np.linalg.norm(A, 2) if qs <= 4000 else 1e-8 * np.trace(A)
     A[np.diag_indices_from(A)] += lam
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     cf = sla.cho_factor(A, lower=True, check_finite=False)
     sla.cho_solve(cf, Ztr[keep[:qs]], check_finite=False)
     t_solve = time.perf_counter() - t
+    out["numpy_solve_cpu_s"] = (time.process_time() - c) * (stats.n_parameters / qs) ** 3
     q_full = stats.n_parameters
     out["numpy_accumulate_s"] = t_acc
     out["numpy_solve_s"] = t_solve * (q_full / qs) ** 3
@@ -125,6 +130,9 @@ def run(n_events=R6B_EVENTS, numpy_events=20_000, numpy_solve_size=3000, full_nu
     out["ratio_accumulate"] = out["numpy_accumulate_s"] / out["lga_accumulate_s"]
     out["ratio_solve"] = out["numpy_solve_s"] / out["lga_solve_s"]
     out["ratio_total"] = out["numpy_total_s"] / out["lga_total_s"]
+    out["ratio_total_cpu"] = (out["numpy_accumulate_cpu_s"] + out["numpy_solve_cpu_s"]) / (
+        out["lga_accumulate_cpu_s"] + out["lga_solve_cpu_s"])
+    out["load_average_1min"] = os.getloadavg()[0]
     del q
     return out
 
