@@ -74,7 +74,7 @@ def numpy_design(contexts, actions, n_actions):
 
 
 def run(n_events=R6B_EVENTS, numpy_events=20_000, numpy_solve_size=3000, full_numpy_solve=False, n_threads=0,
-        seed=0):
+        seed=0, paper_probe_epochs=5):
     """Times lga_cpp and the plain NumPy/SciPy pipeline; returns a dict of figures (seconds, MB, ratios)."""
     import scipy.linalg as sla
 
@@ -101,6 +101,11 @@ def run(n_events=R6B_EVENTS, numpy_events=20_000, numpy_solve_size=3000, full_nu
     out["n_parameters"] = stats.n_parameters
     out["train_rmse"] = reg.train_rmse_
     out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    if paper_probe_epochs > 0:  # solver="paper": cost of one epoch on G, extrapolated to 10000 + 1000 epochs
+        t = time.perf_counter()
+        QuadraticRewardRegressor(solver="paper", epochs=paper_probe_epochs, whitened_epochs=0).fit_statistics(stats)
+        out["paper_epoch_s"] = (time.perf_counter() - t) / paper_probe_epochs
+        out["paper_11000_epochs_s_est"] = 11000 * out["paper_epoch_s"]
 
     # NumPy/SciPy peer on a subsample, scaled linearly in N.
     ns = min(numpy_events, n_events)

@@ -54,7 +54,8 @@ struct BlockFactor {
     block_row.assign(nb + 1, 0);
     for (Index a = 0; a < nb; ++a) block_row[a + 1] = block_row[a] + static_cast<Index>(blocks[a].size());
     W.resize(block_row[nb], nr);
-    L.assign(nb, Eigen::LLT<Matrix>());
+    L.clear();
+    L.resize(nb);  // default-constructed in place (copying an unfactorised LLT reads its unset info)
     bool ok = true;
 #pragma omp parallel for schedule(dynamic) reduction(&& : ok)
     for (Index a = 0; a < nb; ++a) {

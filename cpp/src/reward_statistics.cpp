@@ -21,7 +21,8 @@ constexpr Index kMaxParameters = 40000;  // G would exceed 12.8 GB
 
 int thread_count(int requested) {
 #ifdef _OPENMP
-  return requested > 0 ? requested : omp_get_max_threads();
+  // More threads than processors only multiplies the per-thread tables.
+  return requested > 0 ? std::min(requested, std::max(1, omp_get_num_procs())) : omp_get_max_threads();
 #else
   (void)requested;
   return 1;
@@ -205,12 +206,12 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
                      o_r1 = o_r0 + m, o_r2 = o_r1 + m * n1, o_t4 = o_r2 + (quad ? m * n2 : 0), total = o_t4 + n4;
   int T = thread_count(n_threads);
   T = static_cast<int>(std::min<Index>(T, std::max<Index>(1, N / 256)));
-  std::vector<std::vector<double>> tab(T);
+  // Allocated here, outside the parallel region, so that std::bad_alloc reaches the caller.
+  std::vector<std::vector<double>> tab(T, std::vector<double>(total, 0.0));
   std::vector<double> r2t(T, 0.0), r1t(T, 0.0);
 #pragma omp parallel num_threads(T)
   {
     const int t = this_thread();
-    tab[t].assign(total, 0.0);
     double* tb = tab[t].data();
     std::vector<std::int64_t> act(p);
     std::vector<double> val(p);
@@ -223,7 +224,12 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
     std::vector<double> ev_r;
     Index lo_t, hi_t;
     {
-      const Index per = (N + T - 1) / T;
+#ifdef _OPENMP
+      const Index team = omp_get_num_threads();  // may be fewer than requested
+#else
+      const Index team = 1;
+#endif
+      const Index per = (N + team - 1) / team;
       lo_t = std::min<Index>(N, per * t);
       hi_t = std::min<Index>(N, lo_t + per);
     }
