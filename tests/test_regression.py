@@ -433,3 +433,15 @@ def test_bad_csr_inputs(rng):
     reg = QuadraticRewardRegressor().fit(unsorted * 2.0, A, r, n_actions=2)
     np.testing.assert_allclose(reg.predict(unsorted.toarray() * 2.0, A), reg.predict(unsorted * 2.0, A), atol=1e-12)
     assert s.n_events == 0
+
+
+@pytest.mark.parametrize("cls", [QuadraticRewardRegressor, BilinearRewardRegressor])
+def test_unseen_actions_get_zero_parameters(rng, cls):
+    X, A, r = click_log(rng, N=200, m=3)
+    reg = cls().fit(sp.csr_matrix(X), A, r, n_actions=5)  # actions 3 and 4 never logged
+    assert reg.n_actions_ == 5
+    S = reg.scores(X)
+    assert S.shape == (200, 5) and np.all(np.isfinite(S))
+    np.testing.assert_array_equal(S[:, 3:], 0.0)
+    small = cls().fit(X, A, r, n_actions=3)
+    np.testing.assert_allclose(reg.predict(X, A), small.predict(X, A), rtol=1e-9, atol=1e-9)

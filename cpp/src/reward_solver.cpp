@@ -61,6 +61,7 @@ struct BlockFactor {
     for (Index a = 0; a < nb; ++a) {
       const auto& I = blocks[a];
       const Index na = static_cast<Index>(I.size());
+      if (na == 0) continue;  // an action never seen: its parameters are all invisible
       Matrix D(na, na);
       for (Index c = 0; c < na; ++c)
         for (Index r = 0; r < na; ++r) D(r, c) = G(I[r], I[c]);
@@ -70,6 +71,7 @@ struct BlockFactor {
         ok = false;
         continue;
       }
+      if (nr == 0 || na == 0) continue;  // (bilinear one-hot: G is fully block-diagonal)
       Matrix C(na, nr);
       for (Index c = 0; c < nr; ++c)
         for (Index r = 0; r < na; ++r) C(r, c) = G(I[r], rest[c]);
@@ -102,6 +104,7 @@ struct BlockFactor {
     Vector y(W.rows());
     for (Index a = 0; a < nb; ++a) {
       const auto& I = blocks[a];
+      if (I.empty()) continue;
       Vector v(static_cast<Index>(I.size()));
       for (Index r = 0; r < v.size(); ++r) v[r] = rhs[I[r]];
       L[a].matrixL().solveInPlace(v);
@@ -119,6 +122,7 @@ struct BlockFactor {
     for (Index a = 0; a < nb; ++a) {
       const auto& I = blocks[a];
       const Index na = static_cast<Index>(I.size());
+      if (na == 0) continue;
       Vector v = y.segment(block_row[a], na);
       if (nr > 0) v.noalias() -= W.middleRows(block_row[a], na) * xr;
       L[a].matrixU().solveInPlace(v);
