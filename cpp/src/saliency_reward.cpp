@@ -1,0 +1,141 @@
+#include "lga/saliency_reward.hpp"
+
+#include <cmath>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "lga/errors.hpp"
+
+namespace lga {
+
+void SaliencyParams::validate() const {
+  require(levels >= 2 && levels <= SaliencyReward::kMaxLevels, "levels must be in [2, ",
+          SaliencyReward::kMaxLevels, "], got ", levels);
+  require(std::isfinite(sigma) && sigma > 0.0, "sigma must be finite and > 0, got ", sigma);
+  require(std::isfinite(normaliser) && normaliser > 0.0, "normaliser must be finite and > 0, got ", normaliser);
+}
+
+SaliencyReward::SaliencyReward(const SceneRenderer& renderer, const SaliencyParams& params)
+    : renderer_(renderer), params_(params) {
+  params_.validate();
+  const int n = renderer_.size(), f = 1 << (params_.levels - 1);
+  require(n % f == 0, "the image size (", n, ") must be divisible by 2^(levels - 1) = ", f,
+          " so that pyrUp brings every level back to the full size; got levels = ", params_.levels);
+  if (params_.single_threaded) cv::setNumThreads(1);  // process-wide OpenCV setting, see the header
+  allocate();
+}
+
+SaliencyReward::SaliencyReward(const SaliencyReward& other) : renderer_(other.renderer_), params_(other.params_) {
+  allocate();
+  max_ = other.max_;
+  argmax_ = other.argmax_;
+}
+
+SaliencyReward& SaliencyReward::operator=(const SaliencyReward& other) {
+  if (this != &other) {
+    SaliencyReward tmp(other);
+    *this = std::move(tmp);
+  }
+  return *this;
+}
+
+void SaliencyReward::allocate() {
+  const int n = renderer_.size();
+  for (int k = 0; k < params_.levels; ++k) {
+    const int m = n >> k;
+    pyr_[k] = cv::Mat::zeros(m, m, CV_32FC1);   // Lk: 48, 24, 12, 6, 3
+    tmp_[k] = cv::Mat::zeros(m, m, CV_32FC1);   // pyrUp chain scratch at size m
+    up_[k] = cv::Mat::zeros(n, n, CV_32FC1);    // Uk
+  }
+  input_ = cv::Mat::zeros(n, n, CV_32FC1);
+  diff_ = cv::Mat::zeros(n, n, CV_32FC1);
+  saliency_ = cv::Mat::zeros(n, n, CV_32FC1);
+  smoothed_ = cv::Mat::zeros(n, n, CV_32FC1);
+}
+
+const cv::Mat& SaliencyReward::level(int k) const {
+  if (k < 0 || k >= params_.levels)
+    throw std::out_of_range(msg("level index k must be in [0, ", params_.levels, "), got ", k));
+  return pyr_[k];
+}
+
+const cv::Mat& SaliencyReward::upsampled(int k) const {
+  if (k < 0 || k >= params_.levels)
+    throw std::out_of_range(msg("level index k must be in [0, ", params_.levels, "), got ", k));
+  return up_[k];
+}
+
+double SaliencyReward::score(const cv::Mat& image) {
+  const int n = renderer_.size();
+  require(!image.empty() && image.dims == 2, "image must be a non-empty 2-D image");
+  require(image.channels() == 1, "image must have a single channel, got ", image.channels());
+  require(image.depth() == CV_32F || image.depth() == CV_64F, "image must be CV_32F or CV_64F, got depth ",
+          image.depth());
+  require(image.rows == n && image.cols == n, "image must be ", n, "x", n, ", got ", image.rows, "x", image.cols);
+  require(cv::checkRange(image), "image contains non-finite pixels");
+  if (image.depth() == CV_32F) {
+    image.copyTo(pyr_[0]);
+  } else {
+    image.convertTo(pyr_[0], CV_32F);
+  }
+  return score_unchecked(pyr_[0]);
+}
+
+double SaliencyReward::score_unchecked(const cv::Mat& image) {
+  const int n = renderer_.size(), L = params_.levels;
+  if (image.data != pyr_[0].data) image.copyTo(pyr_[0]);  // L0 = I (no reallocation: same size/type)
+  // Gaussian pyramid L(k+1) = pyrDown(Lk).
+  for (int k = 0; k + 1 < L; ++k) cv::pyrDown(pyr_[k], pyr_[k + 1], pyr_[k + 1].size());
+  // Uk = pyrUp^k(Lk): each level back to n×n through the intermediate sizes.
+  pyr_[0].copyTo(up_[0]);
+  for (int k = 1; k < L; ++k) {
+    const cv::Mat* src = &pyr_[k];
+    for (int j = k - 1; j >= 1; --j) {
+      cv::pyrUp(*src, tmp_[j], tmp_[j].size());
+      src = &tmp_[j];
+    }
+    cv::pyrUp(*src, up_[k], up_[k].size());
+  }
+  // S = Σ_{i<j} |Ui − Uj| (10 pairs for 5 levels), one pass over the pixels.
+  for (int r = 0; r < n; ++r) {
+    const float* u[kMaxLevels];
+    for (int k = 0; k < L; ++k) u[k] = up_[k].ptr<float>(r);
+    float* s = saliency_.ptr<float>(r);
+    for (int c = 0; c < n; ++c) {
+      float acc = 0.0f;
+      for (int i = 0; i < L; ++i)
+        for (int j = i + 1; j < L; ++j) acc += std::fabs(u[i][c] - u[j][c]);
+      s[c] = acc;
+    }
+  }
+  // Visual field Ŝ = GaussianBlur(S, σ) with a zero border.
+  const int border = params_.constant_border ? cv::BORDER_CONSTANT : cv::BORDER_DEFAULT;
+  cv::GaussianBlur(saliency_, smoothed_, cv::Size(0, 0), params_.sigma, params_.sigma, border);
+  double mn = 0.0;
+  cv::Point mnloc;
+  cv::minMaxLoc(smoothed_, &mn, &max_, &mnloc, &argmax_);
+  return max_ / params_.normaliser;  // r = max Ŝ / C
+}
+
+double SaliencyReward::reward(const Joints& q, const Point& o) { return score_unchecked(renderer_.render(q, o)); }
+
+double SaliencyReward::reward(const Joints& q) { return score_unchecked(renderer_.render(q)); }
+
+Vector SaliencyReward::rewards(const Eigen::Ref<const RowMatrix>& Q, const Eigen::Ref<const RowMatrix>& O) {
+  require(Q.cols() == 3, "Q must have 3 columns (q1, q2, q3), got shape (", Q.rows(), ", ", Q.cols(), ")");
+  require(O.cols() == 2, "O must have 2 columns (x, y), got shape (", O.rows(), ", ", O.cols(), ")");
+  require(O.rows() == Q.rows() || O.rows() == 1, "O must have 1 row or as many rows as Q (", Q.rows(),
+          "), got ", O.rows());
+  require_finite(Q, "Q");
+  require_finite(O, "O");
+  const Index N = Q.rows();
+  Vector r(N);
+  for (Index i = 0; i < N; ++i) {
+    const Joints q = Q.row(i).transpose();
+    const Point o = O.row(O.rows() == 1 ? 0 : i).transpose();
+    r[i] = reward(q, o);
+  }
+  return r;
+}
+
+}  // namespace lga
