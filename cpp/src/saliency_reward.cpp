@@ -1,5 +1,6 @@
 #include "lga/saliency_reward.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -51,6 +52,46 @@ void SaliencyReward::allocate() {
   diff_ = cv::Mat::zeros(n, n, CV_32FC1);
   saliency_ = cv::Mat::zeros(n, n, CV_32FC1);
   smoothed_ = cv::Mat::zeros(n, n, CV_32FC1);
+  blur_tmp_ = cv::Mat::zeros(n, n, CV_32FC1);
+  // The visual-field blur with a zero border as an n×n matrix: Ŝ = G S Gᵀ with G[r][c] = g[c − r + R]
+  // for |c − r| ≤ R, where g is the kernel cv::GaussianBlur uses for float images (OpenCV 4:
+  // ksize = round(8σ + 1) | 1, cv::getGaussianKernel(ksize, σ, CV_32F)). Same taps, same order
+  // (rows, then columns) and float accumulation as cv::GaussianBlur(..., BORDER_CONSTANT): the
+  // results agree to float rounding (checked in the tests), at a fraction of the cost for 48×48.
+  const int ksize = cvRound(params_.sigma * 4 * 2 + 1) | 1, R = ksize / 2;
+  const cv::Mat g = cv::getGaussianKernel(ksize, params_.sigma, CV_32F);
+  blur_matrix_ = cv::Mat::zeros(n, n, CV_32FC1);
+  for (int r = 0; r < n; ++r)
+    for (int c = std::max(0, r - R); c <= std::min(n - 1, r + R); ++c)
+      blur_matrix_.at<float>(r, c) = g.at<float>(c - r + R);
+}
+
+void SaliencyReward::blur_constant_border() {
+  // G is symmetric (g is), so both passes read rows of G: contiguous axpy's that vectorise.
+  const int n = renderer_.size();
+  // Row pass T = S Gᵀ: T[r][:] = Σ_k S[r][k] G[k][:].
+  for (int r = 0; r < n; ++r) {
+    const float* s = saliency_.ptr<float>(r);
+    float* t = blur_tmp_.ptr<float>(r);
+    std::fill(t, t + n, 0.0f);
+    for (int k = 0; k < n; ++k) {
+      const float w = s[k];
+      const float* gk = blur_matrix_.ptr<float>(k);
+      for (int c = 0; c < n; ++c) t[c] += w * gk[c];
+    }
+  }
+  // Column pass Ŝ = G T: Ŝ[r][:] = Σ_k G[r][k] T[k][:].
+  for (int r = 0; r < n; ++r) {
+    const float* gr = blur_matrix_.ptr<float>(r);
+    float* out = smoothed_.ptr<float>(r);
+    std::fill(out, out + n, 0.0f);
+    for (int k = 0; k < n; ++k) {
+      const float w = gr[k];
+      if (w == 0.0f) continue;
+      const float* t = blur_tmp_.ptr<float>(k);
+      for (int c = 0; c < n; ++c) out[c] += w * t[c];
+    }
+  }
 }
 
 const cv::Mat& SaliencyReward::level(int k) const {
@@ -109,8 +150,10 @@ double SaliencyReward::score_unchecked(const cv::Mat& image) {
     }
   }
   // Visual field Ŝ = GaussianBlur(S, σ) with a zero border.
-  const int border = params_.constant_border ? cv::BORDER_CONSTANT : cv::BORDER_DEFAULT;
-  cv::GaussianBlur(saliency_, smoothed_, cv::Size(0, 0), params_.sigma, params_.sigma, border);
+  if (params_.constant_border)
+    blur_constant_border();
+  else
+    cv::GaussianBlur(saliency_, smoothed_, cv::Size(0, 0), params_.sigma, params_.sigma, cv::BORDER_DEFAULT);
   double mn = 0.0;
   cv::Point mnloc;
   cv::minMaxLoc(smoothed_, &mn, &max_, &mnloc, &argmax_);

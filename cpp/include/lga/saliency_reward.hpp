@@ -87,6 +87,7 @@ class SaliencyReward {
  private:
   void allocate();
   double score_unchecked(const cv::Mat& image);
+  void blur_constant_border();  // Ŝ = G S Gᵀ from saliency_ into smoothed_
 
   SceneRenderer renderer_;
   SaliencyParams params_;
@@ -97,6 +98,8 @@ class SaliencyReward {
   cv::Mat diff_;                          // |Ui − Uj| scratch
   cv::Mat saliency_;                      // S
   cv::Mat smoothed_;                      // Ŝ
+  cv::Mat blur_tmp_;                      // S Gᵀ (row pass of the blur)
+  cv::Mat blur_matrix_;                   // G (n×n, symmetric): the σ-blur with zero border
   double max_ = 0.0;
   cv::Point argmax_{0, 0};
 };
