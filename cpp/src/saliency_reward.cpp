@@ -137,26 +137,29 @@ double SaliencyReward::score_unchecked(const cv::Mat& image) {
     }
     cv::pyrUp(*src, up_[k], up_[k].size());
   }
-  // S = Σ_{i<j} |Ui − Uj| (10 pairs for 5 levels), one pass over the pixels.
-  for (int r = 0; r < n; ++r) {
-    const float* u[kMaxLevels];
-    for (int k = 0; k < L; ++k) u[k] = up_[k].ptr<float>(r);
-    float* s = saliency_.ptr<float>(r);
-    for (int c = 0; c < n; ++c) {
-      float acc = 0.0f;
-      for (int i = 0; i < L; ++i)
-        for (int j = i + 1; j < L; ++j) acc += std::fabs(u[i][c] - u[j][c]);
-      s[c] = acc;
+  // S = Σ_{i<j} |Ui − Uj| (10 pairs for 5 levels); the buffers are continuous, so each pair is one
+  // vectorised pass over n² floats.
+  const int npix = n * n;
+  float* S = saliency_.ptr<float>(0);
+  std::fill(S, S + npix, 0.0f);
+  for (int i = 0; i < L; ++i)
+    for (int j = i + 1; j < L; ++j) {
+      const float* ui = up_[i].ptr<float>(0);
+      const float* uj = up_[j].ptr<float>(0);
+      for (int p = 0; p < npix; ++p) S[p] += std::fabs(ui[p] - uj[p]);
     }
-  }
   // Visual field Ŝ = GaussianBlur(S, σ) with a zero border.
   if (params_.constant_border)
     blur_constant_border();
   else
     cv::GaussianBlur(saliency_, smoothed_, cv::Size(0, 0), params_.sigma, params_.sigma, cv::BORDER_DEFAULT);
-  double mn = 0.0;
-  cv::Point mnloc;
-  cv::minMaxLoc(smoothed_, &mn, &max_, &mnloc, &argmax_);
+  // max Ŝ and its first location in row-major order (as cv::minMaxLoc).
+  const float* sm = smoothed_.ptr<float>(0);
+  int best = 0;
+  for (int p = 1; p < npix; ++p)
+    if (sm[p] > sm[best]) best = p;
+  max_ = sm[best];
+  argmax_ = cv::Point(best % n, best / n);
   return max_ / params_.normaliser;  // r = max Ŝ / C
 }
 

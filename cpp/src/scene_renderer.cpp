@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 #include "lga/errors.hpp"
@@ -42,6 +43,18 @@ bool clip_segment(Eigen::Vector2d& p0, Eigen::Vector2d& p1, double lo, double hi
   p0 = a;
   p1 = b;
   return true;
+}
+
+// Zero a continuous buffer (cv::Mat::setTo first builds a 1024-element pattern byte by byte, which
+// cost more than the drawing itself at 48×48).
+void clear(cv::Mat& m) { std::memset(m.data, 0, m.total() * m.elemSize()); }
+
+// a = max(a, b) per pixel (continuous CV_8U buffers of the same size).
+void max_into(cv::Mat& a, const cv::Mat& b) {
+  uchar* pa = a.ptr<uchar>(0);
+  const uchar* pb = b.ptr<uchar>(0);
+  const size_t n = a.total();
+  for (size_t i = 0; i < n; ++i) pa[i] = std::max(pa[i], pb[i]);
 }
 
 // True when a disk of radius r (px) centred at c can touch the image [0, size−1]² (with a 1-px AA fringe).
@@ -105,27 +118,27 @@ void SceneRenderer::draw_arm(const Joints& q) {
   const PlanarArm::JointPositions p = arm_.joints(q);  // validates q
   const int n = params_.size;
   const double lo = -kMarginPx, hi = n - 1 + kMarginPx;
-  arm8_.setTo(0);
+  clear(arm8_);
   // Three segments, each a 1-px anti-aliased line in its own buffer, combined by max.
   for (int k = 0; k < 3; ++k) {
     Eigen::Vector2d a = to_pixel(p.col(k)), b = to_pixel(p.col(k + 1));
     if (!clip_segment(a, b, lo, hi)) continue;
-    prim8_.setTo(0);
+    clear(prim8_);
     cv::line(prim8_, fixed_point(a.x(), a.y()), fixed_point(b.x(), b.y()), cv::Scalar(255), 1, cv::LINE_AA, kShift);
-    cv::max(arm8_, prim8_, arm8_);
+    max_into(arm8_, prim8_);
   }
   // Hand disk of radius 2.5 px.
   const Eigen::Vector2d h = to_pixel(p.col(3));
   if (params_.hand_radius_px > 0.0 && disk_visible(h, params_.hand_radius_px, n)) {
-    prim8_.setTo(0);
+    clear(prim8_);
     cv::circle(prim8_, fixed_point(h.x(), h.y()), static_cast<int>(std::lround(params_.hand_radius_px * kScale)),
                cv::Scalar(255), cv::FILLED, cv::LINE_AA, kShift);
-    cv::max(arm8_, prim8_, arm8_);
+    max_into(arm8_, prim8_);
   }
 }
 
 void SceneRenderer::draw_object(const Point* o) {
-  object8_.setTo(0);
+  clear(object8_);
   if (o == nullptr) return;
   const Eigen::Vector2d c = to_pixel(*o);
   if (params_.object_radius_px > 0.0 && disk_visible(c, params_.object_radius_px, params_.size))
@@ -135,9 +148,19 @@ void SceneRenderer::draw_object(const Point* o) {
 
 void SceneRenderer::compose() {
   // A = 0.5 · arm coverage, B = 1.0 · object coverage, I = A + B (into the preallocated buffers).
-  arm8_.convertTo(arm_f_, CV_32F, params_.arm_intensity / 255.0);
-  object8_.convertTo(object_f_, CV_32F, params_.object_intensity / 255.0);
-  cv::add(arm_f_, object_f_, image_);
+  const float sa = static_cast<float>(params_.arm_intensity / 255.0);
+  const float so = static_cast<float>(params_.object_intensity / 255.0);
+  const uchar* a8 = arm8_.ptr<uchar>(0);
+  const uchar* o8 = object8_.ptr<uchar>(0);
+  float* A = arm_f_.ptr<float>(0);
+  float* B = object_f_.ptr<float>(0);
+  float* I = image_.ptr<float>(0);
+  const size_t n = image_.total();
+  for (size_t i = 0; i < n; ++i) {
+    A[i] = sa * a8[i];
+    B[i] = so * o8[i];
+    I[i] = A[i] + B[i];
+  }
 }
 
 const cv::Mat& SceneRenderer::render(const Joints& q, const Point& o) {

@@ -9,7 +9,16 @@ from __future__ import annotations
 
 from . import _core
 from .exceptions import NotFittedError, ParseError
+from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 
 __version__ = _core.__version__
 
-__all__ = ["NotFittedError", "ParseError", "__version__"]
+__all__ = [
+    "NotFittedError",
+    "ParseError",
+    "PlanarArm",
+    "SaliencyReward",
+    "SceneRenderer",
+    "__version__",
+    "sample_objects",
+]
