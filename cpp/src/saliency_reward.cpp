@@ -66,31 +66,49 @@ void SaliencyReward::allocate() {
       blur_matrix_.at<float>(r, c) = g.at<float>(c - r + R);
 }
 
-void SaliencyReward::blur_constant_border() {
-  // G is symmetric (g is), so both passes read rows of G: contiguous axpy's that vectorise.
-  const int n = renderer_.size();
-  // Row pass T = S Gᵀ: T[r][:] = Σ_k S[r][k] G[k][:].
-  for (int r = 0; r < n; ++r) {
-    const float* s = saliency_.ptr<float>(r);
-    float* t = blur_tmp_.ptr<float>(r);
-    std::fill(t, t + n, 0.0f);
-    for (int k = 0; k < n; ++k) {
-      const float w = s[k];
-      const float* gk = blur_matrix_.ptr<float>(k);
-      for (int c = 0; c < n; ++c) t[c] += w * gk[c];
+namespace {
+
+// out = A · B for n×n row-major float matrices, row by row: out[r][:] = Σ_k A[r][k] B[k][:].
+// N > 0 fixes n at compile time so that the accumulator row lives in vector registers (the
+// 48×48 case is ~5× faster than the runtime-n loop, which reloads and stores the row for every k).
+template <int N>
+void matmul_rows(const float* A, const float* B, float* out, int n) {
+  const int m = N > 0 ? N : n;
+  for (int r = 0; r < m; ++r) {
+    const float* a = A + static_cast<size_t>(r) * m;
+    if constexpr (N > 0) {
+      float acc[N] = {};
+      for (int k = 0; k < N; ++k) {
+        const float w = a[k];
+        const float* bk = B + static_cast<size_t>(k) * N;
+        for (int c = 0; c < N; ++c) acc[c] += w * bk[c];
+      }
+      std::copy(acc, acc + N, out + static_cast<size_t>(r) * N);
+    } else {
+      float* o = out + static_cast<size_t>(r) * m;
+      std::fill(o, o + m, 0.0f);
+      for (int k = 0; k < m; ++k) {
+        const float w = a[k];
+        const float* bk = B + static_cast<size_t>(k) * m;
+        for (int c = 0; c < m; ++c) o[c] += w * bk[c];
+      }
     }
   }
-  // Column pass Ŝ = G T: Ŝ[r][:] = Σ_k G[r][k] T[k][:].
-  for (int r = 0; r < n; ++r) {
-    const float* gr = blur_matrix_.ptr<float>(r);
-    float* out = smoothed_.ptr<float>(r);
-    std::fill(out, out + n, 0.0f);
-    for (int k = 0; k < n; ++k) {
-      const float w = gr[k];
-      if (w == 0.0f) continue;
-      const float* t = blur_tmp_.ptr<float>(k);
-      for (int c = 0; c < n; ++c) out[c] += w * t[c];
-    }
+}
+
+}  // namespace
+
+void SaliencyReward::blur_constant_border() {
+  // Ŝ = G S Gᵀ = G (S G) since G is symmetric (g is): the row pass T = S G, then the column pass
+  // Ŝ = G T, each a product of n×n row-major matrices.
+  const int n = renderer_.size();
+  const float* G = blur_matrix_.ptr<float>(0);
+  if (n == 48) {
+    matmul_rows<48>(saliency_.ptr<float>(0), G, blur_tmp_.ptr<float>(0), n);
+    matmul_rows<48>(G, blur_tmp_.ptr<float>(0), smoothed_.ptr<float>(0), n);
+  } else {
+    matmul_rows<0>(saliency_.ptr<float>(0), G, blur_tmp_.ptr<float>(0), n);
+    matmul_rows<0>(G, blur_tmp_.ptr<float>(0), smoothed_.ptr<float>(0), n);
   }
 }
 
