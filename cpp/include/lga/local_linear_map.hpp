@@ -1,0 +1,185 @@
+// Local linear map (LLM), the function approximator of all five online learners of the reaching
+// experiment (spec reaching.md, "Local linear map"; paper Sec. V).
+//
+//   local model k:   centre c_k (fixed), offset o_k, matrix M_k (output_dim x input_dim)
+//   kernel:          b_k(x) = exp(-||x - c_k||^2 / r^2)
+//   weights:         phi_k = b_k / sum_j b_j, computed as a softmax of the exponents z_k = -||x-c_k||^2/r^2
+//   output:          y(x) = sum_k phi_k (o_k + M_k (x - c_k))
+//   Jacobian:        dy/dx = sum_k phi_k [M_k + (y_k - y) g_k^T],  y_k = o_k + M_k (x - c_k),
+//                    g_k = d z_k / dx = -2 (x - c_k) / r^2
+//   derivatives:     dy/do_k = phi_k I,  dy_i/d(M_k)_ij = phi_k (x - c_k)_j
+//   update with an output-space learning signal u (learning rate eta):
+//                    o_k += eta phi_k u,   M_k += eta phi_k u (x - c_k)^T
+//   insertion:       before an update at x, if min_k ||x - c_k|| > r, add a model at c = x with
+//                    o = y(x), M = dy/dx (x): y and its slope at x are unchanged.
+//
+// Initial state. An empty map is the constant init_value (default 0). The first insertion into an
+// empty map creates o = init_value + N(0, init_sd^2), M ~ N(0, init_sd^2) entrywise (init_sd = 0:
+// o = init_value, M = 0), drawn from the map's own seeded RandomStream: "small random parameters"
+// for symmetry breaking (spec: h^ and f^ start ~N(0, 0.01^2)); "a single constant model" is
+// init_value with init_sd = 0 (goal babbling: g = a_home, M = 0). Later insertions copy y and dy/dx.
+//
+// Neighbour lookup and truncation. Centres are kept in a uniform grid (hash of integer cell
+// coordinates) of cell size R = cutoff * r, so all centres within R of x lie in the 3^d cells around
+// x's cell; a query scans those cells (or, while fewer cells are occupied than 3^d, the occupied
+// cells), never all models (NeighbourSearch::Auto; the other modes exist for tests and benchmarks). Only models with ||x - c_k|| <= R contribute. When the nearest centre
+// is within r of x (always so at training inputs, by insertion), every dropped model has a kernel
+// below exp(-(cutoff^2 - 1)) times the largest one (3.4e-4 for the default cutoff 3); when it is not,
+// the map scans all models and keeps those with ||x-c_k||^2 <= d_min^2 + R^2 - r^2, the same
+// relative bound. The tests check the truncation error against the exact sum.
+//
+// The hot path (predict_into, jacobian_into, update) reuses member scratch buffers: after warm-up
+// it does not allocate. Consequently one LocalLinearMap must not be used from two threads at once.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "lga/random_stream.hpp"
+#include "lga/types.hpp"
+
+namespace lga {
+
+class ByteReader;
+class ByteWriter;
+
+class LocalLinearMap {
+ public:
+  static constexpr int kMaxGridDim = 8;  // above this the grid is not used (all models scanned)
+
+  // How contributing models are found. All modes give the same set (tests check it).
+  enum class NeighbourSearch : int {
+    Auto = 0,            // occupied-cell scan while #cells <= 3^d, else 3^d neighbour-cell lookups
+    Brute = 1,           // scan all models (the reference)
+    OccupiedCells = 2,   // scan the list of occupied cells, test adjacency
+    NeighbourCells = 3,  // hash lookups of the 3^d cells around x's cell
+  };
+
+  // input_dim, output_dim >= 1; radius r > 0 (kernel width and insertion distance); cutoff > 1
+  // (neighbour cutoff in units of r).
+  LocalLinearMap(Index input_dim, Index output_dim, double radius, double cutoff = 3.0);
+
+  Index input_dim() const noexcept { return din_; }
+  Index output_dim() const noexcept { return dout_; }
+  double radius() const noexcept { return r_; }
+  double cutoff() const noexcept { return cutoff_; }
+  Index size() const noexcept { return n_; }  // number of local models
+  Index n_parameters() const noexcept { return n_ * dout_ * (1 + din_); }
+
+  // Initial state (see the class comment). init_value has length output_dim; init_sd >= 0.
+  void set_init(const Eigen::Ref<const Vector>& init_value, double init_sd, std::uint64_t seed);
+  const Vector& init_value() const noexcept { return init_value_; }
+  double init_sd() const noexcept { return init_sd_; }
+  void set_neighbour_search(NeighbourSearch mode) noexcept {
+    search_ = mode;
+    cache_valid_ = false;
+  }
+  NeighbourSearch neighbour_search() const noexcept { return search_; }
+  Index n_cells() const noexcept { return static_cast<Index>(cells_.size()); }
+
+  // Model access (k in [0, size())).
+  Vector centre(Index k) const;
+  Vector offset(Index k) const;
+  RowMatrix matrix(Index k) const;
+  RowMatrix centres() const;  // size() x input_dim
+
+  // Add a model at centre c with offset o (output_dim) and matrix M (output_dim x input_dim).
+  void add_model(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& o,
+                 const Eigen::Ref<const RowMatrix>& M);
+  void set_model(Index k, const Eigen::Ref<const Vector>& o, const Eigen::Ref<const RowMatrix>& M);
+
+  // y(x); an empty map is the constant init_value.
+  Vector predict(const Eigen::Ref<const Vector>& x) const;
+  void predict_into(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const;
+  // dy/dx (output_dim x input_dim).
+  RowMatrix jacobian(const Eigen::Ref<const Vector>& x) const;
+  void jacobian_into(const Eigen::Ref<const Vector>& x, Eigen::Ref<RowMatrix> J) const;
+  // Normalised weights phi (size()), zero for models beyond the cutoff.
+  Vector weights(const Eigen::Ref<const Vector>& x) const;
+  // The exact output summing all models (no cutoff); for tests and diagnostics.
+  Vector predict_exact(const Eigen::Ref<const Vector>& x) const;
+  // Indices of the models that contribute at x (sorted).
+  std::vector<Index> neighbours(const Eigen::Ref<const Vector>& x) const;
+  // Distance from x to the nearest centre (infinity if empty); brute force.
+  double nearest_distance(const Eigen::Ref<const Vector>& x) const;
+
+  // Insertion rule: if the map is empty or min_k ||x - c_k|| > r, add a model at x with o = y(x),
+  // M = dy/dx(x). Returns true if a model was added.
+  bool ensure_model(const Eigen::Ref<const Vector>& x);
+  // Insertion rule, then o_k += eta phi_k u, M_k += eta phi_k u (x - c_k)^T.
+  void update(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& u, double eta);
+  // Supervised step towards target: update(x, target - y(x), eta).
+  void train(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& target, double eta);
+
+  // Flat parameter vector theta: for each model k, o_k then M_k row-major.
+  Vector parameters() const;
+  void set_parameters(const Eigen::Ref<const Vector>& theta);
+  // (dy/dtheta)^T u at x (same layout as parameters()): update(x, u, eta) adds eta times this
+  // (when no model is inserted).
+  Vector parameter_gradient(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& u) const;
+
+  // Checkpointing: save appends the full state (models, init, RNG); load replaces *this with it.
+  void save(ByteWriter& w) const;
+  void load(ByteReader& r);
+  std::string to_bytes() const;
+  static LocalLinearMap from_bytes(const std::string& data);
+
+  bool operator==(const LocalLinearMap& o) const;
+
+ private:
+  struct Cell {
+    std::array<std::int32_t, kMaxGridDim> coord;
+    std::vector<std::int32_t> members;
+  };
+
+  void check_x(const Eigen::Ref<const Vector>& x, const char* name) const;
+  // Fill cand_/phi_ with the contributing models at x and their normalised weights.
+  void gather(const double* x) const;
+  void gather_all(const double* x, bool exact) const;
+  void finish_weights() const;
+  void local_outputs(const double* x) const;  // yk_ (ncand x dout) and y_
+  bool cell_of(const double* x, std::array<std::int32_t, kMaxGridDim>& cell) const;
+  std::uint64_t pack(const std::array<std::int32_t, kMaxGridDim>& cell) const;
+  void grid_insert(std::int32_t k);
+  void rebuild_grid();
+  void step(const double* x, const double* u, double eta);  // the update on the gathered models
+
+  const double* c_ptr(Index k) const { return centres_.data() + k * din_; }
+  const double* o_ptr(Index k) const { return offsets_.data() + k * dout_; }
+  const double* m_ptr(Index k) const { return mats_.data() + k * dout_ * din_; }
+  double* o_ptr(Index k) { return offsets_.data() + k * dout_; }
+  double* m_ptr(Index k) { return mats_.data() + k * dout_ * din_; }
+
+  Index din_, dout_;
+  double r_, cutoff_, inv_r2_, R2_;
+  Index n_ = 0;
+  std::vector<double> centres_, offsets_, mats_;
+
+  // Spatial grid of cell size R = cutoff * r.
+  bool use_grid_;
+  int bits_ = 0;
+  std::int32_t coord_lo_ = 0, coord_hi_ = 0;
+  std::vector<Cell> cells_;
+  std::unordered_map<std::uint64_t, std::int32_t> cell_index_;
+  std::vector<std::int32_t> outside_;  // models whose cell is outside the packable range
+  std::vector<std::array<std::int32_t, kMaxGridDim>> offsets3_;  // the 3^d neighbour offsets
+  NeighbourSearch search_ = NeighbourSearch::Auto;
+
+  Vector init_value_;
+  double init_sd_ = 0.0;
+  RandomStream rng_;
+
+  // Scratch of the hot path (mutable: evaluation reuses buffers, see the class comment).
+  mutable std::vector<std::int32_t> cand_;
+  mutable std::vector<double> z_, phi_, yk_, y_, dx_;
+  // gather() result cache: the candidates and weights depend only on x and the centres, so a
+  // predict followed by an update at the same x (the LGA step) gathers once.
+  mutable std::vector<double> cache_x_;
+  mutable bool cache_valid_ = false;
+  Vector u_;
+};
+
+}  // namespace lga
