@@ -26,6 +26,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include "lga/local_linear_map.hpp"
 #include "lga/random_stream.hpp"
