@@ -34,6 +34,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP COMPONENTS CXX)
+find_package(ZLIB REQUIRED)  # gzip R6B logs (Debian zlib1g-dev)
 include(LgaOpenCV)   # defines target lga::opencv (CMake config or plain Debian -dev packages)
 
 add_subdirectory(cpp)

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-DEB_PACKAGES=(g++ pkg-config libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libgtest-dev)
+DEB_PACKAGES=(g++ pkg-config libeigen3-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libgtest-dev zlib1g-dev)
 missing=()
 for p in "${DEB_PACKAGES[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")

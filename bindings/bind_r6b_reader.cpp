@@ -1,0 +1,89 @@
+// lga_cpp._core.R6BReader: the streaming R6B reader. Each batch comes back as a dict of NumPy
+// arrays that own the C++ vectors (moved, never copied); the GIL is released while parsing.
+#include <memory>
+
+#include "common.hpp"
+#include "lga/r6b_reader.hpp"
+
+namespace lga_py {
+
+namespace {
+
+template <class T>
+py::array_t<T> own(std::vector<T>& v, const py::capsule& owner) {
+  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner);
+}
+
+py::object batch_to_dict(std::unique_ptr<lga::R6BBatch> b) {
+  lga::R6BBatch* raw = b.release();
+  py::capsule owner(raw, [](void* p) { delete static_cast<lga::R6BBatch*>(p); });
+  py::dict d;
+  d["timestamps"] = own(raw->timestamp, owner);
+  d["displayed"] = own(raw->displayed, owner);
+  d["clicks"] = own(raw->click, owner);
+  d["feature_indptr"] = own(raw->feature_indptr, owner);
+  d["feature_indices"] = own(raw->feature_indices, owner);
+  d["pool_indptr"] = own(raw->pool_indptr, owner);
+  d["pool_indices"] = own(raw->pool_indices, owner);
+  d["line_numbers"] = own(raw->line, owner);
+  d["file_indices"] = own(raw->file_index, owner);
+  return std::move(d);
+}
+
+}  // namespace
+
+void bind_r6b_reader(py::module_& m) {
+  m.attr("R6B_N_FEATURES") = lga::kR6BFeatureCount;
+  py::class_<lga::R6BReader>(m, "R6BReader",
+                             "Streaming reader of Yahoo! R6B click logs (plain or gzip); see lga_cpp.r6b.R6BReader.")
+      .def(py::init([](std::vector<std::string> paths, std::size_t batch_size, bool skip_malformed,
+                       std::size_t max_reported, std::vector<std::string> articles, bool extend_articles,
+                       std::size_t buffer_bytes, std::size_t max_line_bytes) {
+             lga::R6BReaderOptions o;
+             o.batch_size = batch_size;
+             o.skip_malformed = skip_malformed;
+             o.max_reported = max_reported;
+             o.articles = std::move(articles);
+             o.extend_articles = extend_articles;
+             o.buffer_bytes = buffer_bytes;
+             o.max_line_bytes = max_line_bytes;
+             return std::make_unique<lga::R6BReader>(std::move(paths), std::move(o));
+           }),
+           py::arg("paths"), py::arg("batch_size") = 100000, py::arg("skip_malformed") = false,
+           py::arg("max_reported") = 10, py::arg("articles") = std::vector<std::string>{},
+           py::arg("extend_articles") = false, py::arg("buffer_bytes") = std::size_t(1) << 22,
+           py::arg("max_line_bytes") = std::size_t(1) << 20)
+      .def(
+          "next_batch",
+          [](lga::R6BReader& r) -> py::object {
+            auto b = std::make_unique<lga::R6BBatch>();
+            bool got = false;
+            {
+              py::gil_scoped_release release;
+              got = r.next(*b);
+            }
+            if (!got) return py::none();
+            return batch_to_dict(std::move(b));
+          },
+          "The next batch as a dict of arrays (timestamps, displayed, clicks, feature_indptr, feature_indices, "
+          "pool_indptr, pool_indices, line_numbers, file_indices), or None at the end.")
+      .def("article_names", &lga::R6BReader::article_names)
+      .def("article_numbers", &lga::R6BReader::article_numbers)
+      .def("article_index", &lga::R6BReader::article_index, py::arg("token"))
+      .def_property_readonly("n_articles", &lga::R6BReader::n_articles)
+      .def_property_readonly("paths", &lga::R6BReader::paths)
+      .def_property_readonly("bytes_read", &lga::R6BReader::bytes_read)
+      .def_property_readonly("total_bytes", &lga::R6BReader::total_bytes)
+      .def_property_readonly("lines_read", &lga::R6BReader::lines_read)
+      .def_property_readonly("events_read", &lga::R6BReader::events_read)
+      .def_property_readonly("malformed_count", &lga::R6BReader::malformed_count)
+      .def_property_readonly("malformed_lines",
+                             [](const lga::R6BReader& r) {
+                               py::list out;
+                               for (const auto& e : r.malformed_lines()) out.append(py::make_tuple(e.file, e.line, e.what));
+                               return out;
+                             })
+      .def_property_readonly("current_file", &lga::R6BReader::current_file);
+}
+
+}  // namespace lga_py
