@@ -30,7 +30,10 @@ namespace lga {
 
 // C: the default normaliser of the reward, measured once for SceneRenderer's default geometry (see
 // docs/saliency.md and bench/measure_saliency_normaliser.py for the procedure and the number).
-inline constexpr double kSaliencyNormaliser = 0.69;
+// Measured with bench/measure_saliency_normaliser.py --objects 400 --postures 2000 --seed 0: the 99th
+// percentile of max Ŝ over the 33,067 of 800,000 random scenes with hand contact was 0.6440
+// (median 0.588); the largest reward over all 800,000 scenes is then 1.049.
+inline constexpr double kSaliencyNormaliser = 0.644;
 
 struct SaliencyParams {
   int levels = 5;                       // pyramid levels L0..L(levels−1) (2..8); 48 px needs ≤ 5
