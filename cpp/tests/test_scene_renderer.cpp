@@ -102,7 +102,9 @@ TEST(SceneRenderer, ObjectDiskHasSubPixelPosition) {
     const Eigen::Vector2d c = centroid(ren.object_layer());
     EXPECT_NEAR(c.x(), ren.to_pixel(o).x(), 0.1);
     EXPECT_NEAR(c.y(), ren.to_pixel(o).y(), 0.1);
-    if (prev >= 0) EXPECT_NEAR(c.x() - prev, 0.25, 0.1);  // quarter-pixel steps are resolved
+    if (prev >= 0) {
+      EXPECT_NEAR(c.x() - prev, 0.25, 0.1);  // quarter-pixel steps are resolved
+    }
     prev = c.x();
     // OpenCV's anti-aliased disk of radius 2.4 covers about π·(2.4 + 0.2)² (its AA edge is wide).
     const double area = cv::sum(ren.object_layer())[0];
