@@ -302,6 +302,19 @@ Vector LocalLinearMap::predict(const Eigen::Ref<const Vector>& x) const {
   return y;
 }
 
+RowMatrix LocalLinearMap::predict_many(const Eigen::Ref<const RowMatrix>& X) const {
+  require(X.cols() == din_, "LocalLinearMap: X must have input_dim = ", din_, " columns, got ", X.cols());
+  require_finite(X, "X");
+  RowMatrix Y(X.rows(), dout_);
+  Vector x(din_), y(dout_);
+  for (Index i = 0; i < X.rows(); ++i) {
+    x = X.row(i).transpose();
+    predict_into(x, y);
+    Y.row(i) = y.transpose();
+  }
+  return Y;
+}
+
 void LocalLinearMap::jacobian_into(const Eigen::Ref<const Vector>& x, Eigen::Ref<RowMatrix> J) const {
   check_x(x, "x");
   require(J.rows() == dout_ && J.cols() == din_, "LocalLinearMap: jacobian output must have shape (", dout_, ", ",

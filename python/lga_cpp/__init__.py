@@ -8,8 +8,16 @@ two experiments of the paper as command-line drivers (``lga recommend``, ``lga r
 from __future__ import annotations
 
 from . import _core
+from ._core import GoalBabbling, LocalLinearMap, OnlineLGA
 from .exceptions import NotFittedError, ParseError
 
 __version__ = _core.__version__
 
-__all__ = ["NotFittedError", "ParseError", "__version__"]
+__all__ = [
+    "GoalBabbling",
+    "LocalLinearMap",
+    "NotFittedError",
+    "OnlineLGA",
+    "ParseError",
+    "__version__",
+]

@@ -94,6 +94,8 @@ class LocalLinearMap {
   // y(x); an empty map is the constant init_value.
   Vector predict(const Eigen::Ref<const Vector>& x) const;
   void predict_into(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const;
+  // Rows of X (N x input_dim) -> rows of y (N x output_dim).
+  RowMatrix predict_many(const Eigen::Ref<const RowMatrix>& X) const;
   // dy/dx (output_dim x input_dim).
   RowMatrix jacobian(const Eigen::Ref<const Vector>& x) const;
   void jacobian_into(const Eigen::Ref<const Vector>& x, Eigen::Ref<RowMatrix> J) const;
