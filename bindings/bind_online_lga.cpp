@@ -138,6 +138,21 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
           },
           py::arg("C"), py::arg("A"), py::arg("r"), py::return_value_policy::reference_internal,
           "scikit-learn style: update_many, returns self")
+      .def(
+          "set_neighbour_search",
+          [](OnlineLGA& m, const std::string& mode) {
+            using NS = lga::LocalLinearMap::NeighbourSearch;
+            NS ns;
+            if (mode == "auto") ns = NS::Auto;
+            else if (mode == "brute") ns = NS::Brute;
+            else if (mode == "occupied_cells") ns = NS::OccupiedCells;
+            else if (mode == "neighbour_cells") ns = NS::NeighbourCells;
+            else
+              throw std::invalid_argument(lga::msg("neighbour_search must be 'auto', 'brute', 'occupied_cells' or "
+                                                   "'neighbour_cells', got '", mode, "'"));
+            m.set_neighbour_search(ns);
+          },
+          py::arg("mode"), "neighbour search of all four maps (same results; for benchmarks)")
       .def_property_readonly("n_updates", &OnlineLGA::n_updates)
       .def_property_readonly("model_counts",
                              [](const OnlineLGA& m) {

@@ -89,6 +89,13 @@ class OnlineLGA {
   LocalLinearMap& ec_mut() noexcept { return ec_; }
   LocalLinearMap& ea_mut() noexcept { return ea_; }
   void set_bias(double k);
+  // The neighbour search of all four maps (results are the same; for benchmarks).
+  void set_neighbour_search(LocalLinearMap::NeighbourSearch mode) noexcept {
+    h_.set_neighbour_search(mode);
+    f_.set_neighbour_search(mode);
+    ec_.set_neighbour_search(mode);
+    ea_.set_neighbour_search(mode);
+  }
   std::int64_t n_updates() const noexcept { return n_updates_; }
 
   void save(ByteWriter& w) const;
