@@ -8,22 +8,15 @@ two experiments of the paper as command-line drivers (``lga recommend``, ``lga r
 from __future__ import annotations
 
 from . import _core
+from ._core import GoalBabbling, LocalLinearMap, OnlineLGA
 from .exceptions import NotFittedError, ParseError
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
 from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 
 __version__ = _core.__version__
 
-__all__ = [
-    "NotFittedError",
-    "ParseError",
-    "PlanarArm",
-    "R6BBatch",
-    "R6BReader",
-    "SaliencyReward",
-    "SceneRenderer",
-    "__version__",
-    "n_features",
-    "read_r6b",
-    "sample_objects",
-]
+# Every public name imported above is exported; the import lines are the one list to edit.
+__all__ = sorted(
+    name for name, obj in list(globals().items())
+    if not name.startswith("_") and name != "annotations" and type(obj).__name__ != "module"
+) + ["__version__"]
