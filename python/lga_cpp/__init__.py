@@ -9,7 +9,16 @@ from __future__ import annotations
 
 from . import _core
 from .exceptions import NotFittedError, ParseError
+from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 
 __version__ = _core.__version__
 
-__all__ = ["NotFittedError", "ParseError", "__version__"]
+__all__ = [
+    "GoalSpaceProblem",
+    "LatentGoalAnalysis",
+    "NotFittedError",
+    "ParseError",
+    "__version__",
+    "solve_goal_space_lbfgs",
+    "solve_goal_space_paper",
+]
