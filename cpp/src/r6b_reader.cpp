@@ -70,6 +70,10 @@ struct R6BReader::Impl {
   std::vector<std::int32_t> pool_idx;
   std::vector<std::uint32_t> stamp;  // per article index: line stamp (pool duplicate check)
   std::uint32_t cur_stamp = 0;
+  // The pool text of the last valid line: consecutive lines mostly share the pool, and a memcmp is
+  // much cheaper than tokenising it again. pool_idx and the stamps then still describe it.
+  std::string prev_pool;
+  bool prev_valid = false;
 
   static std::size_t hash(std::int64_t k, std::size_t mask) {
     return static_cast<std::size_t>((static_cast<std::uint64_t>(k) * 0x9E3779B97F4A7C15ull) >> 20) & mask;
@@ -303,51 +307,68 @@ void R6BReader::parse_line(const char* p, const char* e, R6BBatch& batch) {
     more = next_token(&tb, &te);
   }
   // A(t): the pool
-  m.pool_keys.clear();
-  bool shown_in_pool = false;
-  while (more) {
-    std::int64_t key = 0;
-    if (*tb != '|' || !parse_article_id(tb + 1, te, &key))
-      return report(ln, msg("unknown token '", excerpt(tb, te), "' (expected a pool entry |id-NNNNNN)"));
-    shown_in_pool |= key == shown;
-    m.pool_keys.push_back(key);
-    more = next_token(&tb, &te);
-  }
-  if (m.pool_keys.empty()) return report(ln, "wrong field count: no pool (|id-NNNNNN) after the features");
-  if (!shown_in_pool) return report(ln, msg("displayed article ", article_name(shown), " is not in its pool"));
-  // Map to indices; duplicates and (with a fixed vocabulary) unknown articles are malformed.
-  if (++m.cur_stamp == 0) {
-    std::fill(m.stamp.begin(), m.stamp.end(), 0u);
-    m.cur_stamp = 1;
-  }
-  m.pool_idx.clear();
-  std::size_t n_new = 0;
-  for (std::size_t i = 0; i < m.pool_keys.size(); ++i) {
-    const std::int32_t idx = m.find(m.pool_keys[i]);
-    if (idx >= 0) {
-      if (m.stamp[idx] == m.cur_stamp) return report(ln, msg("pool entry |", article_name(m.pool_keys[i]), " repeated"));
-      m.stamp[idx] = m.cur_stamp;
-    } else {
-      for (std::size_t j = 0; j < i; ++j)
-        if (m.pool_keys[j] == m.pool_keys[i])
-          return report(ln, msg("pool entry |", article_name(m.pool_keys[i]), " repeated"));
-      if (m.fixed && !opt_.extend_articles)
-        return report(ln, msg("article ", article_name(m.pool_keys[i]), " is not in the fixed vocabulary"));
-      ++n_new;
+  std::int32_t shown_idx = -1;
+  if (!more) return report(ln, "wrong field count: no pool (|id-NNNNNN) after the features");
+  const char* pool_b = tb;
+  const char* pool_e = e;
+  while (pool_e > pool_b && is_ws(pool_e[-1])) --pool_e;
+  const std::size_t pool_len = static_cast<std::size_t>(pool_e - pool_b);
+  if (m.prev_valid && pool_len == m.prev_pool.size() && std::memcmp(pool_b, m.prev_pool.data(), pool_len) == 0) {
+    shown_idx = m.find(shown);  // same pool as the previous valid line: A(t) = A(t-1)
+    if (shown_idx < 0 || m.stamp[shown_idx] != m.cur_stamp)
+      return report(ln, msg("displayed article ", article_name(shown), " is not in its pool"));
+  } else {
+    m.prev_valid = false;
+    m.pool_keys.clear();
+    bool shown_in_pool = false;
+    while (more) {
+      std::int64_t key = 0;
+      if (*tb != '|' || !parse_article_id(tb + 1, te, &key))
+        return report(ln, msg("unknown token '", excerpt(tb, te), "' (expected a pool entry |id-NNNNNN)"));
+      shown_in_pool |= key == shown;
+      m.pool_keys.push_back(key);
+      more = next_token(&tb, &te);
     }
-    m.pool_idx.push_back(idx);
-  }
-  // The line is valid: new articles get indices by first appearance (displayed first, then pool).
-  if (n_new) {
-    if (m.find(shown) < 0) m.insert(shown);
-    for (std::size_t i = 0; i < m.pool_keys.size(); ++i)
-      if (m.pool_idx[i] < 0) {
-        const std::int32_t idx = m.find(m.pool_keys[i]);
-        m.pool_idx[i] = idx >= 0 ? idx : m.insert(m.pool_keys[i]);
+    if (!shown_in_pool) return report(ln, msg("displayed article ", article_name(shown), " is not in its pool"));
+    // Map to indices; duplicates and (with a fixed vocabulary) unknown articles are malformed.
+    if (++m.cur_stamp == 0) {
+      std::fill(m.stamp.begin(), m.stamp.end(), 0u);
+      m.cur_stamp = 1;
+    }
+    m.pool_idx.clear();
+    std::size_t n_new = 0;
+    for (std::size_t i = 0; i < m.pool_keys.size(); ++i) {
+      const std::int32_t idx = m.find(m.pool_keys[i]);
+      if (idx >= 0) {
+        if (m.stamp[idx] == m.cur_stamp)
+          return report(ln, msg("pool entry |", article_name(m.pool_keys[i]), " repeated"));
+        m.stamp[idx] = m.cur_stamp;
+      } else {
+        for (std::size_t j = 0; j < i; ++j)
+          if (m.pool_keys[j] == m.pool_keys[i])
+            return report(ln, msg("pool entry |", article_name(m.pool_keys[i]), " repeated"));
+        if (m.fixed && !opt_.extend_articles)
+          return report(ln, msg("article ", article_name(m.pool_keys[i]), " is not in the fixed vocabulary"));
+        ++n_new;
       }
+      m.pool_idx.push_back(idx);
+    }
+    // The line is valid: new articles get indices by first appearance (displayed first, then pool).
+    if (n_new) {
+      if (m.find(shown) < 0) m.stamp[m.insert(shown)] = m.cur_stamp;
+      for (std::size_t i = 0; i < m.pool_keys.size(); ++i)
+        if (m.pool_idx[i] < 0) {
+          const std::int32_t idx = m.find(m.pool_keys[i]);
+          m.pool_idx[i] = idx >= 0 ? idx : m.insert(m.pool_keys[i]);
+          m.stamp[m.pool_idx[i]] = m.cur_stamp;
+        }
+    }
+    shown_idx = m.find(shown);
+    m.prev_pool.assign(pool_b, pool_len);
+    m.prev_valid = true;
   }
   batch.timestamp.push_back(ts);
-  batch.displayed.push_back(m.find(shown));
+  batch.displayed.push_back(shown_idx);
   batch.click.push_back(click);
   for (int w = 0; w < 3; ++w)
     for (std::uint64_t bits = mask[w]; bits; bits &= bits - 1)
