@@ -24,12 +24,10 @@ void bind_r6b_writer(py::module_& m) {
           [](lga::R6BWriter& w, const Int64Array& timestamps, const I32& displayed, const U8& clicks,
              const I32& feature_indptr, const I32& feature_indices, const I32& pool_indptr, const I32& pool_indices) {
             const std::size_t n = len1(timestamps, "timestamps");
-            lga::require(len1(displayed, "displayed") == n, lga::msg("displayed must have ", n, " entries, got ", displayed.shape(0)));
-            lga::require(len1(clicks, "clicks") == n, lga::msg("clicks must have ", n, " entries, got ", clicks.shape(0)));
-            lga::require(len1(feature_indptr, "feature_indptr") == n + 1,
-                         lga::msg("feature_indptr must have ", n + 1, " entries, got ", feature_indptr.shape(0)));
-            lga::require(len1(pool_indptr, "pool_indptr") == n + 1,
-                         lga::msg("pool_indptr must have ", n + 1, " entries, got ", pool_indptr.shape(0)));
+            lga::require(len1(displayed, "displayed") == n, "displayed must have ", n, " entries, got ", displayed.shape(0));
+            lga::require(len1(clicks, "clicks") == n, "clicks must have ", n, " entries, got ", clicks.shape(0));
+            lga::require(len1(feature_indptr, "feature_indptr") == n + 1, "feature_indptr must have ", n + 1, " entries, got ", feature_indptr.shape(0));
+            lga::require(len1(pool_indptr, "pool_indptr") == n + 1, "pool_indptr must have ", n + 1, " entries, got ", pool_indptr.shape(0));
             lga::R6BEventsView v;
             v.n = n;
             v.timestamp = timestamps.data();

@@ -109,9 +109,9 @@ struct R6BReader::Impl {
 
 R6BReader::R6BReader(std::vector<std::string> paths, R6BReaderOptions options)
     : paths_(std::move(paths)), opt_(std::move(options)), impl_(std::make_unique<Impl>()) {
-  require(opt_.batch_size >= 1, msg("batch_size must be >= 1, got ", opt_.batch_size));
-  require(opt_.buffer_bytes >= 4096, msg("buffer_bytes must be >= 4096, got ", opt_.buffer_bytes));
-  require(opt_.max_line_bytes >= 64, msg("max_line_bytes must be >= 64, got ", opt_.max_line_bytes));
+  require(opt_.batch_size >= 1, "batch_size must be >= 1, got ", opt_.batch_size);
+  require(opt_.buffer_bytes >= 4096, "buffer_bytes must be >= 4096, got ", opt_.buffer_bytes);
+  require(opt_.max_line_bytes >= 64, "max_line_bytes must be >= 64, got ", opt_.max_line_bytes);
   for (const auto& p : paths_) {
     struct stat st {};
     if (::stat(p.c_str(), &st) != 0) throw std::invalid_argument(msg("paths: no such file '", p, "'"));
@@ -124,9 +124,8 @@ R6BReader::R6BReader(std::vector<std::string> paths, R6BReaderOptions options)
   for (std::size_t i = 0; i < opt_.articles.size(); ++i) {
     const std::string& a = opt_.articles[i];
     std::int64_t key = 0;
-    require(parse_article_id(a.data(), a.data() + a.size(), &key),
-            msg("articles[", i, "] must be an article id 'id-NNNNNN', got '", excerpt(a.data(), a.data() + a.size()), "'"));
-    require(m.find(key) < 0, msg("articles[", i, "] repeats '", a, "'"));
+    require(parse_article_id(a.data(), a.data() + a.size(), &key), "articles[", i, "] must be an article id 'id-NNNNNN', got '", excerpt(a.data(), a.data() + a.size()), "'");
+    require(m.find(key) < 0, "articles[", i, "] repeats '", a, "'");
     m.insert(key);
   }
   m.buf.resize(std::max(opt_.buffer_bytes, 2 * opt_.max_line_bytes) + 1);

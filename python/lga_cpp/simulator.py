@@ -336,11 +336,11 @@ def _calibrate(truth: SimulatorTruth, cfg: SimulatorConfig, rng: np.random.Gener
     fresh = truth.freshness(a[None, :], ts[:, None])
     inter_unit = U @ truth.V.T
 
-    def solve_pop(gamma, pop0):
-        # Newton per article on mean_t w_ta p(x_t, a, t) = target_a
+    def solve_pop(gamma, pop0, iters=5):
+        # Newton per article on mean_t w_ta p(x_t, a, t) = target_a (warm-started)
         base = truth.b0 + fresh + gamma * inter_unit
         pop = pop0.copy()
-        for _ in range(8):
+        for _ in range(iters):
             pr = _sigmoid(base + pop[None, :])
             ctr = (wdisp * pr).sum(axis=0) / n_disp
             d = (wdisp * pr * (1 - pr)).sum(axis=0) / n_disp
@@ -350,10 +350,11 @@ def _calibrate(truth: SimulatorTruth, cfg: SimulatorConfig, rng: np.random.Gener
     rows = np.arange(n)
     hour = (ts - ts[0]) // 3600
     _, hinv, hcnt = np.unique(hour, return_inverse=True, return_counts=True)
-    pop_start = np.log(tgt / (1 - tgt)) - truth.b0
+    warm = [solve_pop(0.0, np.log(tgt / (1 - tgt)) - truth.b0, iters=10)[0]]
 
-    def lift(gamma):
-        pop, p = solve_pop(gamma, pop_start)
+    def lift(gamma, iters=5):
+        pop, p = solve_pop(gamma, warm[0], iters)
+        warm[0] = pop
         oracle = np.where(live, p, -1.0).max(axis=1).sum()
         sums = np.zeros((hcnt.shape[0], nA))
         np.add.at(sums, hinv, p)
@@ -369,7 +370,7 @@ def _calibrate(truth: SimulatorTruth, cfg: SimulatorConfig, rng: np.random.Gener
         else:
             ghi = g
     truth.gamma = float(0.5 * (glo + ghi))
-    truth.pop = lift(truth.gamma)[1]
+    truth.pop = lift(truth.gamma, iters=10)[1]
 
 
 def _draw_contexts(truth: SimulatorTruth, n: int, rng: np.random.Generator):
