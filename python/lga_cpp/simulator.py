@@ -226,7 +226,7 @@ class SimulatorTruth:
         first[r_hit[first_pos]] = hit[first_pos]
         cf = p[first]
         return {"oracle": oracle.mean(), "context_free": cf.mean(), "random": rand.mean(),
-                "ncTR_oracle": oracle.sum() / rand.sum(), "nctr_oracle": oracle.sum() / rand.sum(),
+                "nctr_oracle": oracle.sum() / rand.sum(),
                 "nctr_context_free": cf.sum() / rand.sum()}
 
 
