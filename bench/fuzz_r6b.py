@@ -20,7 +20,7 @@ import numpy  # noqa: F401  (imported first: not instrumented)
 import scipy.sparse  # noqa: F401
 
 with atheris.instrument_imports(include=["lga_cpp"]):
-    from lga_cpp import ParseError, read_r6b
+    from lga_cpp import ParseError, _core
 
 _DIR = tempfile.mkdtemp(prefix="fuzz_r6b_", dir="/dev/shm" if os.path.isdir("/dev/shm") else None)
 _PATH = os.path.join(_DIR, "input")
@@ -31,16 +31,17 @@ SEED = b"1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224
 def _check(data: bytes) -> None:
     with open(_PATH, "wb") as f:
         f.write(data)
+    r = _core.R6BReader([_PATH], batch_size=4, max_reported=3)  # the C++ reader without scipy
     try:
-        batch, articles = read_r6b(_PATH, batch_size=4, max_reported=3)
+        while (d := r.next_batch()) is not None:
+            n = d["timestamps"].shape[0]
+            assert d["pool_indptr"].shape == (n + 1,) and d["feature_indptr"].shape == (n + 1,)
+            if d["feature_indices"].size:
+                assert 0 <= d["feature_indices"].min() and d["feature_indices"].max() < 136
+            if d["pool_indices"].size:
+                assert 0 <= d["pool_indices"].min() and d["pool_indices"].max() < r.n_articles
     except ParseError as e:
         assert e.file == _PATH and e.line >= 1, (e.file, e.line)
-        return
-    n = len(batch)
-    assert batch.contexts.shape == (n, 136)
-    assert batch.pool_indptr.shape == (n + 1,)
-    if batch.pool_indices.size:
-        assert 0 <= batch.pool_indices.min() and batch.pool_indices.max() < len(articles)
 
 
 def test_one_input(data: bytes) -> None:

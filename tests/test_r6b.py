@@ -4,7 +4,6 @@ every malformed-line kind, skip mode, truncated gzip, fixed vocabulary, and a pr
 from __future__ import annotations
 
 import gzip
-import os
 
 import numpy as np
 import pytest
@@ -35,7 +34,8 @@ def sim(tmp_path_factory):
     d = tmp_path_factory.mktemp("sim")
     plain, gz = str(d / "day.txt"), str(d / "day.txt.gz")
     truth = simulate_r6b(plain, n_events=30_000, seed=7)
-    simulate_r6b(gz, n_events=30_000, seed=7)
+    with open(plain, "rb") as f, gzip.open(gz, "wb", compresslevel=1) as g:
+        g.write(f.read())
     return truth, plain, gz
 
 
@@ -220,3 +220,18 @@ def test_fuzz_mutated_lines_only_parse_error(tmp_path, edits, as_gzip):
         assert batch.contexts.shape[1] == 136
         for t in range(len(batch)):
             assert batch.displayed[t] in batch.pool(t)
+
+
+def test_batches_are_views_of_the_cpp_arrays(tmp_path):
+    from lga_cpp import _core
+    from lga_cpp.r6b import R6BBatch as B
+
+    r = _core.R6BReader([write(tmp_path, "v.txt", GOOD)])
+    d = r.next_batch()
+    b = B._from_core(d, r.n_articles, r.article_names())
+    assert np.shares_memory(b.contexts.indices, d["feature_indices"])
+    assert np.shares_memory(b.contexts.indptr, d["feature_indptr"])
+    assert b.pool_indices is d["pool_indices"] and b.contexts.has_canonical_format
+    assert r.next_batch() is None
+    with pytest.raises(IndexError, match="t must be in"):
+        b.pool(5)
