@@ -10,10 +10,24 @@ from __future__ import annotations
 from . import _core
 from .exceptions import NotFittedError, ParseError
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
+from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 from .simulator import SimulatorConfig, SimulatorTruth, simulate_r6b
 
 __version__ = _core.__version__
 
-__all__ = ["NotFittedError", "ParseError", "__version__",
-           "R6BBatch", "R6BReader", "n_features", "read_r6b",
-           "SimulatorConfig", "SimulatorTruth", "simulate_r6b"]
+__all__ = [
+    "NotFittedError",
+    "ParseError",
+    "PlanarArm",
+    "R6BBatch",
+    "R6BReader",
+    "SaliencyReward",
+    "SceneRenderer",
+    "SimulatorConfig",
+    "SimulatorTruth",
+    "__version__",
+    "n_features",
+    "read_r6b",
+    "sample_objects",
+    "simulate_r6b",
+]
