@@ -13,6 +13,7 @@ from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
 from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
+from .simulator import SimulatorConfig, SimulatorTruth, simulate_r6b
 
 __version__ = _core.__version__
 
