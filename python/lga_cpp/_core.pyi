@@ -2,5 +2,786 @@
 lga_cpp._core: the compiled core of Latent Goal Analysis (Rolf & Asada)
 """
 from __future__ import annotations
-__all__: list[str] = list()
+import collections.abc
+import numpy
+import numpy.typing
+import scipy.sparse
+import typing
+__all__: list[str] = ['GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'OnlineLGA', 'PlanarArm', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
+class GoalBabbling:
+    """
+    Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
+    
+    ``action(goal)`` = clip(g(goal) + E_t(goal)) with the slowly varying exploratory linear map
+    E_t(x) = A_t x + b_t (entries N(0, sigma^2), each step e <- nu (e + N(0, (0.1 sigma)^2)));
+    ``train(x_hat, x_hat_prev, goal, goal_prev, a, a_prev)`` steps g toward a at x_hat with weight
+    w = w_dir * w_eff. g starts as the constant ``home`` = (0, pi/4, pi/4). Radius default 0.06 (latent
+    units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, too coarse at the learned latent scale).
+    ``lower``/``upper``: joint limits (None = unbounded).
+    """
+    DEFAULT_RADIUS: typing.ClassVar[float] = 0.06
+    PAPER_RADIUS: typing.ClassVar[float] = 0.15
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def from_bytes(data: bytes) -> GoalBabbling:
+        ...
+    @staticmethod
+    def weights(x_hat: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x_hat_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], goal_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[float, float]:
+        """
+        (w_dir, w_eff before clipping)
+        """
+    def __copy__(self) -> GoalBabbling:
+        ...
+    def __deepcopy__(self, arg0: dict) -> GoalBabbling:
+        ...
+    def __eq__(self, arg0: GoalBabbling) -> bool:
+        ...
+    def __getstate__(self) -> bytes:
+        ...
+    def __init__(self, *, latent_dim: typing.SupportsInt | typing.SupportsIndex = 2, action_dim: typing.SupportsInt | typing.SupportsIndex = 3, radius: typing.SupportsFloat | typing.SupportsIndex = 0.06, eta: typing.SupportsFloat | typing.SupportsIndex = 0.02, sigma: typing.SupportsFloat | typing.SupportsIndex = 0.15, sigma_delta_ratio: typing.SupportsFloat | typing.SupportsIndex = 0.1, cutoff: typing.SupportsFloat | typing.SupportsIndex = 3.0, home: typing.Any = None, lower: typing.Any = None, upper: typing.Any = None, home_probability: typing.SupportsFloat | typing.SupportsIndex = 0.0, home_interval: typing.SupportsInt | typing.SupportsIndex = 25, home_steps: typing.SupportsInt | typing.SupportsIndex = 25, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: bytes) -> None:
+        ...
+    def action(self, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        clip(g(goal) + E_t(goal)); advances the noise process
+        """
+    def advance_noise(self) -> None:
+        ...
+    def inverse(self, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        clip(g(goal)), noise-free (1-D goal or one per row)
+        """
+    def noise(self, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        E_t(goal) = A_t goal + b_t
+        """
+    def to_bytes(self) -> bytes:
+        ...
+    def train(self, x_hat: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x_hat_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], goal_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        weighted step of g toward a at x_hat; returns w = w_dir * w_eff
+        """
+    @property
+    def action_dim(self) -> int:
+        ...
+    @property
+    def eta(self) -> float:
+        ...
+    @property
+    def home(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def last_w_dir(self) -> float:
+        ...
+    @property
+    def last_w_eff(self) -> float:
+        ...
+    @property
+    def latent_dim(self) -> int:
+        ...
+    @property
+    def lower(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def model(self) -> ...:
+        """
+        copy of g (LocalLinearMap)
+        """
+    @property
+    def n_actions(self) -> int:
+        ...
+    @property
+    def n_clipped(self) -> int:
+        """
+        how often w_eff was clipped to 1
+        """
+    @property
+    def n_models(self) -> int:
+        ...
+    @property
+    def n_trained(self) -> int:
+        ...
+    @property
+    def noise_matrix(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        A_t
+        """
+    @property
+    def noise_offset(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        b_t
+        """
+    @property
+    def radius(self) -> float:
+        ...
+    @property
+    def returning_home(self) -> bool:
+        ...
+    @property
+    def sigma(self) -> float:
+        ...
+    @property
+    def upper(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class GoalSpaceProblem:
+    """
+    The n-dim problem of choosing X = v s^2 v^T (spec lga_batch.md §3):
+    E(X) = N(A + D X^-1 D) + N(B + X), D = diag(d), N = squared Frobenius or Frobenius norm
+    (offset_c/offset_a add the constant parts of the full Rc, Ra norms).
+    """
+    def __init__(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], norm: str = 'squared-frobenius', offset_c: typing.SupportsFloat | typing.SupportsIndex = 0.0, offset_a: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def cost_matrices(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+        """
+        (Rc^(n), Ra^(n)) = (A + D X^-1 D, B + X)
+        """
+    def gradient(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        grad_X E = Ga - X^-1 D Gc D X^-1
+        """
+    def gradient_L(self, L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        grad_L E = 2 tril(grad_X E L)
+        """
+    def gradient_vs(self, v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+        """
+        (dE/dv, dE/ds) of the paper's parametrisation (v free)
+        """
+    def objective(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        E(X); +inf where X is not positive definite
+        """
+    def objective_L(self, L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        E(L L^T) for lower-triangular L
+        """
+    def objective_vs(self, v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        E(v, s) = N(A + D v s^-2 v^T D) + N(B + v s^2 v^T)
+        """
+    def stationarity(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+        """
+        (X Ga X, D Gc D): equal at a stationary point
+        """
+    @property
+    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def n(self) -> int:
+        ...
+    @property
+    def norm(self) -> str:
+        ...
+class _LatentGoalAnalysis:
+    """
+    C++ core of lga_cpp.LatentGoalAnalysis (use that class)
+    """
+    def __init__(self, n_components: typing.SupportsInt | typing.SupportsIndex = 1, norm: str = 'squared-frobenius', scope: str = 'projected', solver: str = 'lbfgs', n_restarts: typing.SupportsInt | typing.SupportsIndex = 4, seed: typing.SupportsInt | typing.SupportsIndex = 0, max_iter: typing.SupportsInt | typing.SupportsIndex = -1, tol: typing.SupportsFloat | typing.SupportsIndex = -1.0, paper_step: typing.SupportsFloat | typing.SupportsIndex = 0.001, n_check_samples: typing.SupportsInt | typing.SupportsIndex = 8) -> None:
+        ...
+    def action_cost(self, psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def context_cost(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def context_cost_sparse(self, psi_c: scipy.sparse.csr_matrix) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def fit(self, K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_context_features: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def goals(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def goals_sparse(self, psi_c: scipy.sparse.csr_matrix) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def outcomes(self, psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def policy_scores(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], with_action_cost: bool = True) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def policy_scores_sparse(self, psi_c: scipy.sparse.csr_matrix, psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], with_action_cost: bool = True) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def reward(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def reward_sparse(self, psi_c: scipy.sparse.csr_matrix, psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def set_latent_basis(self, v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    def truncated_reward(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def H(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Kaa(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Kca(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Kcc(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def M(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Ra(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Rc(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def U(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def V(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def X(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def fitted(self) -> bool:
+        ...
+    @property
+    def n_action_features(self) -> int:
+        ...
+    @property
+    def n_components(self) -> int:
+        ...
+    @property
+    def n_context_features(self) -> int:
+        ...
+    @property
+    def problem_A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def problem_B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def rank(self) -> int:
+        ...
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def self_check(self) -> dict:
+        ...
+    @property
+    def singular_values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def solution(self) -> dict:
+        ...
+    @property
+    def v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+class LocalLinearMap:
+    """
+    Local linear map y(x) = sum_k phi_k (o_k + M_k (x - c_k)), phi = softmax(-||x - c_k||^2 / r^2).
+    
+    Models within cutoff * radius of x contribute (found with a spatial grid). ``update(x, u, eta)``
+    first inserts a model at x if no centre lies within ``radius`` (value and slope preserving), then
+    applies o_k += eta phi_k u, M_k += eta phi_k u (x - c_k)^T. An empty map is the constant
+    ``init_value``; the first inserted model gets N(0, init_sd^2) random parameters around it.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def from_bytes(data: bytes) -> LocalLinearMap:
+        ...
+    def __copy__(self) -> LocalLinearMap:
+        ...
+    def __deepcopy__(self, arg0: dict) -> LocalLinearMap:
+        ...
+    def __eq__(self, arg0: LocalLinearMap) -> bool:
+        ...
+    def __getstate__(self) -> bytes:
+        ...
+    def __init__(self, input_dim: typing.SupportsInt | typing.SupportsIndex, output_dim: typing.SupportsInt | typing.SupportsIndex, radius: typing.SupportsFloat | typing.SupportsIndex, cutoff: typing.SupportsFloat | typing.SupportsIndex = 3.0, init_value: typing.Any = None, init_sd: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: bytes) -> None:
+        ...
+    def add_model(self, centre: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], offset: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], matrix: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    def ensure_model(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> bool:
+        """
+        insertion rule; True if a model was added
+        """
+    def jacobian(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        dy/dx, shape (output_dim, input_dim)
+        """
+    def nearest_distance(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        ...
+    def neighbours(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> list[int]:
+        """
+        indices of the contributing models
+        """
+    def parameter_gradient(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (dy/dtheta)^T u at x
+        """
+    def parameters(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        flat theta: per model o_k then M_k row-major
+        """
+    def predict(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        y(x) for one input (1-D) or one per row (2-D)
+        """
+    def predict_exact(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        y(x) summed over all models (no cutoff)
+        """
+    def set_parameters(self, theta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    def to_bytes(self) -> bytes:
+        ...
+    def train(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], eta: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        update(x, target - y(x), eta)
+        """
+    def update(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], u: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], eta: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        insertion, then o_k += eta phi_k u, M_k += eta phi_k u (x-c_k)^T
+        """
+    def weights(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        phi_k(x) for all models (0 beyond the cutoff)
+        """
+    @property
+    def centres(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        c_k, one row per model
+        """
+    @property
+    def cutoff(self) -> float:
+        ...
+    @property
+    def init_sd(self) -> float:
+        ...
+    @property
+    def init_value(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def input_dim(self) -> int:
+        ...
+    @property
+    def matrices(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        M_k, shape (n_models, output_dim, input_dim)
+        """
+    @property
+    def n_cells(self) -> int:
+        """
+        occupied cells of the neighbour grid
+        """
+    @property
+    def n_models(self) -> int:
+        """
+        number of local models
+        """
+    @property
+    def n_parameters(self) -> int:
+        ...
+    @property
+    def neighbour_search(self) -> str:
+        """
+        'auto' (default), 'brute', 'occupied_cells' or 'neighbour_cells': same result, different cost
+        """
+    @neighbour_search.setter
+    def neighbour_search(self, arg1: str) -> None:
+        ...
+    @property
+    def offsets(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        o_k, one row per model
+        """
+    @property
+    def output_dim(self) -> int:
+        ...
+    @property
+    def radius(self) -> float:
+        ...
+class OnlineLGA:
+    """
+    Online LGA: r^(c, a) = -||h^(c) - f^(a)||^2 + e^_c(c) + e^_a(a) + k, learned sample by sample.
+    
+    h^ (goal detection, context -> latent), f^ (self detection, action -> latent), e^_c, e^_a are
+    local linear maps (radii 2.0, 0.25, 0.5, 0.5); ``update(c, a, r)`` applies the paper's rules
+    (eta_d = 0.015, eta_c = 0.005, epsilon = 0.05) and returns the error e = r - r^(c, a).
+    The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_dim 2).
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def from_bytes(data: bytes) -> OnlineLGA:
+        ...
+    def __copy__(self) -> OnlineLGA:
+        ...
+    def __deepcopy__(self, arg0: dict) -> OnlineLGA:
+        ...
+    def __eq__(self, arg0: OnlineLGA) -> bool:
+        ...
+    def __getstate__(self) -> bytes:
+        ...
+    def __init__(self, *, context_dim: typing.SupportsInt | typing.SupportsIndex = 6, action_dim: typing.SupportsInt | typing.SupportsIndex = 3, latent_dim: typing.SupportsInt | typing.SupportsIndex = 2, radius_h: typing.SupportsFloat | typing.SupportsIndex = 2.0, radius_f: typing.SupportsFloat | typing.SupportsIndex = 0.25, radius_ec: typing.SupportsFloat | typing.SupportsIndex = 0.5, radius_ea: typing.SupportsFloat | typing.SupportsIndex = 0.5, eta_d: typing.SupportsFloat | typing.SupportsIndex = 0.015, eta_c: typing.SupportsFloat | typing.SupportsIndex = 0.005, epsilon: typing.SupportsFloat | typing.SupportsIndex = 0.05, init_sd: typing.SupportsFloat | typing.SupportsIndex = 0.01, cutoff: typing.SupportsFloat | typing.SupportsIndex = 3.0, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: bytes) -> None:
+        ...
+    def effort_action(self, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        e^_a(a)
+        """
+    def effort_context(self, c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        e^_c(c)
+        """
+    def goal(self, c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        latent goal x^* = h^(c)
+        """
+    def goals(self, C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        h^ of every row of C
+        """
+    def outcome(self, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        latent outcome x^ = f^(a)
+        """
+    def outcomes(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        f^ of every row of A
+        """
+    def partial_fit(self, C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> OnlineLGA:
+        """
+        scikit-learn style: update_many, returns self
+        """
+    def predict(self, c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        r^(c, a) for one sample (1-D) or one per row (2-D)
+        """
+    def set_neighbour_search(self, mode: str) -> None:
+        """
+        neighbour search of all four maps (same results; for benchmarks)
+        """
+    def to_bytes(self) -> bytes:
+        ...
+    def update(self, c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        one online step; returns e = r - r^(c, a) before it
+        """
+    def update_many(self, C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        update with every row in order; returns the errors
+        """
+    @property
+    def action_dim(self) -> int:
+        ...
+    @property
+    def bias(self) -> float:
+        """
+        k
+        """
+    @property
+    def context_dim(self) -> int:
+        ...
+    @property
+    def ea(self) -> LocalLinearMap:
+        """
+        copy of e^_a
+        """
+    @property
+    def ec(self) -> LocalLinearMap:
+        """
+        copy of e^_c
+        """
+    @property
+    def f(self) -> LocalLinearMap:
+        """
+        copy of f^
+        """
+    @property
+    def h(self) -> LocalLinearMap:
+        """
+        copy of h^ (LocalLinearMap)
+        """
+    @property
+    def latent_dim(self) -> int:
+        ...
+    @property
+    def model_counts(self) -> dict:
+        """
+        number of local models of h^, f^, e^_c, e^_a
+        """
+    @property
+    def n_updates(self) -> int:
+        ...
+    @property
+    def params(self) -> dict:
+        ...
+class PlanarArm:
+    """
+    The planar 3-joint arm of the reaching experiment (paper Sec. V).
+    
+    Shoulder at the origin, y up; segment k has the absolute angle θ_k = q1 + … + qk and length l_k
+    (default 1/3 each: the hand reaches radii 1/3 … 1). Joint limits q1 ∈ [−π, π], q2, q3 ∈ [−π/2, π/2].
+    Posture arguments are (3,) arrays or (N, 3) batches; object positions (2,) or (N, 2), broadcast.
+    """
+    def __getstate__(self) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+        ...
+    def __init__(self, lengths: typing.Any = 0.3333333333333333, lower: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = [-3.141592653589793, -1.5707963267948966, -1.5707963267948966], upper: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = [3.141592653589793, 1.5707963267948966, 1.5707963267948966]) -> None:
+        """
+        lengths: a number (all three segments) or 3 numbers, each finite and > 0; lower/upper: joint limits.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def arm_contact(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], o: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], object_radius: typing.SupportsFloat | typing.SupportsIndex = 0.1, margin: typing.SupportsFloat | typing.SupportsIndex = 0.020833333333333332, hand_radius: typing.SupportsFloat | typing.SupportsIndex = 0.10416666666666667) -> typing.Any:
+        """
+        Some segment within object_radius + margin of o (defaults 0.1 + 1/48), or hand contact.
+        """
+    def clip(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        q clipped to the joint limits entry by entry (the executed action).
+        """
+    def hand(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        Hand position x = Σ_k l_k (cos θ_k, sin θ_k): (2,) or (N, 2).
+        """
+    def hand_contact(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], o: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], object_radius: typing.SupportsFloat | typing.SupportsIndex = 0.1, hand_radius: typing.SupportsFloat | typing.SupportsIndex = 0.10416666666666667) -> typing.Any:
+        """
+        ‖hand − o‖ ≤ object_radius + hand_radius (defaults 0.1 and 2.5/24): bool or (N,) bool.
+        """
+    def jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        ∂hand/∂q (2, 3) at one posture.
+        """
+    def joints(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        Shoulder, elbow, wrist and hand positions as rows: (4, 2) or (N, 4, 2).
+        """
+    def sample_postures(self, n: typing.SupportsInt | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        n postures uniform within the joint limits (seeded std::mt19937_64).
+        """
+    def segment_distances(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], o: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        """
+        Distances from o to the three segments: (3,) or (N, 3).
+        """
+    def within_limits(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
+        ...
+    @property
+    def lengths(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def lower(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def reach(self) -> float:
+        """
+        l1 + l2 + l3, the largest hand radius.
+        """
+    @property
+    def upper(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class R6BReader:
+    """
+    Streaming reader of Yahoo! R6B click logs (plain or gzip); see lga_cpp.r6b.R6BReader.
+    """
+    def __init__(self, paths: collections.abc.Sequence[str], batch_size: typing.SupportsInt | typing.SupportsIndex = 100000, skip_malformed: bool = False, max_reported: typing.SupportsInt | typing.SupportsIndex = 10, articles: collections.abc.Sequence[str] = [], extend_articles: bool = False, buffer_bytes: typing.SupportsInt | typing.SupportsIndex = 4194304, max_line_bytes: typing.SupportsInt | typing.SupportsIndex = 1048576) -> None:
+        ...
+    def article_index(self, token: str) -> int:
+        ...
+    def article_names(self) -> list[str]:
+        ...
+    def article_numbers(self) -> list[int]:
+        ...
+    def next_batch(self) -> typing.Any:
+        """
+        The next batch as a dict of arrays (timestamps, displayed, clicks, feature_indptr, feature_indices, pool_indptr, pool_indices, line_numbers, file_indices), or None at the end.
+        """
+    @property
+    def bytes_read(self) -> int:
+        ...
+    @property
+    def current_file(self) -> int:
+        ...
+    @property
+    def events_read(self) -> int:
+        ...
+    @property
+    def lines_read(self) -> int:
+        ...
+    @property
+    def malformed_count(self) -> int:
+        ...
+    @property
+    def malformed_lines(self) -> list:
+        ...
+    @property
+    def n_articles(self) -> int:
+        ...
+    @property
+    def paths(self) -> list[str]:
+        ...
+    @property
+    def total_bytes(self) -> int:
+        ...
+class R6BWriter:
+    """
+    Writer of the R6B click-log format (plain or gzip).
+    """
+    def __init__(self, path: str, article_names: collections.abc.Sequence[str], gzip_level: typing.SupportsInt | typing.SupportsIndex = 0, append: bool = False) -> None:
+        ...
+    def close(self) -> None:
+        ...
+    def write(self, timestamps: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], displayed: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], clicks: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], feature_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], feature_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int32]) -> None:
+        ...
+    @property
+    def events_written(self) -> int:
+        ...
+class SaliencyReward:
+    """
+    The visual-saliency reward of the reaching experiment.
+    
+    L0 = image, L(k+1) = pyrDown(Lk) (48, 24, 12, 6, 3); Uk = pyrUp^k(Lk); S = Σ_{i<j} |Ui − Uj|;
+    Ŝ = GaussianBlur(S, σ = 10, BORDER_CONSTANT); r = max Ŝ / C. `renderer` defaults to SceneRenderer().
+    The constructor calls cv::setNumThreads(1) when single_threaded (a process-wide OpenCV setting).
+    """
+    def __init__(self, renderer: ... = None, levels: typing.SupportsInt | typing.SupportsIndex = 5, sigma: typing.SupportsFloat | typing.SupportsIndex = 10.0, constant_border: bool = True, normaliser: typing.SupportsFloat | typing.SupportsIndex = 0.644, single_threaded: bool = True) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def maps(self) -> dict:
+        """
+        Intermediate maps of the last score()/reward() call (copies): image, levels Lk, upsampled Uk, saliency S, smoothed Ŝ, argmax (col, row), max_saliency, reward.
+        """
+    def reward(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], o: typing.Any = None) -> float:
+        """
+        Render posture q with the object at o (None: absent) and score.
+        """
+    def rewards(self, Q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], O: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Rewards of the postures Q (N, 3) with objects O (N, 2) or one object (2,)/(1, 2); GIL released.
+        """
+    def score(self, image: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]) -> float:
+        """
+        r = max Ŝ / C of a (size, size) float32/float64 image.
+        """
+    @property
+    def argmax(self) -> tuple[int, int]:
+        """
+        (col, row) of the maximum of Ŝ in the last call.
+        """
+    @property
+    def constant_border(self) -> bool:
+        ...
+    @property
+    def levels(self) -> int:
+        ...
+    @property
+    def max_saliency(self) -> float:
+        """
+        max Ŝ of the last call.
+        """
+    @property
+    def normaliser(self) -> float:
+        """
+        C: reward = max Ŝ / C.
+        """
+    @property
+    def renderer(self) -> ...:
+        """
+        A copy of the renderer.
+        """
+    @property
+    def sigma(self) -> float:
+        ...
+    @property
+    def size(self) -> int:
+        ...
+class SceneRenderer:
+    """
+    The 48×48 camera image of the reaching experiment.
+    
+    Pixel (col, row) = (24 + 24x, 24 − 24y). Arm layer: three 1-px anti-aliased segments and a hand disk
+    of radius 2.5 px at intensity 0.5, combined by max; object layer: a disk of radius 2.4 px at 1.0;
+    image = arm layer + object layer (overlap reaches 1.5). render() returns a float32 copy.
+    """
+    def __init__(self, arm: PlanarArm = None, size: typing.SupportsInt | typing.SupportsIndex = 48, pixels_per_unit: typing.SupportsFloat | typing.SupportsIndex = 24.0, hand_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.5, object_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.4, arm_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.5, object_intensity: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def render(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], o: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        Image (size, size) float32 of posture q and the object at o (None: no object).
+        """
+    def to_pixel(self, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (col, row) = (c0 + s·x, c0 − s·y) of a world point.
+        """
+    @property
+    def arm(self) -> PlanarArm:
+        ...
+    @property
+    def arm_intensity(self) -> float:
+        ...
+    @property
+    def arm_layer(self) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        Arm layer of the last render.
+        """
+    @property
+    def hand_radius_px(self) -> float:
+        ...
+    @property
+    def image(self) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        Image of the last render.
+        """
+    @property
+    def object_intensity(self) -> float:
+        ...
+    @property
+    def object_layer(self) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        Object layer of the last render.
+        """
+    @property
+    def object_radius_px(self) -> float:
+        ...
+    @property
+    def pixels_per_unit(self) -> float:
+        ...
+    @property
+    def size(self) -> int:
+        ...
+def solve_goal_space_lbfgs(problem: GoalSpaceProblem, gradient_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_iter: typing.SupportsInt | typing.SupportsIndex = 1000, history: typing.SupportsInt | typing.SupportsIndex = 10, n_starts: typing.SupportsInt | typing.SupportsIndex = 1, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> dict:
+    """
+    Default solver: normalise by c = max(d), L-BFGS over X = L L^T from X0 = D/c (+ n_starts-1 seeded random SPD starts), keep the best; returns a dict (X, v, s, objective, n_iter, best_start, ...)
+    """
+def solve_goal_space_paper(problem: GoalSpaceProblem, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-12, max_iter: typing.SupportsInt | typing.SupportsIndex = 1000000) -> dict:
+    """
+    The paper's solver: v = s = I, fixed step on (v, s), polar re-orthonormalisation of v; divergence is reported in the dict (diverged, message), never as NaNs
+    """
+HAND_RADIUS: float = 0.10416666666666667
+OBJECT_RADIUS: float = 0.1
+R6B_N_FEATURES: int = 136
+SALIENCY_NORMALISER: float = 0.644
+SEGMENT_MARGIN: float = 0.020833333333333332
 __version__: str = '0.1.0'
