@@ -12,6 +12,7 @@ from ._core import GoalBabbling, LocalLinearMap, OnlineLGA
 from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
+from .regression import BilinearRewardRegressor, QuadraticRewardRegressor, RewardStatistics
 from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 from .simulator import SimulatorConfig, SimulatorTruth, simulate_r6b
 
