@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'OnlineLGA', 'PlanarArm', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -654,6 +654,241 @@ class R6BWriter:
         ...
     @property
     def events_written(self) -> int:
+        ...
+class QuadraticRewardModel:
+    """
+    Quadratic reward model r = φᵀKφ = ψcᵀKccψc + 2ψcᵀKcaψa + ψaᵀKaaψa (paper Sec. III), fitted from
+    RewardStatistics(design='quadratic'). solver 'exact' (minimum-norm least squares) or 'paper' (batch
+    gradient descent: epochs × step from 0, then whitened contexts, whitened_epochs × whitened_step).
+    gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; spec §4).
+    """
+    @staticmethod
+    def apply_ranking_gauge(K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_context_features: typing.SupportsInt | typing.SupportsIndex, constant_feature: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @staticmethod
+    def from_matrix(K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], n_context_features: typing.SupportsInt | typing.SupportsIndex, one_hot_actions: bool = True, solver: str = 'given', gauge: str = 'given') -> QuadraticRewardModel:
+        ...
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def fit(self, statistics: ..., *, solver: str = 'exact', ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, gauge: str = 'minimum-norm', constant_feature: typing.Any = None, step: typing.SupportsFloat | typing.SupportsIndex = 0.01, epochs: typing.SupportsInt | typing.SupportsIndex = 10000, whitened_step: typing.SupportsFloat | typing.SupportsIndex = 0.0001, whitened_epochs: typing.SupportsInt | typing.SupportsIndex = 1000) -> QuadraticRewardModel:
+        ...
+    def predict(self, contexts: typing.Any, actions: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        predicted rewards (N)
+        """
+    def scores(self, contexts: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        policy scores (N×m) for one-hot actions
+        """
+    def theta(self, layout: ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        θ in the layout of the given quadratic statistics
+        """
+    @property
+    def K(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def Kaa(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def Kca(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def Kcc(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def constant_feature(self) -> typing.Any:
+        ...
+    @property
+    def fitted(self) -> bool:
+        ...
+    @property
+    def gauge(self) -> str:
+        ...
+    @property
+    def loss_history(self) -> list[float]:
+        ...
+    @property
+    def n_action_features(self) -> int:
+        ...
+    @property
+    def n_active_parameters(self) -> int:
+        ...
+    @property
+    def n_context_features(self) -> int:
+        ...
+    @property
+    def one_hot_actions(self) -> bool:
+        ...
+    @property
+    def ridge_lambda(self) -> float:
+        ...
+    @property
+    def solver(self) -> str:
+        ...
+    @property
+    def train_rmse(self) -> float:
+        ...
+    @property
+    def whitening(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class BilinearRewardModel:
+    """
+    Bilinear reward model r = ψcᵀBψa (baseline, spec §5), fitted from RewardStatistics(design='bilinear').
+    Only the 'minimum-norm' gauge.
+    """
+    @staticmethod
+    def from_matrix(B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], one_hot_actions: bool = True, solver: str = 'given') -> BilinearRewardModel:
+        ...
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def fit(self, statistics: ..., *, solver: str = 'exact', ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, gauge: str = 'minimum-norm', constant_feature: typing.Any = None, step: typing.SupportsFloat | typing.SupportsIndex = 0.01, epochs: typing.SupportsInt | typing.SupportsIndex = 10000, whitened_step: typing.SupportsFloat | typing.SupportsIndex = 0.0001, whitened_epochs: typing.SupportsInt | typing.SupportsIndex = 1000) -> BilinearRewardModel:
+        ...
+    def predict(self, contexts: typing.Any, actions: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        predicted rewards (N)
+        """
+    def scores(self, contexts: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        policy scores (N×m) for one-hot actions
+        """
+    def theta(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def B(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def constant_feature(self) -> typing.Any:
+        ...
+    @property
+    def fitted(self) -> bool:
+        ...
+    @property
+    def loss_history(self) -> list[float]:
+        ...
+    @property
+    def n_action_features(self) -> int:
+        ...
+    @property
+    def n_active_parameters(self) -> int:
+        ...
+    @property
+    def n_context_features(self) -> int:
+        ...
+    @property
+    def one_hot_actions(self) -> bool:
+        ...
+    @property
+    def ridge_lambda(self) -> float:
+        ...
+    @property
+    def solver(self) -> str:
+        ...
+    @property
+    def train_rmse(self) -> float:
+        ...
+    @property
+    def whitening(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class RewardStatistics:
+    """
+    Sufficient statistics of a reward regression (spec lga_batch.md §4): G = ZᵀZ, b = Zᵀr, Σr², N.
+    
+    design "quadratic": r = φᵀKφ, θ = upper triangle of K (z_ij = φiφj, ×2 off the diagonal; with one-hot
+    actions only the Kaa diagonal). design "bilinear": r = ψcᵀBψa, θ = vec(B). Accumulate batches with
+    accumulate(), combine shards with merge() (exactly the statistics of the concatenated data), serialise
+    with to_bytes()/from_bytes() or pickle.
+    """
+    @staticmethod
+    def from_bytes(data: bytes) -> RewardStatistics:
+        ...
+    def __copy__(self) -> RewardStatistics:
+        ...
+    def __deepcopy__(self, memo: dict) -> RewardStatistics:
+        ...
+    def __getstate__(self) -> tuple[bytes]:
+        ...
+    def __init__(self, design: str, n_context_features: typing.SupportsInt | typing.SupportsIndex, n_action_features: typing.SupportsInt | typing.SupportsIndex, one_hot_actions: bool = True) -> None:
+        """
+        design: 'quadratic' or 'bilinear'; n_action_features = number of actions when one_hot_actions.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def aa_index(self, k: typing.SupportsInt | typing.SupportsIndex, l: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def accumulate(self, contexts: typing.Any, actions: typing.Any, rewards: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        """
+        Adds a batch: contexts (N×p' float array or CSR matrix), actions (N integer indices or N×m' floats), rewards (N). Binary contexts with one-hot actions take the fast subset-count path.
+        """
+    def ca_index(self, i: typing.SupportsInt | typing.SupportsIndex, k: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def cc_index(self, i: typing.SupportsInt | typing.SupportsIndex, j: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def loss(self, theta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        (1/2N)‖Zθ − r‖² from the statistics
+        """
+    def merge(self, other: RewardStatistics) -> RewardStatistics:
+        """
+        self += other (same design and dimensions); returns self.
+        """
+    def to_bytes(self) -> bytes:
+        ...
+    @property
+    def constant_feature(self) -> typing.Any:
+        """
+        index of a context feature equal to 1 in every event, or None
+        """
+    @property
+    def context_gram(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        ...
+    @property
+    def context_sum(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        ...
+    @property
+    def design(self) -> str:
+        ...
+    @property
+    def gram(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        """
+        G = ZᵀZ (q×q, read-only view)
+        """
+    @property
+    def moment(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        """
+        b = Zᵀr (read-only view)
+        """
+    @property
+    def n_action_features(self) -> int:
+        ...
+    @property
+    def n_actions(self) -> typing.Any:
+        """
+        number of actions (one-hot) or None
+        """
+    @property
+    def n_context_features(self) -> int:
+        ...
+    @property
+    def n_events(self) -> int:
+        ...
+    @property
+    def n_parameters(self) -> int:
+        ...
+    @property
+    def one_hot_actions(self) -> bool:
+        ...
+    @property
+    def sum_rewards(self) -> float:
+        ...
+    @property
+    def sum_squared_rewards(self) -> float:
         ...
 class SaliencyReward:
     """
