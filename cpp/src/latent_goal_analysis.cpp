@@ -5,11 +5,44 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <random>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "lga/errors.hpp"
 
 namespace lga {
+
+namespace {
+
+// Fitting works on small matrices (d ≈ 200, n ≤ 20). Run it inside an OpenMP team of one whose
+// nthreads ICV is 1, so that Eigen's GEMM (nbThreads() = omp_get_max_threads()) and SVD stay
+// single-threaded here: on a loaded machine a thread team for a 136×136×20 product spun for ~50×
+// the CPU time of the whole fit (bench/bench_lga.py). The ICV is local to this region: no global
+// state is touched (Eigen::setNbThreads would be). Exceptions cannot leave an OpenMP region.
+template <class F>
+void run_serial(F&& f) {
+#ifdef _OPENMP
+  std::exception_ptr error;
+#pragma omp parallel num_threads(1)
+  {
+    omp_set_num_threads(1);  // the nthreads ICV of this region's task only
+    try {
+      f();
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+#else
+  f();
+#endif
+}
+
+}  // namespace
 
 GoalSolver parse_goal_solver(const std::string& name) {
   if (name == "lbfgs" || name == "l-bfgs") return GoalSolver::Lbfgs;
@@ -34,6 +67,11 @@ void LatentGoalAnalysis::require_fitted() const {
 }
 
 LatentGoalAnalysis& LatentGoalAnalysis::fit(const Eigen::Ref<const Matrix>& K, Index n_context_features) {
+  run_serial([&] { fit_impl(K, n_context_features); });
+  return *this;
+}
+
+void LatentGoalAnalysis::fit_impl(const Eigen::Ref<const Matrix>& K, Index n_context_features) {
   // --- options
   require(opt_.n_components >= 0, "n_components must be >= 0, got ", opt_.n_components);
   require(opt_.n_restarts >= 0, "n_restarts must be >= 0, got ", opt_.n_restarts);
@@ -118,7 +156,6 @@ LatentGoalAnalysis& LatentGoalAnalysis::fit(const Eigen::Ref<const Matrix>& K, I
   s_ = solution_.s;
   fitted_ = true;
   build_factors();
-  return *this;
 }
 
 void LatentGoalAnalysis::set_latent_basis(const Matrix& v, const Vector& s) {
@@ -135,7 +172,7 @@ void LatentGoalAnalysis::set_latent_basis(const Matrix& v, const Vector& s) {
   s_ = s;
   X_ = v * s.array().square().matrix().asDiagonal() * v.transpose();  // X = v s² vᵀ
   X_ = 0.5 * (X_ + X_.transpose()).eval();
-  build_factors();
+  run_serial([&] { build_factors(); });
 }
 
 void LatentGoalAnalysis::build_factors() {

@@ -115,6 +115,7 @@ class LatentGoalAnalysis {
 
  private:
   void require_fitted() const;
+  void fit_impl(const Eigen::Ref<const Matrix>& K, Index n_context_features);
   void build_factors();  // H, M, Rc, Ra from U', V', D, v, s; then the self-checks
   template <class C>
   RowMatrix goals_impl(const C& psi_c) const;
