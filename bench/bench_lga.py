@@ -12,8 +12,11 @@ from __future__ import annotations
 
 import time
 
+import warnings
+
 import numpy as np
 from scipy.optimize import minimize
+from sklearn.exceptions import ConvergenceWarning
 
 from lga_cpp import LatentGoalAnalysis
 
@@ -62,6 +65,7 @@ def scipy_peer(K: np.ndarray, p: int, n: int) -> float:
 
 
 def _time(f, repeat: int = 3) -> float:
+    """Best wall time of `repeat` calls."""
     best = np.inf
     for _ in range(repeat):
         t = time.perf_counter()
@@ -70,23 +74,35 @@ def _time(f, repeat: int = 3) -> float:
     return best
 
 
+def _cpu(f, repeat: int = 3) -> float:
+    """Mean process CPU time of `repeat` calls (robust on a shared, loaded machine)."""
+    t = time.process_time()
+    for _ in range(repeat):
+        f()
+    return (time.process_time() - t) / repeat
+
+
 def run(seed: int = 0, n_max: int = N_MAX, paper_n_max: int = 3, verbose: bool = True) -> dict:
     K = realistic_K(seed)
     p = P_CONTEXT
-    per_n, per_n_peer, iters, starts, objective, peer_objective = [], [], [], [], [], []
+    per_n, cpu_n, cpu_peer, per_n_peer, iters, starts, objective, peer_objective = ([] for _ in range(8))
     for n in range(n_max + 1):
         est = LatentGoalAnalysis(n_components=n)
         per_n.append(_time(lambda: est.fit(K, p)))
+        cpu_n.append(_cpu(lambda: est.fit(K, p)))
         iters.append(int(est.n_iter_))
         starts.append(int(est.solution_["n_starts"]))
         objective.append(float(est.objective_))
         box = {}
         per_n_peer.append(_time(lambda: box.setdefault("E", scipy_peer(K, p, n)), repeat=1))
+        cpu_peer.append(_cpu(lambda: scipy_peer(K, p, n), repeat=1))
         peer_objective.append(box["E"])
     paper = {}
     for n in range(1, paper_n_max + 1):
         est = LatentGoalAnalysis(n_components=n, solver="paper", max_iter=200_000)
-        t = _time(lambda: est.fit(K, p), repeat=1)
+        with warnings.catch_warnings():  # max_iter reached is reported below, not warned
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            t = _time(lambda: est.fit(K, p), repeat=1)
         default = LatentGoalAnalysis(n_components=n, n_restarts=0).fit(K, p)
         paper[n] = {
             "seconds": t,
@@ -97,12 +113,17 @@ def run(seed: int = 0, n_max: int = N_MAX, paper_n_max: int = 3, verbose: bool =
             "lbfgs_seconds": _time(lambda: LatentGoalAnalysis(n_components=n, n_restarts=0).fit(K, p)),
         }
     total, total_peer = float(np.sum(per_n)), float(np.sum(per_n_peer))
+    cpu_total, cpu_total_peer = float(np.sum(cpu_n)), float(np.sum(cpu_peer))
     out = {
         "p_context": p,
         "m_action": M_ACTION,
         "n": list(range(n_max + 1)),
         "seconds": per_n,
         "total_seconds": total,
+        "cpu_seconds": cpu_n,
+        "cpu_total_seconds": cpu_total,
+        "scipy_peer_cpu_total_seconds": cpu_total_peer,
+        "cpu_speedup_vs_scipy": cpu_total_peer / cpu_total,
         "iterations": iters,
         "starts": starts,
         "objective": objective,
@@ -114,12 +135,15 @@ def run(seed: int = 0, n_max: int = N_MAX, paper_n_max: int = 3, verbose: bool =
     }
     if verbose:
         print(f"LGA on K of R6B size (p'={p}, m'={M_ACTION}); times are the best of 3 fits")
-        print(f"{'n':>3} {'lga_cpp [ms]':>13} {'iters':>6} {'starts':>6} {'E':>12} {'scipy [ms]':>11} {'E scipy':>12}")
+        print(f"{'n':>3} {'wall [ms]':>10} {'cpu [ms]':>9} {'iters':>6} {'starts':>6} {'E':>12} "
+              f"{'scipy wall':>11} {'scipy cpu':>10} {'E scipy':>12}")
         for n in range(n_max + 1):
-            print(f"{n:>3} {1e3 * per_n[n]:>13.2f} {iters[n]:>6} {starts[n]:>6} {objective[n]:>12.6g} "
-                  f"{1e3 * per_n_peer[n]:>11.2f} {peer_objective[n]:>12.6g}")
-        print(f"all n <= {n_max}: lga_cpp {total:.3f} s, scipy peer {total_peer:.3f} s, "
-              f"ratio scipy/lga_cpp = {total_peer / total:.1f}")
+            print(f"{n:>3} {1e3 * per_n[n]:>10.2f} {1e3 * cpu_n[n]:>9.2f} {iters[n]:>6} {starts[n]:>6} "
+                  f"{objective[n]:>12.6g} {1e3 * per_n_peer[n]:>11.2f} {1e3 * cpu_peer[n]:>10.2f} "
+                  f"{peer_objective[n]:>12.6g}")
+        print(f"all n <= {n_max}: lga_cpp wall {total:.3f} s (cpu {cpu_total:.3f} s), scipy peer wall "
+              f"{total_peer:.3f} s (cpu {cpu_total_peer:.3f} s); ratio scipy/lga_cpp wall "
+              f"{total_peer / total:.1f}, cpu {cpu_total_peer / cpu_total:.1f}")
         for n, r in paper.items():
             print(f"paper solver n={n}: {r['seconds']:.3f} s, {r['n_iter']} iterations, converged={r['converged']}, "
                   f"E={r['objective']:.8g} vs lbfgs E={r['lbfgs_objective']:.8g} in {1e3 * r['lbfgs_seconds']:.2f} ms "

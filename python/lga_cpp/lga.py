@@ -154,9 +154,13 @@ class LatentGoalAnalysis(BaseEstimator):
         if sol["diverged"]:
             warnings.warn(f"LatentGoalAnalysis(solver={self.solver!r}): {sol['message']}; keeping the last "
                           "finite iterate (r̂ is exact for any v, s)", ConvergenceWarning, stacklevel=2)
-        elif not sol["converged"]:
+        elif not sol["converged"] and (self.solver == "paper" or not sol["relative_gradient"] <= 1e-8):
+            # (a stall between 1e-10 and 1e-8 is round-off, recorded in solution_ but not warned about)
             warnings.warn(f"LatentGoalAnalysis(solver={self.solver!r}) did not converge: {sol['message']}",
                           ConvergenceWarning, stacklevel=2)
+        check = self.self_check_
+        if not (check["factorization"] <= 1e-10 and check["reward"] <= 1e-10):
+            warnings.warn(f"LatentGoalAnalysis self-check failed: {check}", RuntimeWarning, stacklevel=2)
         return self
 
     def _copy_attributes(self):
