@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from . import _core
 from .exceptions import NotFittedError, ParseError
+from .r6b import R6BBatch, R6BReader, n_features, read_r6b
 from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 
 __version__ = _core.__version__
@@ -17,8 +18,12 @@ __all__ = [
     "NotFittedError",
     "ParseError",
     "PlanarArm",
+    "R6BBatch",
+    "R6BReader",
     "SaliencyReward",
     "SceneRenderer",
     "__version__",
+    "n_features",
+    "read_r6b",
     "sample_objects",
 ]
