@@ -108,13 +108,13 @@ bool PlanarArm::hand_contact(const Joints& q, const Point& o, double object_radi
   return (hand(q) - o).norm() <= object_radius + hand_radius;
 }
 
-bool PlanarArm::arm_contact(const Joints& q, const Point& o, double object_radius, double segment_halfwidth,
+bool PlanarArm::arm_contact(const Joints& q, const Point& o, double object_radius, double margin,
                             double hand_radius) const {
   require_radius(object_radius, "object_radius");
-  require_radius(segment_halfwidth, "segment_halfwidth");
+  require_radius(margin, "margin");
   require_radius(hand_radius, "hand_radius");
   const Eigen::Vector3d d = segment_distances(q, o);
-  if (d.minCoeff() <= object_radius + segment_halfwidth) return true;
+  if (d.minCoeff() <= object_radius + margin) return true;
   return (hand(q) - o).norm() <= object_radius + hand_radius;
 }
 

@@ -20,7 +20,7 @@ namespace lga {
 // radius 2.5 px and 1-px wide segments.
 inline constexpr double kObjectRadius = 0.1;                 // world units
 inline constexpr double kHandRadius = 2.5 / 24.0;            // 2.5 px at 24 px per unit
-inline constexpr double kSegmentHalfwidth = 1.0 / 48.0;      // half of a 1-px line at 24 px per unit
+inline constexpr double kSegmentHalfwidth = 1.0 / 48.0;      // arm-contact margin: half of a 1-px line at 24 px per unit
 
 struct ArmParams {
   // Segment lengths l1, l2, l3 (> 0, finite).
@@ -67,10 +67,10 @@ class PlanarArm {
   // (spec default 0.1 + 2.5/24).
   bool hand_contact(const Joints& q, const Point& o, double object_radius = kObjectRadius,
                     double hand_radius = kHandRadius) const;
-  // Arm contact: some segment comes within object_radius + segment_halfwidth of o (spec default
+  // Arm contact: some segment comes within object_radius + margin of o (spec default
   // 0.1 + 1/48), or the hand touches (hand_contact with hand_radius).
   bool arm_contact(const Joints& q, const Point& o, double object_radius = kObjectRadius,
-                   double segment_halfwidth = kSegmentHalfwidth, double hand_radius = kHandRadius) const;
+                   double margin = kSegmentHalfwidth, double hand_radius = kHandRadius) const;
 
   // A posture drawn uniformly within the joint limits from the caller's engine.
   Joints sample_posture(std::mt19937_64& rng) const;
