@@ -114,10 +114,27 @@ The constructor calls cv::setNumThreads(1) when single_threaded (a process-wide 
           },
           "Intermediate maps of the last score()/reward() call (copies): image, levels Lk, upsampled Uk, "
           "saliency S, smoothed Ŝ, argmax (col, row), max_saliency, reward.")
-      .def("__repr__", [](const SaliencyReward& s) {
-        return lga::msg("SaliencyReward(levels=", s.params().levels, ", sigma=", s.params().sigma,
-                        ", normaliser=", s.params().normaliser, ")");
-      });
+      .def("__repr__",
+           [](const SaliencyReward& s) {
+             return lga::msg("SaliencyReward(levels=", s.params().levels, ", sigma=", s.params().sigma,
+                             ", normaliser=", s.params().normaliser, ")");
+           })
+      .def(py::pickle(
+          [](const SaliencyReward& s) {
+            const lga::SaliencyParams& p = s.params();
+            return py::make_tuple(py::cast(s.renderer()), p.levels, p.sigma, p.constant_border, p.normaliser,
+                                  p.single_threaded);
+          },
+          [](py::tuple t) {
+            lga::require(t.size() == 6, "invalid SaliencyReward pickle state");
+            lga::SaliencyParams p;
+            p.levels = t[1].cast<int>();
+            p.sigma = t[2].cast<double>();
+            p.constant_border = t[3].cast<bool>();
+            p.normaliser = t[4].cast<double>();
+            p.single_threaded = t[5].cast<bool>();
+            return SaliencyReward(t[0].cast<lga::SceneRenderer>(), p);
+          }));
 }
 
 }  // namespace lga_py

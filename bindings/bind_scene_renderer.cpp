@@ -72,9 +72,22 @@ image = arm layer + object layer (overlap reaches 1.5). render() returns a float
                              "Object layer of the last render.")
       .def_property_readonly("image", [](const SceneRenderer& r) { return mat_to_array(r.image()); },
                              "Image of the last render.")
-      .def("__repr__", [](const SceneRenderer& r) {
-        return lga::msg("SceneRenderer(size=", r.size(), ", pixels_per_unit=", r.params().pixels_per_unit, ")");
-      });
+      .def("__repr__",
+           [](const SceneRenderer& r) {
+             return lga::msg("SceneRenderer(size=", r.size(), ", pixels_per_unit=", r.params().pixels_per_unit, ")");
+           })
+      .def(py::pickle(
+          [](const SceneRenderer& r) {
+            const lga::RenderParams& p = r.params();
+            return py::make_tuple(py::cast(r.arm()), p.size, p.pixels_per_unit, p.hand_radius_px, p.object_radius_px,
+                                  p.arm_intensity, p.object_intensity);
+          },
+          [](py::tuple t) {
+            lga::require(t.size() == 7, "invalid SceneRenderer pickle state");
+            const lga::PlanarArm arm = t[0].cast<lga::PlanarArm>();
+            return make_scene_renderer(&arm, t[1].cast<int>(), t[2].cast<double>(), t[3].cast<double>(),
+                                       t[4].cast<double>(), t[5].cast<double>(), t[6].cast<double>());
+          }));
 }
 
 }  // namespace lga_py

@@ -156,3 +156,14 @@ def test_bad_inputs_raise():
         SaliencyReward(levels=6)
     with pytest.raises(ValueError, match="n must be >= 0, got -1"):
         sample_objects(-1, np.random.default_rng(0))
+
+
+def test_pickle_round_trip():
+    import pickle
+
+    s = SaliencyReward(SceneRenderer(PlanarArm(lengths=[0.4, 0.3, 0.3]), hand_radius_px=3.0), sigma=8.0, normaliser=0.5)
+    back = pickle.loads(pickle.dumps(s))
+    assert back.sigma == 8.0 and back.normaliser == 0.5 and back.renderer.hand_radius_px == 3.0
+    np.testing.assert_array_equal(back.renderer.arm.lengths, [0.4, 0.3, 0.3])
+    assert back.reward([0.1, 0.2, 0.3], [0.4, 0.4]) == s.reward([0.1, 0.2, 0.3], [0.4, 0.4])
+    assert "SaliencyReward(levels=5" in repr(s)
