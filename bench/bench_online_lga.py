@@ -11,6 +11,7 @@ Peers measured in the same run, on copies of the same grown model:
     per replay update in numba with ~1,700 e^_c models);
   * each grid variant ('occupied_cells', 'neighbour_cells') separately;
   * a NumPy implementation of the same update (vectorised over all models; a Python prototype).
+Times are CPU time of this process (time.process_time: the machine is shared), single-threaded.
 Prints us/update and ratios. Usage: python3 bench/bench_online_lga.py [--grow 100000] [--seed 0]
 """
 
@@ -99,9 +100,9 @@ class NumpyLGA:
 
 
 def time_replay(m: OnlineLGA, C, A, R, order) -> float:
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     m.update_many(C[order], A[order], R[order])
-    return (time.perf_counter() - t0) / len(order) * 1e6
+    return (time.process_time() - t0) / len(order) * 1e6
 
 
 def main() -> None:
@@ -112,9 +113,9 @@ def main() -> None:
     rng = np.random.default_rng(args.seed)
     C, A, R = stream(args.grow, rng)
     m = OnlineLGA(seed=args.seed)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     m.update_many(C, A, R)
-    grow_us = (time.perf_counter() - t0) / args.grow * 1e6
+    grow_us = (time.process_time() - t0) / args.grow * 1e6
     print(f"grown with {args.grow} online updates ({grow_us:.2f} us/update incl. insertions)")
     print(f"model counts: {m.model_counts}")
     # Consolidation replay: the last 10,000 samples, 10 passes in random order.
@@ -128,10 +129,10 @@ def main() -> None:
         results[mode] = time_replay(mm, Cs, As, Rs, order[:n])
     npl = NumpyLGA(m)
     n_np = 300
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for i in order[:n_np]:
         npl.update(Cs[i], As[i], Rs[i])
-    results["numpy (all models)"] = (time.perf_counter() - t0) / n_np * 1e6
+    results["numpy (all models)"] = (time.process_time() - t0) / n_np * 1e6
     base = results["auto"]
     print(f"replay update cost (us/update), {len(order)} updates for the grid modes:")
     for k, v in results.items():

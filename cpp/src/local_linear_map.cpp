@@ -95,7 +95,21 @@ void LocalLinearMap::add_model(const Eigen::Ref<const Vector>& c, const Eigen::R
     for (Index j = 0; j < din_; ++j) mats_.push_back(M(i, j));
   grid_insert(static_cast<std::int32_t>(n_));
   ++n_;
+  transpose_append(n_ - 1);
   cache_valid_ = false;
+}
+
+void LocalLinearMap::transpose_append(Index k) {
+  // centres_t_[i * cap_t_ + k] = c_k[i]; capacity doubles (amortised O(1) per model).
+  if (k >= cap_t_) {
+    const Index cap = std::max<Index>(16, 2 * cap_t_);
+    std::vector<double> t(static_cast<std::size_t>(cap * din_), 0.0);
+    for (Index i = 0; i < din_; ++i)
+      for (Index j = 0; j < k; ++j) t[i * cap + j] = centres_t_[i * cap_t_ + j];
+    centres_t_.swap(t);
+    cap_t_ = cap;
+  }
+  for (Index i = 0; i < din_; ++i) centres_t_[i * cap_t_ + k] = c_ptr(k)[i];
 }
 
 void LocalLinearMap::set_model(Index k, const Eigen::Ref<const Vector>& o, const Eigen::Ref<const RowMatrix>& M) {
@@ -141,14 +155,19 @@ void LocalLinearMap::grid_insert(std::int32_t k) {
   auto it = cell_index_.find(key);
   if (it == cell_index_.end()) {
     cell_index_.emplace(key, static_cast<std::int32_t>(cells_.size()));
-    cells_.push_back(Cell{cell, {k}});
+    cells_.push_back(Cell{cell, {k}, std::vector<double>(c_ptr(k), c_ptr(k) + din_)});
   } else {
-    cells_[it->second].members.push_back(k);
+    Cell& c = cells_[it->second];
+    c.members.push_back(k);
+    c.centres.insert(c.centres.end(), c_ptr(k), c_ptr(k) + din_);
   }
 }
 
 void LocalLinearMap::rebuild_grid() {
   cache_valid_ = false;
+  centres_t_.clear();
+  cap_t_ = 0;
+  for (Index k = 0; k < n_; ++k) transpose_append(k);
   cells_.clear();
   cell_index_.clear();
   outside_.clear();
@@ -157,85 +176,190 @@ void LocalLinearMap::rebuild_grid() {
 
 // ---- evaluation -----------------------------------------------------------------------------------
 
+// Fixed-size kernels. D (input dim) and O (output dim) are compile-time for the experiment's
+// shapes (6->2, 3->2, 6->1, 3->1, 2->3) and 0 (= runtime din_/dout_) otherwise; the loops then unroll.
+namespace {
+template <int D>
+inline double sq_dist(const double* x, const double* c, Index din) {
+  const Index n = D > 0 ? D : din;
+  double s = 0;
+  for (Index i = 0; i < n; ++i) {
+    const double d = x[i] - c[i];
+    s += d * d;
+  }
+  return s;
+}
+}  // namespace
+
+#define LGA_LLM_DISPATCH_D(CALL)   \
+  switch (din_) {                  \
+    case 2: CALL(2); break;        \
+    case 3: CALL(3); break;        \
+    case 6: CALL(6); break;        \
+    default: CALL(0); break;       \
+  }
+#define LGA_LLM_DISPATCH_DO(CALL)                              \
+  if (din_ == 6 && dout_ == 2) CALL(6, 2);                     \
+  else if (din_ == 3 && dout_ == 2) CALL(3, 2);                \
+  else if (din_ == 6 && dout_ == 1) CALL(6, 1);                \
+  else if (din_ == 3 && dout_ == 1) CALL(3, 1);                \
+  else if (din_ == 2 && dout_ == 3) CALL(2, 3);                \
+  else CALL(0, 0);
+
+template <int D>
+void LocalLinearMap::gather_all_impl(const double* x, bool exact) const {
+  const std::size_t n = static_cast<std::size_t>(n_);
+  const Index din = D > 0 ? D : din_;
+  cand_.resize(n);
+  z_.resize(n);
+  // Dense squared distances over the dimension-major copy of the centres (vectorises over k).
+  double* z = z_.data();
+  for (std::size_t k = 0; k < n; ++k) z[k] = 0.0;
+  for (Index i = 0; i < din; ++i) {
+    const double xi = x[i];
+    const double* ci = centres_t_.data() + static_cast<std::size_t>(i) * cap_t_;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double d = xi - ci[k];
+      z[k] += d * d;
+    }
+  }
+  // min over k with 8 independent accumulators (a single running min is latency-bound).
+  constexpr int kAcc = 8;
+  double acc[kAcc];
+  for (int a = 0; a < kAcc; ++a) acc[a] = std::numeric_limits<double>::infinity();
+  std::size_t k = 0;
+  for (; k + kAcc <= n; k += kAcc)
+    for (int a = 0; a < kAcc; ++a) acc[a] = z[k + a] < acc[a] ? z[k + a] : acc[a];
+  for (; k < n; ++k) acc[0] = z[k] < acc[0] ? z[k] : acc[0];
+  double d2min = acc[0];
+  for (int a = 1; a < kAcc; ++a) d2min = acc[a] < d2min ? acc[a] : d2min;
+  cand_d2min_ = d2min;
+  // The same set as the grid path: d^2 <= R^2 when a centre lies within r of x, else the
+  // relative bound d^2 <= d_min^2 + R^2 - r^2 (same ratio to the largest kernel); exact: all.
+  const double lim = exact ? std::numeric_limits<double>::infinity()
+                           : ((d2min <= r_ * r_) ? R2_ : d2min + R2_ - r_ * r_);
+  std::size_t m = 0;
+  for (std::size_t j = 0; j < n; ++j) {  // branch-free compaction (the test is unpredictable)
+    const double d2 = z[j];
+    cand_[m] = static_cast<std::int32_t>(j);
+    z[m] = d2;
+    m += (d2 <= lim);
+  }
+  cand_.resize(m);
+  z_.resize(m);
+}
+
 void LocalLinearMap::gather_all(const double* x, bool exact) const {
   cache_valid_ = false;
-  cand_.clear();
-  z_.clear();
+#define LGA_CALL(D) gather_all_impl<D>(x, exact)
+  LGA_LLM_DISPATCH_D(LGA_CALL)
+#undef LGA_CALL
+}
+
+template <int D>
+void LocalLinearMap::gather_grid_impl(const double* x, const std::array<std::int32_t, kMaxGridDim>& q) const {
+  const Index din = D > 0 ? D : din_;
   double d2min = std::numeric_limits<double>::infinity();
-  for (Index k = 0; k < n_; ++k) {
-    const double* c = c_ptr(k);
-    double d2 = 0;
-    for (Index i = 0; i < din_; ++i) d2 += (x[i] - c[i]) * (x[i] - c[i]);
-    cand_.push_back(static_cast<std::int32_t>(k));
-    z_.push_back(d2);
-    d2min = std::min(d2min, d2);
-  }
-  if (!exact) {
-    // The same set as the grid path: d^2 <= R^2 when a centre lies within r of x, else the
-    // relative bound d^2 <= d_min^2 + R^2 - r^2 (same ratio to the largest kernel).
-    const double lim = (d2min <= r_ * r_) ? R2_ : d2min + R2_ - r_ * r_;
-    std::size_t m = 0;
-    for (std::size_t j = 0; j < cand_.size(); ++j)
-      if (z_[j] <= lim) {
-        cand_[m] = cand_[j];
-        z_[m] = z_[j];
-        ++m;
-      }
+  const double R2 = R2_;
+  const double s = cutoff_ * r_;  // cell size
+  // Squared distance from x to the box of cell coordinates cc: cells farther than R are skipped
+  // (in 6-D most of the 3^d neighbour cells are, which is what makes the grid pay).
+  auto box_d2 = [&](const std::int32_t* cc) {
+    double b = 0;
+    for (Index i = 0; i < din; ++i) {
+      const double lo = cc[i] * s, hi = lo + s;
+      const double g = x[i] < lo ? lo - x[i] : (x[i] > hi ? x[i] - hi : 0.0);
+      b += g * g;
+    }
+    return b;
+  };
+  auto consider_cell = [&](const Cell& cell) {
+    // Two passes: the distances of all members (a dense loop over contiguous centres), then the
+    // members within R.
+    const std::size_t nm = cell.members.size();
+    const double* cc = cell.centres.data();
+    if (d2buf_.size() < nm) d2buf_.resize(nm);
+    double* d2s = d2buf_.data();
+    for (std::size_t j = 0; j < nm; ++j) d2s[j] = sq_dist<D>(x, cc + j * din, din);
+    // Branch-free append of the members within R.
+    std::size_t m = cand_.size();
+    cand_.resize(m + nm);
+    z_.resize(m + nm);
+    for (std::size_t j = 0; j < nm; ++j) {
+      const double d2 = d2s[j];
+      const bool in = d2 <= R2;
+      cand_[m] = cell.members[j];
+      z_[m] = d2;
+      d2min = in && d2 < d2min ? d2 : d2min;
+      m += in;
+    }
     cand_.resize(m);
     z_.resize(m);
+  };
+  const bool scan_cells = search_ == NeighbourSearch::OccupiedCells ||
+                          (search_ == NeighbourSearch::Auto && cells_.size() <= offsets3_.size());
+  if (scan_cells) {
+    near_cells_.clear();
+    std::size_t n_scan = 0;
+    for (std::size_t ci = 0; ci < cells_.size(); ++ci) {
+      const Cell& cell = cells_[ci];
+      bool near = true;
+      for (Index i = 0; i < din && near; ++i) near = std::abs(cell.coord[i] - q[i]) <= 1;
+      if (near && box_d2(cell.coord.data()) <= R2) {
+        near_cells_.push_back(static_cast<std::int32_t>(ci));
+        n_scan += cell.members.size();
+      }
+    }
+    if (search_ == NeighbourSearch::Auto && 2 * n_scan > static_cast<std::size_t>(n_)) {
+      // The grid would scan most models anyway (e.g. e^_c in 6-D, where the cutoff ball covers
+      // much of the data): the dense scan of all centres is cheaper and finds the same set.
+      gather_all_impl<D>(x, false);
+      return;
+    }
+    for (std::int32_t ci : near_cells_) consider_cell(cells_[ci]);
+  } else {
+    std::array<std::int32_t, kMaxGridDim> nb;
+    nb.fill(0);
+    for (const auto& off : offsets3_) {
+      for (Index i = 0; i < din; ++i) nb[i] = q[i] + off[i];
+      if (box_d2(nb.data()) > R2) continue;
+      auto it = cell_index_.find(pack(nb));
+      if (it != cell_index_.end()) consider_cell(cells_[it->second]);
+    }
   }
+  for (std::int32_t k : outside_) {
+    const double d2 = sq_dist<D>(x, c_ptr(k), din);
+    if (d2 <= R2) {
+      cand_.push_back(k);
+      z_.push_back(d2);
+      d2min = std::min(d2min, d2);
+    }
+  }
+  cand_d2min_ = d2min;
 }
 
 void LocalLinearMap::gather(const double* x) const {
   if (cache_valid_ && std::memcmp(x, cache_x_.data(), sizeof(double) * din_) == 0) return;
   cand_.clear();
   z_.clear();
+  cand_d2min_ = std::numeric_limits<double>::infinity();
   if (n_ == 0) {
     phi_.clear();
-    return;
-  }
-  std::array<std::int32_t, kMaxGridDim> q;
-  if (!use_grid_ || search_ == NeighbourSearch::Brute || !cell_of(x, q)) {
-    gather_all(x, false);
-    finish_weights();
     std::memcpy(cache_x_.data(), x, sizeof(double) * din_);
     cache_valid_ = true;
     return;
   }
-  double d2min = std::numeric_limits<double>::infinity();
-  auto consider = [&](std::int32_t k) {
-    const double* c = c_ptr(k);
-    double d2 = 0;
-    for (Index i = 0; i < din_; ++i) d2 += (x[i] - c[i]) * (x[i] - c[i]);
-    if (d2 <= R2_) {
-      cand_.push_back(k);
-      z_.push_back(d2);
-      d2min = std::min(d2min, d2);
-    }
-  };
-  const bool scan_cells = search_ == NeighbourSearch::OccupiedCells ||
-                          (search_ == NeighbourSearch::Auto && cells_.size() <= offsets3_.size());
-  if (scan_cells) {
-    for (const Cell& cell : cells_) {
-      bool near = true;
-      for (Index i = 0; i < din_ && near; ++i) near = std::abs(cell.coord[i] - q[i]) <= 1;
-      if (near)
-        for (std::int32_t k : cell.members) consider(k);
-    }
-  } else {
-    std::array<std::int32_t, kMaxGridDim> nb;
-    nb.fill(0);
-    for (const auto& off : offsets3_) {
-      for (Index i = 0; i < din_; ++i) nb[i] = q[i] + off[i];
-      auto it = cell_index_.find(pack(nb));
-      if (it != cell_index_.end())
-        for (std::int32_t k : cells_[it->second].members) consider(k);
-    }
-  }
-  for (std::int32_t k : outside_) consider(k);
-  if (!(d2min <= r_ * r_)) {
-    // No centre within r: the cutoff bound does not hold here; scan everything (rare, exact bound).
+  std::array<std::int32_t, kMaxGridDim> q;
+  // Auto: small maps are scanned densely (cheaper than any cell bookkeeping below ~512 models).
+  const bool brute = search_ == NeighbourSearch::Brute || (search_ == NeighbourSearch::Auto && n_ < kAutoBruteBelow);
+  if (!use_grid_ || brute || !cell_of(x, q)) {
     gather_all(x, false);
+  } else {
+#define LGA_CALL(D) gather_grid_impl<D>(x, q)
+    LGA_LLM_DISPATCH_D(LGA_CALL)
+#undef LGA_CALL
+    // No centre within r: the cutoff bound does not hold here; scan everything (rare, exact bound).
+    if (!(cand_d2min_ <= r_ * r_)) gather_all(x, false);
   }
   // Visiting order is deterministic in every mode (cells in insertion order, or the fixed 3^d
   // offsets looked up by key; members in insertion order), so results do not depend on hashing.
@@ -244,48 +368,128 @@ void LocalLinearMap::gather(const double* x) const {
   cache_valid_ = true;
 }
 
+namespace {
+// exp(z) for z <= 0 (clamped below at -700, exp(-700) ~ 1e-304): Cody-Waite reduction z = n ln2 + r,
+// |r| <= ln2/2, degree-13 Taylor polynomial (truncation < 2e-17 relative), 2^n by exponent bits.
+// Written as a plain loop the compiler vectorises; unlike Eigen's exp() (which peels to the first
+// aligned address and does the head with std::exp) every element gets exactly the same operations
+// wherever the buffer lies in memory, so a model restored from a checkpoint continues bit-identically.
+void exp_nonpositive(const double* z, double* out, Index m) {
+  constexpr double kLog2e = 1.4426950408889634074;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01;
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kShifter = 6755399441055744.0;  // 1.5 * 2^52: t = x log2e + shifter rounds to an integer
+  std::int64_t shifter_bits;
+  std::memcpy(&shifter_bits, &kShifter, sizeof(double));
+  for (Index j = 0; j < m; ++j) {
+    const double x = z[j] < -700.0 ? -700.0 : z[j];
+    const double t = x * kLog2e + kShifter;
+    const double n = t - kShifter;
+    const double r = (x - n * kLn2Hi) - n * kLn2Lo;
+    double p = 1.0 / 6227020800.0;  // 1/13!
+    p = p * r + 1.0 / 479001600.0;
+    p = p * r + 1.0 / 39916800.0;
+    p = p * r + 1.0 / 3628800.0;
+    p = p * r + 1.0 / 362880.0;
+    p = p * r + 1.0 / 40320.0;
+    p = p * r + 1.0 / 5040.0;
+    p = p * r + 1.0 / 720.0;
+    p = p * r + 1.0 / 120.0;
+    p = p * r + 1.0 / 24.0;
+    p = p * r + 1.0 / 6.0;
+    p = p * r + 0.5;
+    p = p * r + 1.0;
+    p = p * r + 1.0;
+    std::int64_t tb;
+    std::memcpy(&tb, &t, sizeof(double));
+    const std::int64_t sb = (tb - shifter_bits + 1023) << 52;  // 2^n
+    double scale;
+    std::memcpy(&scale, &sb, sizeof(double));
+    out[j] = p * scale;
+  }
+}
+}  // namespace
+
 void LocalLinearMap::finish_weights() const {
-  // z_ holds squared distances; convert to exponents z_k = -d^2/r^2 and softmax.
-  const std::size_t m = cand_.size();
+  // z_ holds squared distances (overwritten by the shifted exponents); z_k = -d^2/r^2,
+  // phi = softmax(z) (largest subtracted
+  // first, so far from every centre phi is still a proper convex combination).
+  const Index m = static_cast<Index>(cand_.size());
   phi_.resize(m);
   if (m == 0) return;
-  double zmax = -std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j < m; ++j) {
-    z_[j] = -z_[j] * inv_r2_;
-    zmax = std::max(zmax, z_[j]);
-  }
+  const double zmax = -cand_d2min_ * inv_r2_;
+  for (Index j = 0; j < m; ++j) z_[j] = -z_[j] * inv_r2_ - zmax;
+  exp_nonpositive(z_.data(), phi_.data(), m);
   double s = 0;
-  for (std::size_t j = 0; j < m; ++j) {
-    phi_[j] = std::exp(z_[j] - zmax);
-    s += phi_[j];
-  }
+  for (Index j = 0; j < m; ++j) s += phi_[j];  // in order (deterministic)
   const double inv = 1.0 / s;
-  for (std::size_t j = 0; j < m; ++j) phi_[j] *= inv;
+  for (Index j = 0; j < m; ++j) phi_[j] *= inv;
 }
 
-void LocalLinearMap::local_outputs(const double* x) const {
+template <int D, int O>
+void LocalLinearMap::local_outputs_impl(const double* x) const {
+  const Index din = D > 0 ? D : din_;
+  const Index dout = O > 0 ? O : dout_;
   const std::size_t m = cand_.size();
-  yk_.resize(m * dout_);
-  if (m == 0) {  // empty map: the constant init_value
-    for (Index a = 0; a < dout_; ++a) y_[a] = init_value_[a];
-    return;
-  }
-  std::fill(y_.begin(), y_.end(), 0.0);
+  yk_.resize(m * dout);
+  double y[O > 0 ? O : 1];
+  double* yacc = O > 0 ? y : y_.data();
+  for (Index a = 0; a < dout; ++a) yacc[a] = 0.0;
+  double dx[D > 0 ? D : 1];
+  double* d = D > 0 ? dx : dx_.data();
   for (std::size_t j = 0; j < m; ++j) {
     const Index k = cand_[j];
     const double* c = c_ptr(k);
     const double* o = o_ptr(k);
     const double* M = m_ptr(k);
-    for (Index i = 0; i < din_; ++i) dx_[i] = x[i] - c[i];
-    double* yk = yk_.data() + j * dout_;
-    for (Index a = 0; a < dout_; ++a) {
+    for (Index i = 0; i < din; ++i) d[i] = x[i] - c[i];
+    double* yk = yk_.data() + j * dout;
+    const double p = phi_[j];
+    for (Index a = 0; a < dout; ++a) {
       double v = o[a];
-      const double* Ma = M + a * din_;
-      for (Index i = 0; i < din_; ++i) v += Ma[i] * dx_[i];
+      const double* Ma = M + a * din;
+      for (Index i = 0; i < din; ++i) v += Ma[i] * d[i];
       yk[a] = v;
-      y_[a] += phi_[j] * v;
+      yacc[a] += p * v;
     }
   }
+  if (O > 0)
+    for (Index a = 0; a < dout; ++a) y_[a] = yacc[a];
+}
+
+void LocalLinearMap::local_outputs(const double* x) const {
+  if (cand_.empty()) {  // empty map: the constant init_value
+    for (Index a = 0; a < dout_; ++a) y_[a] = init_value_[a];
+    return;
+  }
+#define LGA_CALL(D, O) local_outputs_impl<D, O>(x)
+  LGA_LLM_DISPATCH_DO(LGA_CALL)
+#undef LGA_CALL
+}
+
+template <int D, int O>
+void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
+  const Index din = D > 0 ? D : din_;
+  const Index dout = O > 0 ? O : dout_;
+  for (std::size_t j = 0; j < cand_.size(); ++j) {
+    const Index k = cand_[j];
+    const double* c = c_ptr(k);
+    double* o = o_ptr(k);
+    double* M = m_ptr(k);
+    const double s = eta * phi_[j];
+    for (Index a = 0; a < dout; ++a) {
+      const double sa = s * u[a];
+      o[a] += sa;  // o_k += eta phi_k u
+      double* Ma = M + a * din;
+      for (Index i = 0; i < din; ++i) Ma[i] += sa * (x[i] - c[i]);  // M_k += eta phi_k u (x - c_k)^T
+    }
+  }
+}
+
+void LocalLinearMap::step(const double* x, const double* u, double eta) {
+#define LGA_CALL(D, O) step_impl<D, O>(x, u, eta)
+  LGA_LLM_DISPATCH_DO(LGA_CALL)
+#undef LGA_CALL
 }
 
 void LocalLinearMap::predict_into(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const {
@@ -389,10 +593,8 @@ bool LocalLinearMap::ensure_model(const Eigen::Ref<const Vector>& x) {
   check_x(x, "x");
   if (n_ > 0) {
     gather(x.data());
-    double d2min = std::numeric_limits<double>::infinity();
-    // z_ holds exponents -d^2/r^2 now; the nearest centre is among the candidates when within r.
-    for (double z : z_) d2min = std::min(d2min, -z * r_ * r_);
-    if (d2min <= r_ * r_) return false;
+    // The nearest centre is among the candidates whenever it lies within r.
+    if (cand_d2min_ <= r_ * r_) return false;
   }
   // o = y(x), M = dy/dx at x: value- and slope-preserving initialisation.
   Vector o(dout_);
@@ -438,21 +640,6 @@ void LocalLinearMap::train(const Eigen::Ref<const Vector>& x, const Eigen::Ref<c
   u_.resize(dout_);
   for (Index a = 0; a < dout_; ++a) u_[a] = target[a] - y_[a];
   step(x.data(), u_.data(), eta);
-}
-
-void LocalLinearMap::step(const double* x, const double* u, double eta) {
-  for (std::size_t j = 0; j < cand_.size(); ++j) {
-    const Index k = cand_[j];
-    const double* c = c_ptr(k);
-    double* o = o_ptr(k);
-    double* M = m_ptr(k);
-    const double s = eta * phi_[j];
-    for (Index a = 0; a < dout_; ++a) {
-      const double sa = s * u[a];
-      o[a] += sa;  // o_k += eta phi_k u
-      for (Index i = 0; i < din_; ++i) M[a * din_ + i] += sa * (x[i] - c[i]);  // M_k += eta phi_k u (x - c_k)^T
-    }
-  }
 }
 
 Vector LocalLinearMap::parameters() const {

@@ -49,10 +49,12 @@ class ByteWriter;
 class LocalLinearMap {
  public:
   static constexpr int kMaxGridDim = 8;  // above this the grid is not used (all models scanned)
+  static constexpr Index kAutoBruteBelow = 512;  // Auto scans all models below this count
 
   // How contributing models are found. All modes give the same set (tests check it).
   enum class NeighbourSearch : int {
-    Auto = 0,            // occupied-cell scan while #cells <= 3^d, else 3^d neighbour-cell lookups
+    Auto = 0,            // dense scan below kAutoBruteBelow models or when the cells near x hold most
+                         // models; else occupied-cell scan while #cells <= 3^d, else 3^d lookups
     Brute = 1,           // scan all models (the reference)
     OccupiedCells = 2,   // scan the list of occupied cells, test adjacency
     NeighbourCells = 3,  // hash lookups of the 3^d cells around x's cell
@@ -135,18 +137,28 @@ class LocalLinearMap {
   struct Cell {
     std::array<std::int32_t, kMaxGridDim> coord;
     std::vector<std::int32_t> members;
+    std::vector<double> centres;  // the members' centres, contiguous (members.size() x input_dim)
   };
 
   void check_x(const Eigen::Ref<const Vector>& x, const char* name) const;
   // Fill cand_/phi_ with the contributing models at x and their normalised weights.
   void gather(const double* x) const;
   void gather_all(const double* x, bool exact) const;
+  template <int D>
+  void gather_all_impl(const double* x, bool exact) const;
+  template <int D>
+  void gather_grid_impl(const double* x, const std::array<std::int32_t, kMaxGridDim>& q) const;
+  template <int D, int O>
+  void local_outputs_impl(const double* x) const;
+  template <int D, int O>
+  void step_impl(const double* x, const double* u, double eta);
   void finish_weights() const;
   void local_outputs(const double* x) const;  // yk_ (ncand x dout) and y_
   bool cell_of(const double* x, std::array<std::int32_t, kMaxGridDim>& cell) const;
   std::uint64_t pack(const std::array<std::int32_t, kMaxGridDim>& cell) const;
   void grid_insert(std::int32_t k);
   void rebuild_grid();
+  void transpose_append(Index k);
   void step(const double* x, const double* u, double eta);  // the update on the gathered models
 
   const double* c_ptr(Index k) const { return centres_.data() + k * din_; }
@@ -159,6 +171,8 @@ class LocalLinearMap {
   double r_, cutoff_, inv_r2_, R2_;
   Index n_ = 0;
   std::vector<double> centres_, offsets_, mats_;
+  std::vector<double> centres_t_;  // dimension-major copy of the centres (capacity cap_t_ per dim)
+  Index cap_t_ = 0;
 
   // Spatial grid of cell size R = cutoff * r.
   bool use_grid_;
@@ -177,6 +191,9 @@ class LocalLinearMap {
   // Scratch of the hot path (mutable: evaluation reuses buffers, see the class comment).
   mutable std::vector<std::int32_t> cand_;
   mutable std::vector<double> z_, phi_, yk_, y_, dx_;
+  mutable double cand_d2min_ = 0.0;
+  mutable std::vector<double> d2buf_;
+  mutable std::vector<std::int32_t> near_cells_;  // smallest squared distance among the candidates
   // gather() result cache: the candidates and weights depend only on x and the centres, so a
   // predict followed by an update at the same x (the LGA step) gathers once.
   mutable std::vector<double> cache_x_;
