@@ -296,27 +296,12 @@ void LocalLinearMap::gather_grid_impl(const double* x, const std::array<std::int
     cand_.resize(m);
     z_.resize(m);
   };
-  const bool scan_cells = search_ == NeighbourSearch::OccupiedCells ||
-                          (search_ == NeighbourSearch::Auto && cells_.size() <= offsets3_.size());
-  if (scan_cells) {
-    near_cells_.clear();
-    std::size_t n_scan = 0;
-    for (std::size_t ci = 0; ci < cells_.size(); ++ci) {
-      const Cell& cell = cells_[ci];
+  if (search_ == NeighbourSearch::OccupiedCells) {
+    for (const Cell& cell : cells_) {
       bool near = true;
       for (Index i = 0; i < din && near; ++i) near = std::abs(cell.coord[i] - q[i]) <= 1;
-      if (near && box_d2(cell.coord.data()) <= R2) {
-        near_cells_.push_back(static_cast<std::int32_t>(ci));
-        n_scan += cell.members.size();
-      }
+      if (near && box_d2(cell.coord.data()) <= R2) consider_cell(cell);
     }
-    if (search_ == NeighbourSearch::Auto && 2 * n_scan > static_cast<std::size_t>(n_)) {
-      // The grid would scan most models anyway (e.g. e^_c in 6-D, where the cutoff ball covers
-      // much of the data): the dense scan of all centres is cheaper and finds the same set.
-      gather_all_impl<D>(x, false);
-      return;
-    }
-    for (std::int32_t ci : near_cells_) consider_cell(cells_[ci]);
   } else {
     std::array<std::int32_t, kMaxGridDim> nb;
     nb.fill(0);
@@ -350,8 +335,13 @@ void LocalLinearMap::gather(const double* x) const {
     return;
   }
   std::array<std::int32_t, kMaxGridDim> q;
-  // Auto: small maps are scanned densely (cheaper than any cell bookkeeping below ~512 models).
-  const bool brute = search_ == NeighbourSearch::Brute || (search_ == NeighbourSearch::Auto && n_ < kAutoBruteBelow);
+  // Auto (measured, see docs/online_lga.md): the dense scan of all centres for small maps and
+  // whenever the occupied cells are fewer than the 3^d neighbour cells (the data then fill only
+  // a few cells, most of them near x: e^_c in 6-D); else the 3^d neighbour-cell lookups (f^).
+  // The choice depends on the model population only, so a restored map chooses the same.
+  const bool brute =
+      search_ == NeighbourSearch::Brute ||
+      (search_ == NeighbourSearch::Auto && (n_ < kAutoBruteBelow || cells_.size() <= offsets3_.size()));
   if (!use_grid_ || brute || !cell_of(x, q)) {
     gather_all(x, false);
   } else {

@@ -21,8 +21,11 @@
 //
 // Neighbour lookup and truncation. Centres are kept in a uniform grid (hash of integer cell
 // coordinates) of cell size R = cutoff * r, so all centres within R of x lie in the 3^d cells around
-// x's cell; a query scans those cells (or, while fewer cells are occupied than 3^d, the occupied
-// cells), never all models (NeighbourSearch::Auto; the other modes exist for tests and benchmarks). Only models with ||x - c_k|| <= R contribute. When the nearest centre
+// x's cell; cells whose box is farther than R from x are skipped. NeighbourSearch::Auto looks up
+// those cells once the map has >= 512 models spread over more than 3^d cells (f^: 2,000+ models in
+// ~300 cells); otherwise (few models, or data filling only a few cells, as e^_c in 6-D where the
+// cutoff ball covers much of the data) a dense vectorised scan of all centres is faster (measured:
+// docs/online_lga.md). All modes find the same model set. Only models with ||x - c_k|| <= R contribute. When the nearest centre
 // is within r of x (always so at training inputs, by insertion), every dropped model has a kernel
 // below exp(-(cutoff^2 - 1)) times the largest one (3.4e-4 for the default cutoff 3); when it is not,
 // the map scans all models and keeps those with ||x-c_k||^2 <= d_min^2 + R^2 - r^2, the same
@@ -53,8 +56,8 @@ class LocalLinearMap {
 
   // How contributing models are found. All modes give the same set (tests check it).
   enum class NeighbourSearch : int {
-    Auto = 0,            // dense scan below kAutoBruteBelow models or when the cells near x hold most
-                         // models; else occupied-cell scan while #cells <= 3^d, else 3^d lookups
+    Auto = 0,            // dense scan below kAutoBruteBelow models or while #cells <= 3^d,
+                         // else the 3^d neighbour-cell lookups (the faster choice, measured)
     Brute = 1,           // scan all models (the reference)
     OccupiedCells = 2,   // scan the list of occupied cells, test adjacency
     NeighbourCells = 3,  // hash lookups of the 3^d cells around x's cell
@@ -192,8 +195,7 @@ class LocalLinearMap {
   mutable std::vector<std::int32_t> cand_;
   mutable std::vector<double> z_, phi_, yk_, y_, dx_;
   mutable double cand_d2min_ = 0.0;
-  mutable std::vector<double> d2buf_;
-  mutable std::vector<std::int32_t> near_cells_;  // smallest squared distance among the candidates
+  mutable std::vector<double> d2buf_;  // smallest squared distance among the candidates
   // gather() result cache: the candidates and weights depend only on x and the centres, so a
   // predict followed by an update at the same x (the LGA step) gathers once.
   mutable std::vector<double> cache_x_;
