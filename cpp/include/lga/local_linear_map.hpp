@@ -21,8 +21,11 @@
 //
 // Neighbour lookup and truncation. Centres are kept in a uniform grid (hash of integer cell
 // coordinates) of cell size R = cutoff * r, so all centres within R of x lie in the 3^d cells around
-// x's cell; a query scans those cells (or, while fewer cells are occupied than 3^d, the occupied
-// cells), never all models (NeighbourSearch::Auto; the other modes exist for tests and benchmarks). Only models with ||x - c_k|| <= R contribute. When the nearest centre
+// x's cell; cells whose box is farther than R from x are skipped. NeighbourSearch::Auto looks up
+// those cells once the map has >= 512 models spread over more than 3^d cells (f^: 2,000+ models in
+// ~300 cells); otherwise (few models, or data filling only a few cells, as e^_c in 6-D where the
+// cutoff ball covers much of the data) a dense vectorised scan of all centres is faster (measured:
+// docs/online_lga.md). All modes find the same model set. Only models with ||x - c_k|| <= R contribute. When the nearest centre
 // is within r of x (always so at training inputs, by insertion), every dropped model has a kernel
 // below exp(-(cutoff^2 - 1)) times the largest one (3.4e-4 for the default cutoff 3); when it is not,
 // the map scans all models and keeps those with ||x-c_k||^2 <= d_min^2 + R^2 - r^2, the same
@@ -49,10 +52,12 @@ class ByteWriter;
 class LocalLinearMap {
  public:
   static constexpr int kMaxGridDim = 8;  // above this the grid is not used (all models scanned)
+  static constexpr Index kAutoBruteBelow = 512;  // Auto scans all models below this count
 
   // How contributing models are found. All modes give the same set (tests check it).
   enum class NeighbourSearch : int {
-    Auto = 0,            // occupied-cell scan while #cells <= 3^d, else 3^d neighbour-cell lookups
+    Auto = 0,            // dense scan below kAutoBruteBelow models or while #cells <= 3^d,
+                         // else the 3^d neighbour-cell lookups (the faster choice, measured)
     Brute = 1,           // scan all models (the reference)
     OccupiedCells = 2,   // scan the list of occupied cells, test adjacency
     NeighbourCells = 3,  // hash lookups of the 3^d cells around x's cell
@@ -135,18 +140,28 @@ class LocalLinearMap {
   struct Cell {
     std::array<std::int32_t, kMaxGridDim> coord;
     std::vector<std::int32_t> members;
+    std::vector<double> centres;  // the members' centres, contiguous (members.size() x input_dim)
   };
 
   void check_x(const Eigen::Ref<const Vector>& x, const char* name) const;
   // Fill cand_/phi_ with the contributing models at x and their normalised weights.
   void gather(const double* x) const;
   void gather_all(const double* x, bool exact) const;
+  template <int D>
+  void gather_all_impl(const double* x, bool exact) const;
+  template <int D>
+  void gather_grid_impl(const double* x, const std::array<std::int32_t, kMaxGridDim>& q) const;
+  template <int D, int O>
+  void local_outputs_impl(const double* x) const;
+  template <int D, int O>
+  void step_impl(const double* x, const double* u, double eta);
   void finish_weights() const;
   void local_outputs(const double* x) const;  // yk_ (ncand x dout) and y_
   bool cell_of(const double* x, std::array<std::int32_t, kMaxGridDim>& cell) const;
   std::uint64_t pack(const std::array<std::int32_t, kMaxGridDim>& cell) const;
   void grid_insert(std::int32_t k);
   void rebuild_grid();
+  void transpose_append(Index k);
   void step(const double* x, const double* u, double eta);  // the update on the gathered models
 
   const double* c_ptr(Index k) const { return centres_.data() + k * din_; }
@@ -159,6 +174,8 @@ class LocalLinearMap {
   double r_, cutoff_, inv_r2_, R2_;
   Index n_ = 0;
   std::vector<double> centres_, offsets_, mats_;
+  std::vector<double> centres_t_;  // dimension-major copy of the centres (capacity cap_t_ per dim)
+  Index cap_t_ = 0;
 
   // Spatial grid of cell size R = cutoff * r.
   bool use_grid_;
@@ -177,6 +194,8 @@ class LocalLinearMap {
   // Scratch of the hot path (mutable: evaluation reuses buffers, see the class comment).
   mutable std::vector<std::int32_t> cand_;
   mutable std::vector<double> z_, phi_, yk_, y_, dx_;
+  mutable double cand_d2min_ = 0.0;
+  mutable std::vector<double> d2buf_;  // smallest squared distance among the candidates
   // gather() result cache: the candidates and weights depend only on x and the centres, so a
   // predict followed by an update at the same x (the LGA step) gathers once.
   mutable std::vector<double> cache_x_;
