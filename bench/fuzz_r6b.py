@@ -28,10 +28,13 @@ _count = [0]
 SEED = b"1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224\n"
 
 
-def _check(data: bytes) -> None:
+def _check(data: bytes, skip: bool) -> None:
     with open(_PATH, "wb") as f:
         f.write(data)
-    r = _core.R6BReader([_PATH], batch_size=4, max_reported=3)  # the C++ reader without scipy
+    # the C++ reader without scipy; tiny buffers so that refills, over-long lines and lines across
+    # buffer boundaries are exercised by short inputs
+    r = _core.R6BReader([_PATH], batch_size=4, skip_malformed=skip, max_reported=3, buffer_bytes=4096,
+                        max_line_bytes=96)
     try:
         while (d := r.next_batch()) is not None:
             n = d["timestamps"].shape[0]
@@ -48,16 +51,17 @@ def test_one_input(data: bytes) -> None:
     _count[0] += 1
     fdp = atheris.FuzzedDataProvider(data)
     mode = fdp.ConsumeIntInRange(0, 3)
+    skip = fdp.ConsumeBool()
     body = fdp.ConsumeBytes(fdp.remaining_bytes())
     if mode == 0:
-        _check(body)
+        _check(body, skip)
     elif mode == 1:
-        _check(SEED + body)                              # a valid line, then junk
+        _check(SEED + body, skip)                              # a valid line, then junk
     elif mode == 2:
-        _check(gzip.compress(SEED + body, mtime=0))      # valid gzip around junk text
+        _check(gzip.compress(SEED + body, mtime=0), skip)      # valid gzip around junk text
     else:
         z = gzip.compress(SEED * 3, mtime=0)
-        _check(z[: len(z) * (len(body) % 7 + 1) // 8] + body)  # truncated / corrupt gzip
+        _check(z[: len(z) * (len(body) % 7 + 1) // 8] + body, skip)  # truncated / corrupt gzip
 
 
 def _report() -> None:

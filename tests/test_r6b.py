@@ -189,11 +189,11 @@ def test_exports():
 VALID = "1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224\n"
 
 
-def _read_bytes(tmp_path, data: bytes, name: str):
+def _read_bytes(tmp_path, data: bytes, name: str, **kw):
     p = tmp_path / name
     p.write_bytes(data)
     try:
-        batch, _ = read_r6b(str(p), batch_size=3)
+        batch, _ = read_r6b(str(p), batch_size=3, **kw)
     except ParseError as e:
         assert e.file == str(p) and e.line >= 1
         return None
@@ -215,7 +215,11 @@ def test_fuzz_mutated_lines_only_parse_error(tmp_path, edits, as_gzip):
     for pos, ch in edits:
         b[pos] = ch
     data = gzip.compress(bytes(b)) if as_gzip else bytes(b)
-    batch = _read_bytes(tmp_path, data, "m.gz" if as_gzip else "m.txt")
+    # tiny buffers: refills, lines across buffer ends and over-long lines on short inputs
+    batch = _read_bytes(tmp_path, data, "m.gz" if as_gzip else "m.txt", buffer_bytes=4096, max_line_bytes=120,
+                        skip_malformed=bool(edits) and edits[0][0] % 2 == 0)
+    if batch is not None:  # nothing dropped silently
+        assert len(batch) + batch.reader.n_malformed == batch.reader.n_lines
     if batch is not None:  # whatever parsed is consistent
         assert batch.contexts.shape[1] == 136
         for t in range(len(batch)):

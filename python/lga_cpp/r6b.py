@@ -149,6 +149,8 @@ class R6BReader:
     articles : fixed article vocabulary (list of ``"id-NNNNNN"``; index = column) so that shards
         agree; an article outside it is a malformed line unless ``extend_articles=True``.
         None: indices by first appearance.
+    buffer_bytes, max_line_bytes : read-buffer size (>= 4096) and the longest line accepted (>= 64);
+        a longer line is malformed.
 
     Attributes: ``articles`` (id strings, index = article index, grows while reading without a
     fixed vocabulary), ``n_articles``, ``n_events``, ``n_lines``, ``n_malformed``,
@@ -157,7 +159,8 @@ class R6BReader:
     """
 
     def __init__(self, paths, batch_size: int = 100_000, skip_malformed: bool = False, articles=None,
-                 *, extend_articles: bool = False, max_reported: int = 10, buffer_bytes: int = 1 << 22) -> None:
+                 *, extend_articles: bool = False, max_reported: int = 10, buffer_bytes: int = 1 << 22,
+                 max_line_bytes: int = 1 << 20) -> None:
         if int(batch_size) < 1:
             raise ValueError(f"batch_size must be >= 1, got {batch_size}")
         self.paths = expand_paths(paths)
@@ -166,7 +169,8 @@ class R6BReader:
         self._fixed = None if articles is None else [str(a) for a in articles]
         self._core = _core.R6BReader(self.paths, batch_size=self.batch_size, skip_malformed=self.skip_malformed,
                                      max_reported=int(max_reported), articles=self._fixed or [],
-                                     extend_articles=bool(extend_articles), buffer_bytes=int(buffer_bytes))
+                                     extend_articles=bool(extend_articles), buffer_bytes=int(buffer_bytes),
+                                     max_line_bytes=int(max_line_bytes))
         self._articles: list[str] = list(self._fixed or [])
 
     def __iter__(self) -> Iterator[R6BBatch]:
