@@ -898,9 +898,13 @@ class SaliencyReward:
     Ŝ = GaussianBlur(S, σ = 10, BORDER_CONSTANT); r = max Ŝ / C. `renderer` defaults to SceneRenderer().
     The constructor calls cv::setNumThreads(1) when single_threaded (a process-wide OpenCV setting).
     """
+    def __getstate__(self) -> tuple[typing.Any, int, float, bool, float, bool]:
+        ...
     def __init__(self, renderer: ... = None, levels: typing.SupportsInt | typing.SupportsIndex = 5, sigma: typing.SupportsFloat | typing.SupportsIndex = 10.0, constant_border: bool = True, normaliser: typing.SupportsFloat | typing.SupportsIndex = 0.644, single_threaded: bool = True) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def maps(self) -> dict:
         """
@@ -958,9 +962,13 @@ class SceneRenderer:
     of radius 2.5 px at intensity 0.5, combined by max; object layer: a disk of radius 2.4 px at 1.0;
     image = arm layer + object layer (overlap reaches 1.5). render() returns a float32 copy.
     """
+    def __getstate__(self) -> tuple[typing.Any, int, float, float, float, float, float]:
+        ...
     def __init__(self, arm: PlanarArm = None, size: typing.SupportsInt | typing.SupportsIndex = 48, pixels_per_unit: typing.SupportsFloat | typing.SupportsIndex = 24.0, hand_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.5, object_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.4, arm_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.5, object_intensity: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def render(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], o: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
         """
