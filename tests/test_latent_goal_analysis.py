@@ -355,3 +355,24 @@ def test_bad_inputs_raise_named_errors(rng):
         GoalSpaceProblem(np.eye(2), np.eye(2), np.array([1.0, 0.0]))
     with pytest.raises(ValueError, match="step must be positive"):
         solve_goal_space_paper(GoalSpaceProblem(np.eye(1), np.eye(1), np.ones(1)), step=-1.0)
+
+
+def test_multistart_escapes_a_spurious_stationary_point_of_the_default_start():
+    # A known indefinite instance: from X₀ = D̂ L-BFGS converges to a stationary point that is not the
+    # best; a seeded random start finds a lower E (spec §3: "add 3–5 seeded random SPD starts").
+    rng = np.random.default_rng(4)
+    n = 3
+    G = rng.standard_normal((n, n))
+    A = 3 * (G + G.T) / 2
+    G = rng.standard_normal((n, n))
+    B = 3 * (G + G.T) / 2
+    d = np.sort(rng.uniform(0.2, 2, n))[::-1]
+    P = GoalSpaceProblem(A, B, d)
+    single = solve_goal_space_lbfgs(P, n_starts=1)
+    multi = solve_goal_space_lbfgs(P, n_starts=5, seed=1)
+    assert single["converged"] and single["relative_gradient"] <= 1e-10  # a genuine stationary point
+    assert multi["best_start"] != 0
+    assert multi["objective"] < single["objective"] * (1 - 1e-3)
+    assert multi["start_objectives"][0] == pytest.approx(single["objective"], rel=1e-10)
+    lhs, rhs = P.stationarity(multi["X"])
+    np.testing.assert_allclose(lhs, rhs, atol=1e-8 * np.linalg.norm(rhs))
