@@ -1,0 +1,29 @@
+// The greedy recommendation policy of the news experiment (paper Sec. IV; spec lga_batch.md §5):
+//   π(c_t) = argmax_{a ∈ A(t)} score(c_t, a),
+// batched over visits. A(t) (the pool of visit t) is row t of a CSR matrix of article indices
+// (indptr of length N+1, indices into the columns of the score matrix). Ties go to the lowest
+// article index, whatever the order of the pool row, so the policy is deterministic.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "lga/types.hpp"
+
+namespace lga {
+
+// scores: N×m (row t = the model's score of every article for visit t; NaN is an error).
+// pool_indptr: N+1 non-decreasing offsets starting at 0; pool_indices: article indices in [0, m).
+// Returns the chosen article index per visit. Throws std::invalid_argument for shape mismatch,
+// an empty pool or a non-finite score in a pool, std::out_of_range for an article index outside
+// [0, m).
+IndexVector recommend(const Eigen::Ref<const RowMatrix>& scores, const Eigen::Ref<const IndexVector>& pool_indptr,
+                      const Eigen::Ref<const IndexVector>& pool_indices);
+
+// The same as a boolean match against the displayed articles: out[t] = (π(c_t) == displayed[t]).
+// Used by the replay (nCTR) evaluation; validates as above and that displayed[t] is in pool t.
+Eigen::Matrix<bool, Eigen::Dynamic, 1> recommend_matches(const Eigen::Ref<const RowMatrix>& scores,
+                                                         const Eigen::Ref<const IndexVector>& pool_indptr,
+                                                         const Eigen::Ref<const IndexVector>& pool_indices,
+                                                         const Eigen::Ref<const IndexVector>& displayed);
+
+}  // namespace lga
