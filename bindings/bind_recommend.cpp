@@ -45,6 +45,34 @@ IndexError for an article index outside [0, m).)doc");
 
 Validates as recommend_from_scores and that each displayed article is in its visit's pool
 (ValueError naming the visit otherwise).)doc");
+  m.def(
+      "recommend_linear",
+      [](const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,
+         const DoubleArray& W, const DoubleArray& bias, const Int64Array& pool_indptr,
+         const Int64Array& pool_indices) {
+        auto ci = as_index_vector(context_indptr, "context_indptr");
+        auto cj = as_index_vector(context_indices, "context_indices");
+        auto cd = as_vector(context_data, "context_data");
+        auto w = as_matrix(W, "W");
+        auto b = as_vector(bias, "bias");
+        auto p = as_index_vector(pool_indptr, "pool_indptr");
+        auto i = as_index_vector(pool_indices, "pool_indices");
+        lga::IndexVector out;
+        {
+          py::gil_scoped_release release;
+          out = lga::recommend_linear(ci, cj, cd, w, b, p, i);
+        }
+        return py::array_t<std::int64_t>(out.size(), out.data());
+      },
+      py::arg("context_indptr"), py::arg("context_indices"), py::arg("context_data"), py::arg("W"), py::arg("bias"),
+      py::arg("pool_indptr"), py::arg("pool_indices"),
+      R"doc(Greedy policy of an affine score, without an N×m score matrix:
+π(c_t) = argmax_{a ∈ A(t)} ψc(t)ᵀ W[:, a] + bias[a], ties to the lowest article index.
+
+Contexts ψc as CSR (context_indptr (N+1,), context_indices, context_data: same length as the
+indices or empty for binary ones); W (p, m); bias (m,); pools as CSR of article indices.
+Returns an int64 array of N article indices. ValueError for inconsistent shapes, an empty pool
+or non-finite inputs; IndexError for a feature or article index out of range.)doc");
 }
 
 }  // namespace lga_py

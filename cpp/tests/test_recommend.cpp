@@ -98,3 +98,74 @@ TEST(RecommendMatches, MatchesAndDisplayedNotInPool) {
   }
   EXPECT_THROW(lga::recommend_matches(s, iv({0, 2, 4}), iv({0, 1, 0, 2}), iv({1})), std::invalid_argument);
 }
+
+TEST(RecommendLinear, AgreesWithDenseScoresAndRecommend) {
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const lga::Index n = 60, p = 7, m = 9;
+  lga::RowMatrix W(p, m);
+  lga::Vector bias(m);
+  for (lga::Index i = 0; i < p; ++i)
+    for (lga::Index a = 0; a < m; ++a) W(i, a) = u(gen);
+  for (lga::Index a = 0; a < m; ++a) bias(a) = u(gen);
+  std::vector<std::int64_t> ci{0}, cj, pi{0}, pj;
+  std::vector<double> cd;
+  lga::RowMatrix X = lga::RowMatrix::Zero(n, p);
+  for (lga::Index t = 0; t < n; ++t) {
+    for (lga::Index j = 0; j < p; ++j)
+      if (u(gen) > 0.2) {
+        cj.push_back(j);
+        cd.push_back(u(gen));
+        X(t, j) = cd.back();
+      }
+    ci.push_back(static_cast<std::int64_t>(cj.size()));
+    for (lga::Index a = 0; a < m; ++a)
+      if (u(gen) > 0.0 || a == t % m) pj.push_back(a);
+    pi.push_back(static_cast<std::int64_t>(pj.size()));
+  }
+  auto vec = [](const std::vector<std::int64_t>& v) {
+    return lga::IndexVector(Eigen::Map<const lga::IndexVector>(v.data(), static_cast<lga::Index>(v.size())));
+  };
+  lga::Vector data = Eigen::Map<const lga::Vector>(cd.data(), static_cast<lga::Index>(cd.size()));
+  lga::RowMatrix S = X * W;
+  S.rowwise() += bias.transpose();
+  auto expected = lga::recommend(S, vec(pi), vec(pj));
+  auto got = lga::recommend_linear(vec(ci), vec(cj), data, W, bias, vec(pi), vec(pj));
+  ASSERT_EQ(got.size(), n);
+  for (lga::Index t = 0; t < n; ++t) EXPECT_EQ(got(t), expected(t)) << "visit " << t;
+  // Binary contexts (empty data) = all stored values 1.
+  lga::RowMatrix Xb = (X.array() != 0.0).cast<double>().matrix();
+  lga::RowMatrix Sb = Xb * W;
+  Sb.rowwise() += bias.transpose();
+  auto eb = lga::recommend(Sb, vec(pi), vec(pj));
+  auto gb = lga::recommend_linear(vec(ci), vec(cj), lga::Vector(), W, bias, vec(pi), vec(pj));
+  for (lga::Index t = 0; t < n; ++t) EXPECT_EQ(gb(t), eb(t)) << "visit " << t;
+}
+
+TEST(RecommendLinear, TiesToLowestIndexAndBadInputs) {
+  lga::RowMatrix W = lga::RowMatrix::Zero(2, 4);
+  lga::Vector bias = lga::Vector::Zero(4);
+  // Two visits, contexts {0} and {1}; all scores tie -> lowest index of the pool.
+  auto got = lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 2, 5}), iv({3, 1, 2, 0, 3}));
+  EXPECT_EQ(got(0), 1);
+  EXPECT_EQ(got(1), 0);
+  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 2}), lga::Vector(), W, bias, iv({0, 2, 5}),
+                                     iv({3, 1, 2, 0, 3})),
+               std::out_of_range);  // feature 2 outside [0, 2)
+  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 2, 2}), iv({3, 1})),
+               std::invalid_argument);  // empty pool
+  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 1, 2}), iv({3, 4})),
+               std::out_of_range);  // article 4 outside [0, 4)
+  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector::Ones(3), W, bias, iv({0, 1, 2}),
+                                     iv({3, 1})),
+               std::invalid_argument);  // data length
+  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), W, lga::Vector::Zero(3), iv({0, 1, 2}),
+                                     iv({3, 1})),
+               std::invalid_argument);  // bias length
+  lga::RowMatrix Wn = W;
+  Wn(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), Wn, bias, iv({0, 1, 2}), iv({3, 1})),
+               std::invalid_argument);
+  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 3}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 1, 2}), iv({3, 1})),
+               std::invalid_argument);  // indptr[-1] != nnz
+}

@@ -26,4 +26,18 @@ Eigen::Matrix<bool, Eigen::Dynamic, 1> recommend_matches(const Eigen::Ref<const 
                                                          const Eigen::Ref<const IndexVector>& pool_indices,
                                                          const Eigen::Ref<const IndexVector>& displayed);
 
+// The greedy policy of a model whose score is affine in the context features (every model of the
+// news experiment with one-hot actions: LGA r̂_n, LGA without ê_a, BLR-SVD, PCA&QR, PCA&BLR,
+// popularity): score(c_t, a) = ψc(t)ᵀ W[:, a] + bias[a], computed only for what the policy needs
+// (no N×m score matrix). ψc(t) is row t of a CSR matrix (indptr N+1, column indices in
+// [0, p), values `data` of the same length as indices, or empty for a binary matrix of ones).
+// W: p×m, bias: m. Returns π(c_t) per visit, ties to the lowest article index. Validation as in
+// recommend(); additionally std::out_of_range for a context column outside [0, p) and
+// std::invalid_argument for non-finite W, bias or data.
+IndexVector recommend_linear(const Eigen::Ref<const IndexVector>& context_indptr,
+                             const Eigen::Ref<const IndexVector>& context_indices,
+                             const Eigen::Ref<const Vector>& context_data, const Eigen::Ref<const RowMatrix>& W,
+                             const Eigen::Ref<const Vector>& bias, const Eigen::Ref<const IndexVector>& pool_indptr,
+                             const Eigen::Ref<const IndexVector>& pool_indices);
+
 }  // namespace lga
