@@ -10,8 +10,10 @@ from __future__ import annotations
 from . import _core
 from .exceptions import NotFittedError, ParseError
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
+from .recommend import ClickLog, RecommenderMethods, model_recommend, nctr
 
 __version__ = _core.__version__
 
 __all__ = ["NotFittedError", "ParseError", "__version__",
-           "R6BBatch", "R6BReader", "n_features", "read_r6b"]
+           "R6BBatch", "R6BReader", "n_features", "read_r6b",
+           "ClickLog", "RecommenderMethods", "model_recommend", "nctr"]

@@ -1,0 +1,57 @@
+"""The one place where the news experiment calls the reward regressions and LGA of the core
+(branches `batch` and `lga`): statistics, exact/paper solves, gauges, the decomposition."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+SOLVERS = ("exact", "paper")
+GAUGES = ("ranking", "minimum-norm")
+DEFAULT_GAUGE = "ranking"
+
+
+def check_solver(solver: str) -> str:
+    if solver not in SOLVERS:
+        raise ValueError(f"unknown solver {solver!r}: choose from {SOLVERS}")
+    return solver
+
+
+def check_gauge(gauge: str) -> str:
+    if gauge not in GAUGES:
+        raise ValueError(f"unknown gauge {gauge!r}: choose from {GAUGES}")
+    return gauge
+
+
+def statistics(kind: str, contexts, actions, rewards, n_actions: int):
+    """Sufficient statistics of the `kind` ("quadratic" or "bilinear") regression of the rewards on
+    (ψc = contexts (CSR or dense), ψa = e_actions)."""
+    from .. import RewardStatistics
+
+    return RewardStatistics.from_events(kind, contexts, np.asarray(actions, dtype=np.int64),
+                                        np.asarray(rewards, dtype=np.float64), n_actions)
+
+
+def merge(a, b):
+    return a.merge(b)
+
+
+def fit_quadratic(stats, solver: str = "exact", gauge: str = DEFAULT_GAUGE, ridge=None):
+    from .. import QuadraticRewardRegressor
+
+    kw = {} if ridge is None else {"ridge": ridge}
+    return QuadraticRewardRegressor(solver=solver, gauge=gauge, **kw).fit_statistics(stats)
+
+
+def fit_bilinear(stats, solver: str = "exact", ridge=None):
+    from .. import BilinearRewardRegressor
+
+    kw = {} if ridge is None else {"ridge": ridge}
+    return BilinearRewardRegressor(solver=solver, **kw).fit_statistics(stats)
+
+
+def fit_lga(K, n_context_features: int, n: int, norm: str = "squared-frobenius", solver: str = "lbfgs",
+            seed: int = 0):
+    from .. import LatentGoalAnalysis
+
+    return LatentGoalAnalysis(n_components=n, norm=norm, solver=solver).fit(np.asarray(K), n_context_features)

@@ -1,0 +1,125 @@
+"""Offline evaluation of recommendation policies by replay (paper Sec. IV; spec recommender.md).
+
+Under uniform logging (a_t drawn uniformly from the pool A(t)) the replay estimator is unbiased.
+The figure of the paper is the click lift over the random policy,
+
+    nCTR = |{t : r_t = 1 and a_t = π(c_t)}| / Σ_t r_t / |A(t)|,
+
+i.e. the matched clicks divided by the expected matched clicks of the uniform random policy (which
+therefore scores 1). Confidence interval: the delta method for the ratio of the two sums,
+X_t = r_t·1[a_t = π(c_t)], Y_t = r_t / |A(t)|, R = ΣX / ΣY,
+Var(R) ≈ Σ_t (X_t − R·Y_t)² / (ΣY)², CI = R ± z·√Var (z = 1.96 for 95%). It treats visits as
+independent draws, like a bootstrap over events, at no cost.
+
+Protocols: "in-sample" (the paper: fit and score the same log) and "held-out" (fit on the first
+`fit_fraction` of the time-ordered log, score on the rest).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Tuple
+
+import numpy as np
+
+from .. import _core
+from .log import ClickLog
+
+PROTOCOLS = ("in-sample", "held-out")
+
+
+@dataclass(frozen=True)
+class NCTR:
+    """nCTR with its confidence interval and the counts it comes from."""
+
+    nctr: float
+    ci_low: float
+    ci_high: float
+    matched_clicks: int
+    expected_random_clicks: float
+    n_events: int
+
+    def as_dict(self) -> dict:
+        return {"nctr": self.nctr, "ci_low": self.ci_low, "ci_high": self.ci_high,
+                "matched_clicks": self.matched_clicks, "expected_random_clicks": self.expected_random_clicks,
+                "n_events": self.n_events}
+
+
+def nctr(chosen, displayed, clicks, pool_sizes, z: float = 1.959963984540054) -> NCTR:
+    """nCTR of the policy that chose `chosen[t]` at visit t (replay against `displayed`, `clicks`),
+    with a delta-method confidence interval (z = 1.96: 95%)."""
+    chosen = np.asarray(chosen)
+    displayed = np.asarray(displayed)
+    clicks = np.asarray(clicks, dtype=np.float64)
+    pool_sizes = np.asarray(pool_sizes, dtype=np.float64)
+    n = displayed.shape[0]
+    for name, arr in (("chosen", chosen), ("clicks", clicks), ("pool_sizes", pool_sizes)):
+        if arr.shape != (n,):
+            raise ValueError(f"{name} must have the length of displayed ({n}), got shape {arr.shape}")
+    if n == 0:
+        raise ValueError("nctr needs at least one visit, got 0")
+    if np.any(pool_sizes < 1):
+        raise ValueError("pool_sizes must be >= 1 (every visit has a non-empty pool)")
+    x = clicks * (chosen == displayed)  # X_t = r_t·1[a_t = π(c_t)]
+    y = clicks / pool_sizes  # Y_t = r_t / |A(t)|
+    sy = float(y.sum())
+    if sy <= 0:
+        raise ValueError("nctr is undefined on a log without clicks (Σ r_t = 0)")
+    r = float(x.sum()) / sy
+    half = z * float(np.sqrt(np.sum((x - r * y) ** 2))) / sy
+    return NCTR(r, r - half, r + half, int(x.sum()), sy, n)
+
+
+def log_nctr(log: ClickLog, chosen) -> NCTR:
+    """nCTR of `chosen` (one article per visit) on `log`."""
+    return nctr(chosen, log.displayed, log.clicks, log.pool_sizes)
+
+
+def split_log(log: ClickLog, protocol: str = "held-out", fit_fraction: float = 2.0 / 3.0) -> Tuple[ClickLog, ClickLog]:
+    """(fit part, evaluation part) of a protocol. "in-sample": both are the whole log.
+    "held-out": the log ordered by time (stable), the first `fit_fraction` of the visits to fit,
+    the rest to evaluate."""
+    if protocol not in PROTOCOLS:
+        raise ValueError(f"protocol must be one of {PROTOCOLS}, got {protocol!r}")
+    if protocol == "in-sample":
+        return log, log
+    if not 0.0 < fit_fraction < 1.0:
+        raise ValueError(f"fit_fraction must be in (0, 1), got {fit_fraction!r}")
+    order = np.argsort(log.timestamps, kind="stable")
+    k = int(round(fit_fraction * len(log)))
+    if k < 1 or k >= len(log):
+        raise ValueError(f"fit_fraction = {fit_fraction} leaves an empty part of a log of {len(log)} visits")
+    if np.all(order == np.arange(len(log))):  # already time-ordered (the R6B files are): no copies of rows
+        return log.subset(np.arange(k)), log.subset(np.arange(k, len(log)))
+    return log.subset(order[:k]), log.subset(order[k:])
+
+
+def random_policy(log: ClickLog, seed: int = 0) -> np.ndarray:
+    """The uniform random policy: an article drawn uniformly from each pool (seeded)."""
+    rng = np.random.default_rng(seed)
+    sizes = log.pool_sizes
+    pick = np.minimum((rng.random(len(log)) * sizes).astype(np.int64), sizes - 1)
+    return log.pool_indices[log.pool_indptr[:-1] + pick]
+
+
+def model_recommend(scores_or_model, pool_indptr, pool_indices, contexts=None) -> np.ndarray:
+    """π(c_t) = argmax over the pool A(t) of the score, batched in C++ (ties to the lowest index).
+
+    `scores_or_model` is either an (N, m) score matrix, or a fitted policy with an affine score
+    (an object with ``W_`` (p', m) and ``bias_`` (m,), e.g. :class:`AffinePolicy`), in which case
+    `contexts` (an (N, p') CSR matrix) is required and no N×m matrix is formed."""
+    pool_indptr = np.ascontiguousarray(pool_indptr, dtype=np.int64)
+    pool_indices = np.ascontiguousarray(pool_indices, dtype=np.int64)
+    if hasattr(scores_or_model, "W_") and hasattr(scores_or_model, "bias_"):
+        if contexts is None:
+            raise ValueError("contexts are required to recommend from a fitted model (got contexts=None)")
+        import scipy.sparse as sp
+
+        c = sp.csr_matrix(contexts)
+        data = c.data if not np.all(c.data == 1.0) else np.empty(0)
+        return _core.recommend_linear(c.indptr, c.indices, data, scores_or_model.W_, scores_or_model.bias_,
+                                      pool_indptr, pool_indices)
+    scores = np.asarray(scores_or_model, dtype=np.float64)
+    if scores.ndim != 2:
+        raise ValueError(f"scores must be an (N, m) matrix or a fitted policy, got an array of shape {scores.shape}")
+    return _core.recommend_from_scores(scores, pool_indptr, pool_indices)

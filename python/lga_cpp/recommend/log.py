@@ -1,0 +1,115 @@
+"""An in-memory click log of the news experiment (paper Sec. IV) as flat arrays.
+
+Visit t: timestamp, context ψc(t) (row t of a binary CSR matrix, column k-1 = R6B feature id k,
+column 0 = the constant feature 1), displayed article a_t, click r_t ∈ {0, 1}, pool A(t) (row t
+of a CSR matrix of article indices). Article indices are shared by every part of one log (the
+reader's vocabulary), so a model fitted on one part scores the other.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Iterable, Optional, Sequence
+
+import numpy as np
+import scipy.sparse as sp
+
+
+@dataclass
+class ClickLog:
+    timestamps: np.ndarray  # (N,) int64, unix seconds
+    displayed: np.ndarray  # (N,) int64 article index a_t
+    clicks: np.ndarray  # (N,) float64 r_t ∈ {0, 1}
+    contexts: sp.csr_matrix  # (N, p') binary ψc
+    pool_indptr: np.ndarray  # (N+1,) int64
+    pool_indices: np.ndarray  # int64 article indices
+    n_articles: int
+    article_names: list = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.timestamps = np.ascontiguousarray(self.timestamps, dtype=np.int64)
+        self.displayed = np.ascontiguousarray(self.displayed, dtype=np.int64)
+        self.clicks = np.ascontiguousarray(self.clicks, dtype=np.float64)
+        self.pool_indptr = np.ascontiguousarray(self.pool_indptr, dtype=np.int64)
+        self.pool_indices = np.ascontiguousarray(self.pool_indices, dtype=np.int64)
+        self.contexts = sp.csr_matrix(self.contexts)
+        n = self.timestamps.shape[0]
+        for name in ("displayed", "clicks"):
+            if getattr(self, name).shape != (n,):
+                raise ValueError(f"{name} must have length len(timestamps) = {n}, got shape {getattr(self, name).shape}")
+        if self.contexts.shape[0] != n:
+            raise ValueError(f"contexts must have {n} rows (one per visit), got {self.contexts.shape[0]}")
+        if self.pool_indptr.shape != (n + 1,):
+            raise ValueError(f"pool_indptr must have length N+1 = {n + 1}, got {self.pool_indptr.shape[0]}")
+        if n and (self.pool_indptr[0] != 0 or self.pool_indptr[-1] != self.pool_indices.shape[0]):
+            raise ValueError("pool_indptr must start at 0 and end at len(pool_indices)")
+        sizes = np.diff(self.pool_indptr)
+        if np.any(sizes <= 0):
+            t = int(np.flatnonzero(sizes <= 0)[0])
+            raise ValueError(f"pools must not be empty: the pool of visit {t} has {int(sizes[t])} articles")
+        if not np.all((self.clicks == 0) | (self.clicks == 1)):
+            raise ValueError("clicks must be 0 or 1")
+        if self.n_articles < 1:
+            raise ValueError(f"n_articles must be >= 1, got {self.n_articles}")
+        for name, arr in (("displayed", self.displayed), ("pool_indices", self.pool_indices)):
+            if arr.size and (arr.min() < 0 or arr.max() >= self.n_articles):
+                raise ValueError(f"{name} must hold article indices in [0, {self.n_articles})")
+
+    def __len__(self) -> int:
+        return int(self.timestamps.shape[0])
+
+    @property
+    def pool_sizes(self) -> np.ndarray:
+        """|A(t)| per visit."""
+        return np.diff(self.pool_indptr)
+
+    @property
+    def n_features(self) -> int:
+        return int(self.contexts.shape[1])
+
+    def subset(self, rows: np.ndarray) -> "ClickLog":
+        """The visits `rows` (indices, in the given order) as a new log with the same vocabulary."""
+        rows = np.asarray(rows, dtype=np.int64)
+        sizes = self.pool_sizes[rows]
+        indptr = np.zeros(rows.shape[0] + 1, dtype=np.int64)
+        np.cumsum(sizes, out=indptr[1:])
+        starts = self.pool_indptr[rows]
+        take = np.repeat(starts - indptr[:-1], sizes) + np.arange(indptr[-1], dtype=np.int64)
+        return ClickLog(self.timestamps[rows], self.displayed[rows], self.clicks[rows], self.contexts[rows],
+                        indptr, self.pool_indices[take], self.n_articles, list(self.article_names))
+
+    def pool_mask(self) -> sp.csr_matrix:
+        """The pools as a binary N×m CSR matrix (row t = indicator of A(t))."""
+        data = np.ones(self.pool_indices.shape[0])
+        return sp.csr_matrix((data, self.pool_indices, self.pool_indptr), shape=(len(self), self.n_articles))
+
+
+def concatenate(logs: Sequence[ClickLog]) -> ClickLog:
+    """Concatenate logs that share one article vocabulary (in the given order)."""
+    if not logs:
+        raise ValueError("logs must not be empty")
+    m = max(lg.n_articles for lg in logs)
+    names = max((lg.article_names for lg in logs), key=len)
+    offsets = np.cumsum([0] + [lg.pool_indices.shape[0] for lg in logs])
+    indptr = np.concatenate([[0]] + [lg.pool_indptr[1:] + off for lg, off in zip(logs, offsets[:-1])])
+    return ClickLog(np.concatenate([lg.timestamps for lg in logs]), np.concatenate([lg.displayed for lg in logs]),
+                    np.concatenate([lg.clicks for lg in logs]), sp.vstack([lg.contexts for lg in logs], format="csr"),
+                    indptr, np.concatenate([lg.pool_indices for lg in logs]), m, list(names))
+
+
+def log_from_batch(batch, articles=None) -> ClickLog:
+    """A ClickLog from an :class:`lga_cpp.R6BBatch` (read_r6b)."""
+    names = list(articles if articles is not None else getattr(batch, "articles", []))
+    m = int(max(batch.n_articles, len(names)))
+    return ClickLog(batch.timestamps, batch.displayed, batch.clicks, batch.contexts, batch.pool_indptr,
+                    batch.pool_indices, m, names)
+
+
+def read_log(paths, skip_malformed: bool = False, articles=None) -> ClickLog:
+    """Read R6B files into one ClickLog (see :func:`lga_cpp.read_r6b`)."""
+    from ..r6b import read_r6b
+
+    batch, names = read_r6b(paths, skip_malformed=skip_malformed, articles=articles)
+    log = log_from_batch(batch, names)
+    log.n_malformed = int(batch.reader.n_malformed)
+    return log

@@ -1,0 +1,343 @@
+"""The methods of the news experiment (paper Fig. 3), each for n = 0 … N components.
+
+Every method here has one-hot actions ψa = e_a and a score that is affine in the context features,
+score(c, a) = ψcᵀ W[:, a] + bias[a] (terms constant over the actions are dropped: they cannot change
+an argmax). That is what makes serving cheap and what :func:`model_recommend` evaluates in C++
+without forming an N×m score matrix.
+
+- ``lga``: quadratic regression K = [[Kcc, Kca], [Kcaᵀ, Kaa]] fitted once, then LGA with n
+  components; policy π(c) = argmax_a r̂_n(c, a). For one-hot actions (spec lga_batch.md §2, fact 2)
+  r̂_n = ψcᵀKccψc + 2ψcᵀHᵀM e_a − ‖M e_a‖² + Ra[a,a] = const + 2ψcᵀU'S'V'ᵀe_a + Kaa[a,a]:
+  W = 2HᵀM, bias = diag(Ra) − ‖M e_a‖² (= diag Kaa; independent of v, s).
+- ``lga-no-cost``: drop the action cost ê_a = ψaᵀRaψa, i.e. π(c) = argmax −‖ĥ(c) − f̂(a)‖²
+  = argmin_a ‖Hψc − M e_a‖ (the context cost ê_c is constant over a). What remains:
+  W = 2HᵀM (the same goal/outcome alignment) and bias = −‖M e_a‖² (the outcome's squared length,
+  which depends on v, s) instead of Kaa[a,a].
+- ``blr-svd``: bilinear regression r = ψcᵀBψa; the constant feature's row B[0, :] is the per-action
+  bias and is kept exactly (never truncated); the SVD truncation to rank n acts on the remaining
+  rows B[1:, :] (so n = 0 is the per-article bias alone, a context-free policy).
+- ``pca-qr`` / ``pca-blr``: PCA of the contexts with the constant feature set aside, x = [1; Wᵀ(ψc − μ)]
+  (W: the first n principal axes, sklearn PCA, covariance eigen-solver, sparse input), then the
+  quadratic or bilinear regression on (x, e_a); mapped back to ψc-space for serving.
+- ``popularity`` (best context-free): argmax of the per-article CTR on the fit part (articles never
+  displayed there get the overall CTR of the fit part).
+- ``random`` (in evaluation.py) and ``oracle`` (true click probabilities of the simulator).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+
+import numpy as np
+import scipy.sparse as sp
+from sklearn.base import BaseEstimator
+
+from . import _regression as reg
+from .evaluation import model_recommend
+from .log import ClickLog
+
+METHODS = ("lga", "lga-no-cost", "blr-svd", "pca-qr", "pca-blr")
+REFERENCES = ("random", "popularity", "oracle")
+LGA_METHODS = ("lga", "lga-no-cost")
+
+
+@dataclass
+class AffinePolicy:
+    """A fitted greedy policy with the score ψcᵀ W_[:, a] + bias_[a] (one-hot actions)."""
+
+    method: str
+    n: int
+    W_: np.ndarray  # (p', m)
+    bias_: np.ndarray  # (m,)
+    gauge: Optional[str] = None
+    solver: Optional[str] = None
+    info: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.W_ = np.ascontiguousarray(self.W_, dtype=np.float64)
+        self.bias_ = np.ascontiguousarray(self.bias_, dtype=np.float64).reshape(-1)
+
+    def scores(self, contexts) -> np.ndarray:
+        """(N, m) scores (up to per-visit constants)."""
+        return np.asarray(sp.csr_matrix(contexts) @ self.W_) + self.bias_
+
+    def recommend(self, contexts, pool_indptr, pool_indices) -> np.ndarray:
+        return model_recommend(self, pool_indptr, pool_indices, contexts=contexts)
+
+
+def check_methods(methods: Iterable[str]) -> Tuple[str, ...]:
+    methods = tuple(methods)
+    for m in methods:
+        if m not in METHODS:
+            raise ValueError(f"unknown method {m!r}: choose from {METHODS}")
+    if not methods:
+        raise ValueError("methods must name at least one method")
+    return methods
+
+
+def _components(n_components) -> List[int]:
+    if np.isscalar(n_components):
+        n_max = int(n_components)
+        if n_max < 0:
+            raise ValueError(f"n_components must be >= 0, got {n_components!r}")
+        return list(range(n_max + 1))
+    ns = sorted({int(n) for n in n_components})
+    if not ns or ns[0] < 0:
+        raise ValueError(f"n_components must be a non-negative int or a non-empty list of them, got {n_components!r}")
+    return ns
+
+
+def constant_column(contexts: sp.csr_matrix, constant_feature: int) -> None:
+    """Check that column `constant_feature` is the constant 1 of every visit (R6B feature 1)."""
+    col = contexts[:, constant_feature]
+    if col.nnz != contexts.shape[0] or not np.all(col.data == 1.0):
+        raise ValueError(f"context column {constant_feature} must be the constant feature (1 on every visit); "
+                         f"it is non-zero on {col.nnz} of {contexts.shape[0]} visits")
+
+
+def lga_affine(model, Kaa_diag: np.ndarray, with_action_cost: bool) -> Tuple[np.ndarray, np.ndarray]:
+    """(W, bias) of a fitted LatentGoalAnalysis for one-hot actions (see the module doc)."""
+    H = np.asarray(model.H_)  # goal-detection matrix (n×p')
+    M = np.asarray(model.M_)  # outcome matrix (n×m')
+    W = 2.0 * H.T @ M  # 2HᵀM = 2U'S'V'ᵀ
+    outcome_sq = np.sum(M * M, axis=0)  # ‖f̂(a)‖² = ‖M e_a‖²
+    if with_action_cost:
+        bias = np.diag(np.asarray(model.Ra_)) - outcome_sq  # ê_a − ‖f̂(a)‖² = Kaa[a,a]
+    else:
+        bias = -outcome_sq
+    return W, bias
+
+
+def blr_svd_affine(B: np.ndarray, n: int, constant_feature: int = 0) -> Tuple[np.ndarray, np.ndarray]:
+    """(W, bias) of BLR-SVD: bias = B[constant, :] (kept), the other rows truncated to rank n."""
+    B = np.asarray(B, dtype=np.float64)
+    rest = np.delete(np.arange(B.shape[0]), constant_feature)
+    bias = B[constant_feature].copy()
+    W = np.zeros_like(B)
+    if n > 0:
+        U, s, Vt = np.linalg.svd(B[rest], full_matrices=False)
+        k = min(n, s.shape[0])
+        W[rest] = (U[:, :k] * s[:k]) @ Vt[:k]
+    return W, bias
+
+
+def popularity_affine(log: ClickLog) -> Tuple[np.ndarray, np.ndarray]:
+    """Per-article CTR on `log` (unseen articles: the overall CTR), as a context-free policy."""
+    m = log.n_articles
+    shows = np.bincount(log.displayed, minlength=m).astype(np.float64)
+    clicks = np.bincount(log.displayed, weights=log.clicks, minlength=m)
+    overall = float(log.clicks.mean()) if len(log) else 0.0
+    ctr = np.where(shows > 0, clicks / np.maximum(shows, 1.0), overall)
+    return np.zeros((log.n_features, m)), ctr
+
+
+class RecommenderMethods(BaseEstimator):
+    """Fit every method of Fig. 3 for every n on one click log (fit K once, reuse it for all n).
+
+    Parameters: n_components (N: n = 0..N, or a list of n), methods, solvers (regression solvers,
+    "exact" default, "paper" optional), gauges (of the quadratic regression, used by LGA; the
+    other methods' predictions do not depend on it), ridge, lga_norm / lga_solver (LGA's search for
+    v, s), constant_feature (the context column that is 1 on every visit), random_state.
+
+    After fit: ``policies_`` {(method, gauge, solver, n): AffinePolicy}, ``popularity_``,
+    ``ranks_`` {(gauge, solver): rank of Kca}, ``skipped_`` (n beyond a rank), ``timings_``.
+    """
+
+    def __init__(self, n_components=20, methods=METHODS, solvers=("exact",), gauges=None, ridge=None,
+                 lga_norm="squared-frobenius", lga_solver="lbfgs", constant_feature=0, random_state=0,
+                 progress=False):
+        self.n_components = n_components
+        self.methods = methods
+        self.solvers = solvers
+        self.gauges = gauges
+        self.ridge = ridge
+        self.lga_norm = lga_norm
+        self.lga_solver = lga_solver
+        self.constant_feature = constant_feature
+        self.random_state = random_state
+        self.progress = progress
+
+    def fit(self, log: ClickLog, statistics=None):
+        methods = check_methods(self.methods)
+        ns = _components(self.n_components)
+        solvers = tuple(self.solvers)
+        for s in solvers:
+            reg.check_solver(s)
+        gauges = tuple(self.gauges) if self.gauges is not None else reg.GAUGES
+        for g in gauges:
+            reg.check_gauge(g)
+        if len(log) == 0:
+            raise ValueError("cannot fit on an empty log")
+        X = log.contexts
+        constant_column(X, self.constant_feature)
+        p, m = X.shape[1], log.n_articles
+        timings: Dict[str, float] = {}
+        self.policies_: Dict[tuple, AffinePolicy] = {}
+        self.ranks_: Dict[tuple, int] = {}
+        self.skipped_: List[tuple] = []
+        self.models_: Dict[tuple, object] = {}
+        bar = _bar(self.progress, total=self._n_steps(methods, ns, solvers, gauges), desc="fitting")
+
+        W0, b0 = popularity_affine(log)
+        self.popularity_ = AffinePolicy("popularity", 0, W0, b0)
+
+        need_q = any(mm in LGA_METHODS for mm in methods)
+        need_b = "blr-svd" in methods
+        t0 = time.perf_counter()
+        if need_q or need_b:
+            if statistics is None:
+                statistics = {}
+                if need_q:
+                    statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
+                if need_b:
+                    statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
+        self.statistics_ = statistics
+        timings["statistics"] = time.perf_counter() - t0
+
+        if need_q:
+            for solver in solvers:
+                for gauge in gauges:
+                    t0 = time.perf_counter()
+                    q = reg.fit_quadratic(statistics["quadratic"], solver=solver, gauge=gauge, ridge=self.ridge)
+                    timings[f"quadratic[{solver},{gauge}]"] = time.perf_counter() - t0
+                    self.models_[("quadratic", gauge, solver)] = q
+                    K = np.asarray(q.K_)
+                    Kaa_diag = np.diag(K)[p:]
+                    rank = _rank(K[:p, p:])
+                    self.ranks_[(gauge, solver)] = rank
+                    t0 = time.perf_counter()
+                    for n in ns:
+                        if n > rank:
+                            self.skipped_.append(("lga", gauge, solver, n, f"n > rank(Kca) = {rank}"))
+                            bar.update(1)
+                            continue
+                        lga = reg.fit_lga(K, p, n, norm=self.lga_norm, solver=self.lga_solver,
+                                          seed=self.random_state)
+                        for mm in LGA_METHODS:
+                            if mm in methods:
+                                W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
+                                self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, W, b, gauge, solver)
+                        bar.update(1)
+                    timings[f"lga[{solver},{gauge}]"] = time.perf_counter() - t0
+
+        if need_b:
+            for solver in solvers:
+                t0 = time.perf_counter()
+                bl = reg.fit_bilinear(statistics["bilinear"], solver=solver, ridge=self.ridge)
+                self.models_[("bilinear", None, solver)] = bl
+                B = np.asarray(bl.B_)
+                for n in ns:
+                    W, b = blr_svd_affine(B, n, self.constant_feature)
+                    self.policies_[("blr-svd", None, solver, n)] = AffinePolicy("blr-svd", n, W, b, None, solver)
+                    bar.update(1)
+                timings[f"blr-svd[{solver}]"] = time.perf_counter() - t0
+
+        pca_methods = [mm for mm in ("pca-qr", "pca-blr") if mm in methods]
+        if pca_methods:
+            self._fit_pca(log, ns, solvers, pca_methods, timings, bar)
+        bar.close()
+        self.timings_ = timings
+        self.n_features_in_ = p
+        self.n_articles_ = m
+        return self
+
+    def _n_steps(self, methods, ns, solvers, gauges) -> int:
+        k = 0
+        if any(mm in LGA_METHODS for mm in methods):
+            k += len(ns) * len(solvers) * len(gauges)
+        k += len(ns) * len(solvers) * sum(mm in methods for mm in ("blr-svd", "pca-qr", "pca-blr"))
+        return k
+
+    def _fit_pca(self, log: ClickLog, ns, solvers, pca_methods, timings, bar) -> None:
+        from sklearn.decomposition import PCA
+
+        X = log.contexts
+        p, m = X.shape[1], log.n_articles
+        c = self.constant_feature
+        rest = np.delete(np.arange(p), c)
+        Xr = X[:, rest].tocsr()  # ψc with the constant feature set aside
+        n_max = min(max(ns), Xr.shape[1], max(len(log) - 1, 0))
+        t0 = time.perf_counter()
+        if n_max > 0:
+            pca = PCA(n_components=n_max, svd_solver="covariance_eigh", random_state=self.random_state).fit(Xr)
+            axes, mu = pca.components_.T, pca.mean_  # W (p'−1 × n_max), μ
+        else:
+            axes, mu = np.zeros((Xr.shape[1], 0)), np.asarray(Xr.mean(axis=0)).ravel()
+        self.pca_axes_, self.pca_mean_ = axes, mu
+        centred = np.asarray(Xr @ axes) - mu @ axes  # Wᵀ(ψc − μ) for all n_max axes
+        timings["pca"] = time.perf_counter() - t0
+        for mm in pca_methods:
+            kind = "quadratic" if mm == "pca-qr" else "bilinear"
+            t0 = time.perf_counter()
+            for n in ns:
+                if n > n_max:
+                    for solver in solvers:
+                        self.skipped_.append((mm, None, solver, n, f"n > {n_max} principal axes"))
+                        bar.update(1)
+                    continue
+                x = np.ascontiguousarray(np.hstack([np.ones((len(log), 1)), centred[:, :n]]))  # x = [1; Wᵀ(ψc − μ)]
+                stats = reg.statistics(kind, x, log.displayed, log.clicks, m)
+                Wn = axes[:, :n]
+                for solver in solvers:
+                    if kind == "quadratic":
+                        q = reg.fit_quadratic(stats, solver=solver, gauge=reg.DEFAULT_GAUGE, ridge=self.ridge)
+                        K = np.asarray(q.K_)
+                        Kca, Kaa = K[: n + 1, n + 1:], np.diag(K)[n + 1:]
+                        lin, b = 2.0 * Kca, Kaa.copy()  # score = 2xᵀKca e_a + Kaa[a,a]
+                    else:
+                        bl = reg.fit_bilinear(stats, solver=solver, ridge=self.ridge)
+                        lin, b = np.asarray(bl.B_), np.zeros(m)  # score = xᵀ B e_a
+                    # back to ψc-space: x = [1; Wᵀ(ψc − μ)] → bias += lin[0] − μᵀW lin[1:], W_ψ = W lin[1:]
+                    W = np.zeros((p, m))
+                    W[rest] = Wn @ lin[1:]
+                    bias = b + lin[0] - mu @ W[rest]
+                    self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, W, bias, None, solver)
+                    bar.update(1)
+            timings[mm] = time.perf_counter() - t0
+
+
+def _rank(Kca: np.ndarray, rtol: float = 1e-10) -> int:
+    """Numerical rank of Kca (σ_i > rtol·σ₁), as LGA's check."""
+    s = np.linalg.svd(Kca, compute_uv=False)
+    if s.size == 0 or s[0] == 0:
+        return 0
+    return int(np.sum(s > rtol * s[0]))
+
+
+class _NoBar:
+    def update(self, k=1):
+        pass
+
+    def close(self):
+        pass
+
+
+def _bar(progress: bool, total: int, desc: str):
+    if not progress:
+        return _NoBar()
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc=desc, leave=False)
+
+
+def oracle_policy(log: ClickLog, probabilities, chunk: int = 100_000) -> np.ndarray:
+    """The oracle: argmax over the pool of the true click probability (simulated data only).
+
+    `probabilities` is an (N, m) array of P(r = 1 | c_t, a), or a callable taking a ClickLog (a
+    chunk of `log`, in order) and returning that chunk's (len(chunk), m) array. Chunks bound the
+    memory of the N×m matrix."""
+    if callable(probabilities):
+        out = []
+        for a in range(0, len(log), chunk):
+            part = log.subset(np.arange(a, min(a + chunk, len(log))))
+            P = np.asarray(probabilities(part), dtype=np.float64)
+            if P.shape != (len(part), log.n_articles):
+                raise ValueError(f"probabilities returned shape {P.shape}, expected {(len(part), log.n_articles)}")
+            out.append(model_recommend(P, part.pool_indptr, part.pool_indices))
+        return np.concatenate(out) if out else np.zeros(0, np.int64)
+    P = np.asarray(probabilities, dtype=np.float64)
+    if P.shape != (len(log), log.n_articles):
+        raise ValueError(f"probabilities must have shape {(len(log), log.n_articles)}, got {P.shape}")
+    return model_recommend(P, log.pool_indptr, log.pool_indices)

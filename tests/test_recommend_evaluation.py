@@ -1,0 +1,122 @@
+"""nCTR, confidence intervals, protocols, the batched greedy policy."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from _recommend_data import tiny_log
+from lga_cpp.recommend import (AffinePolicy, ClickLog, log_nctr, model_recommend, nctr, oracle_policy,
+                               random_policy, split_log)
+from lga_cpp.recommend.methods import blr_svd_affine, popularity_affine
+
+
+def test_nctr_known_value_and_interval():
+    # 4 visits, pools of 2 and 4; clicks on visits 0, 1, 3; policy matches visits 0 and 2.
+    chosen = np.array([1, 0, 2, 1])
+    displayed = np.array([1, 2, 2, 3])
+    clicks = np.array([1.0, 1.0, 0.0, 1.0])
+    sizes = np.array([2, 4, 2, 4])
+    r = nctr(chosen, displayed, clicks, sizes)
+    assert r.matched_clicks == 1
+    assert r.expected_random_clicks == pytest.approx(0.5 + 0.25 + 0.25)
+    assert r.nctr == pytest.approx(1.0)
+    # delta method: Σ (x − R y)² / (Σy)² with x = (1, 0, 0, 0), y = (.5, .25, 0, .25)
+    var = (0.5 ** 2 + 0.25 ** 2 + 0.25 ** 2) / 1.0
+    assert r.ci_high - r.nctr == pytest.approx(1.959963984540054 * np.sqrt(var))
+    assert r.ci_low < r.nctr < r.ci_high
+
+
+def test_random_policy_scores_one_within_its_interval():
+    log, _ = tiny_log(n=20000, seed=3)
+    r = log_nctr(log, random_policy(log, seed=5))
+    assert r.ci_low <= 1.0 <= r.ci_high
+    assert abs(r.nctr - 1.0) < 0.25
+
+
+def test_oracle_beats_popularity_and_random():
+    log, P = tiny_log(n=20000, seed=4)
+    oracle = log_nctr(log, oracle_policy(log, P))
+    pop = popularity_affine(log)
+    popr = log_nctr(log, model_recommend(AffinePolicy("popularity", 0, *pop), log.pool_indptr, log.pool_indices,
+                                         contexts=log.contexts))
+    assert oracle.nctr > popr.nctr > 1.0
+    # the callable form (chunks) gives the same choices
+    rows = {"k": 0}
+
+    def fn(part):
+        a = rows["k"]
+        rows["k"] += len(part)
+        return P[a:a + len(part)]
+
+    np.testing.assert_array_equal(oracle_policy(log, fn, chunk=3000), oracle_policy(log, P))
+
+
+def test_model_recommend_affine_equals_dense_scores(rng):
+    log, _ = tiny_log(n=500, seed=1)
+    W = rng.normal(size=(log.n_features, log.n_articles))
+    b = rng.normal(size=log.n_articles)
+    pol = AffinePolicy("x", 1, W, b)
+    dense = log.contexts @ W + b
+    np.testing.assert_array_equal(model_recommend(pol, log.pool_indptr, log.pool_indices, contexts=log.contexts),
+                                  model_recommend(dense, log.pool_indptr, log.pool_indices))
+    # the argmax is over the pool only
+    ch = pol.recommend(log.contexts, log.pool_indptr, log.pool_indices)
+    for t in range(0, 500, 37):
+        pool = log.pool_indices[log.pool_indptr[t]:log.pool_indptr[t + 1]]
+        assert ch[t] in pool
+        assert dense[t, ch[t]] == pytest.approx(dense[t, pool].max())
+
+
+def test_held_out_split_is_time_ordered():
+    log, _ = tiny_log(n=900, seed=2)
+    rng = np.random.default_rng(0)
+    shuffled = log.subset(rng.permutation(len(log)))
+    fit, ev = split_log(shuffled, "held-out", 2.0 / 3.0)
+    assert len(fit) == 600 and len(ev) == 300
+    assert fit.timestamps.max() <= ev.timestamps.min()
+    assert np.all(np.diff(fit.timestamps) >= 0) and np.all(np.diff(ev.timestamps) >= 0)
+    # pools travel with their visits
+    t = int(np.argmin(shuffled.timestamps))
+    np.testing.assert_array_equal(fit.pool_indices[:5],
+                                  shuffled.pool_indices[shuffled.pool_indptr[t]:shuffled.pool_indptr[t + 1]])
+    a, b = split_log(log, "in-sample")
+    assert a is log and b is log
+
+
+def test_blr_svd_keeps_the_bias_row(rng):
+    B = rng.normal(size=(6, 5))
+    W0, b0 = blr_svd_affine(B, 0)
+    np.testing.assert_array_equal(b0, B[0])
+    assert not W0.any()
+    Wf, bf = blr_svd_affine(B, 5)
+    np.testing.assert_allclose(Wf[1:], B[1:], atol=1e-12)
+    W1, _ = blr_svd_affine(B, 1)
+    assert np.linalg.matrix_rank(W1) == 1
+
+
+def test_bad_inputs_raise_clear_errors():
+    log, _ = tiny_log(n=50, seed=0)
+    with pytest.raises(ValueError, match="protocol must be one of"):
+        split_log(log, "cross-validated")
+    with pytest.raises(ValueError, match="fit_fraction"):
+        split_log(log, "held-out", 1.5)
+    with pytest.raises(ValueError, match="pool of visit 1 has 0"):
+        ClickLog(log.timestamps[:2], log.displayed[:2], log.clicks[:2], log.contexts[:2], np.array([0, 3, 3]),
+                 log.pool_indices[:3], log.n_articles)
+    with pytest.raises(ValueError, match="clicks must have length"):
+        ClickLog(log.timestamps, log.displayed, log.clicks[:-1], log.contexts, log.pool_indptr, log.pool_indices,
+                 log.n_articles)
+    with pytest.raises(ValueError, match="chosen must have the length"):
+        nctr(np.zeros(3), np.zeros(4), np.ones(4), np.ones(4))
+    with pytest.raises(ValueError, match="without clicks"):
+        nctr(np.zeros(2), np.zeros(2), np.zeros(2), np.ones(2))
+    with pytest.raises(ValueError, match="empty"):
+        model_recommend(np.zeros((2, 3)), np.array([0, 1, 1]), np.array([0]))
+    with pytest.raises(IndexError, match="not an article index"):
+        model_recommend(np.zeros((1, 3)), np.array([0, 1]), np.array([7]))
+    with pytest.raises(ValueError, match="contexts are required"):
+        model_recommend(AffinePolicy("x", 0, np.zeros((3, 2)), np.zeros(2)), np.array([0, 1]), np.array([0]))
+    with pytest.raises(ValueError, match="probabilities must have shape"):
+        oracle_policy(log, np.zeros((3, 3)))
