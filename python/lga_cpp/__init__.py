@@ -9,11 +9,20 @@ from __future__ import annotations
 
 from . import _core
 from .exceptions import NotFittedError, ParseError
+from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
 from .recommend import ClickLog, RecommenderMethods, model_recommend, nctr
 
 __version__ = _core.__version__
 
-__all__ = ["NotFittedError", "ParseError", "__version__",
-           "R6BBatch", "R6BReader", "n_features", "read_r6b",
-           "ClickLog", "RecommenderMethods", "model_recommend", "nctr"]
+__all__ = [
+    "GoalSpaceProblem",
+    "LatentGoalAnalysis",
+    "NotFittedError",
+    "ParseError",
+    "__version__",
+    "solve_goal_space_lbfgs",
+    "solve_goal_space_paper",
+    "R6BBatch", "R6BReader", "n_features", "read_r6b",
+    "ClickLog", "RecommenderMethods", "model_recommend", "nctr",
+]
