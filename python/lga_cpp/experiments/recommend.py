@@ -141,11 +141,14 @@ def run_recommend(config: Optional[RecommendConfig] = None) -> dict:
             need_q = any(m in ("lga", "lga-no-cost") for m in config.methods)
             need_b = "blr-svd" in config.methods
             if need_q or need_b:
+                from ..recommend.methods import active_columns
+
+                Xa = fit_log.contexts[:, active_columns(fit_log.contexts)].tocsr()
                 statistics = {}
                 if need_q:
-                    statistics["quadratic"] = statistics_from_log(fit_log, "quadratic", n_shards, client)
+                    statistics["quadratic"] = statistics_from_log(fit_log, "quadratic", n_shards, client, contexts=Xa)
                 if need_b:
-                    statistics["bilinear"] = statistics_from_log(fit_log, "bilinear", n_shards, client)
+                    statistics["bilinear"] = statistics_from_log(fit_log, "bilinear", n_shards, client, contexts=Xa)
             t_stats = time.perf_counter() - t0
             model = RecommenderMethods(n_components=config.components, methods=tuple(config.methods),
                                        solvers=tuple(config.solvers), gauges=tuple(config.gauges),

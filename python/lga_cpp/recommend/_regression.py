@@ -24,29 +24,43 @@ def check_gauge(gauge: str) -> str:
 
 
 def statistics(kind: str, contexts, actions, rewards, n_actions: int):
-    """Sufficient statistics of the `kind` ("quadratic" or "bilinear") regression of the rewards on
-    (ψc = contexts (CSR or dense), ψa = e_actions)."""
+    """Sufficient statistics (C++ RewardStatistics) of the `kind` ("quadratic" or "bilinear")
+    regression of the rewards on (ψc = contexts (CSR or dense), ψa = e_actions)."""
     from .. import RewardStatistics
 
-    return RewardStatistics.from_events(kind, contexts, np.asarray(actions, dtype=np.int64),
-                                        np.asarray(rewards, dtype=np.float64), n_actions)
+    if sp.issparse(contexts):
+        contexts = sp.csr_matrix(contexts)
+        if not contexts.has_sorted_indices:
+            contexts = contexts.copy()
+            contexts.sort_indices()
+    else:
+        contexts = np.ascontiguousarray(contexts, dtype=np.float64)
+    s = RewardStatistics(kind, int(contexts.shape[1]), int(n_actions), True)
+    s.accumulate(contexts, np.ascontiguousarray(actions, dtype=np.int64),
+                 np.ascontiguousarray(rewards, dtype=np.float64))
+    return s
 
 
 def merge(a, b):
-    return a.merge(b)
+    """a + b as new statistics (neither argument is modified)."""
+    import copy
+
+    out = copy.copy(a)
+    out.merge(b)
+    return out
 
 
 def fit_quadratic(stats, solver: str = "exact", gauge: str = DEFAULT_GAUGE, ridge=None):
     from .. import QuadraticRewardRegressor
 
-    kw = {} if ridge is None else {"ridge": ridge}
+    kw = {} if ridge is None else {"ridge": float(ridge)}
     return QuadraticRewardRegressor(solver=solver, gauge=gauge, **kw).fit_statistics(stats)
 
 
 def fit_bilinear(stats, solver: str = "exact", ridge=None):
     from .. import BilinearRewardRegressor
 
-    kw = {} if ridge is None else {"ridge": ridge}
+    kw = {} if ridge is None else {"ridge": float(ridge)}
     return BilinearRewardRegressor(solver=solver, **kw).fit_statistics(stats)
 
 
@@ -54,4 +68,5 @@ def fit_lga(K, n_context_features: int, n: int, norm: str = "squared-frobenius",
             seed: int = 0):
     from .. import LatentGoalAnalysis
 
-    return LatentGoalAnalysis(n_components=n, norm=norm, solver=solver).fit(np.asarray(K), n_context_features)
+    return LatentGoalAnalysis(n_components=n, norm=norm, solver=solver, random_state=seed).fit(
+        np.asarray(K), n_context_features)

@@ -170,9 +170,16 @@ class RecommenderMethods(BaseEstimator):
             reg.check_gauge(g)
         if len(log) == 0:
             raise ValueError("cannot fit on an empty log")
-        X = log.contexts
-        constant_column(X, self.constant_feature)
-        p, m = X.shape[1], log.n_articles
+        constant_column(log.contexts, self.constant_feature)
+        p, m = log.n_features, log.n_articles
+        # Features never active in the fit part carry no information (their parameters are 0 in
+        # the minimum-norm solution): fit on the active columns only, serve with zero rows.
+        cols = active_columns(log.contexts, self.constant_feature)
+        X = log.contexts[:, cols].tocsr()
+        c0 = int(np.searchsorted(cols, self.constant_feature))  # the constant feature among them
+        pa = cols.shape[0]
+        self.active_columns_ = cols
+        expand = lambda W: _expand_rows(W, cols, p)  # noqa: E731
         timings: Dict[str, float] = {}
         self.policies_: Dict[tuple, AffinePolicy] = {}
         self.ranks_: Dict[tuple, int] = {}
@@ -193,6 +200,10 @@ class RecommenderMethods(BaseEstimator):
                     statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
                 if need_b:
                     statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
+        for kind, st in (statistics or {}).items():
+            if st.n_context_features != pa or st.n_action_features != m:
+                raise ValueError(f"{kind} statistics have {st.n_context_features} context features and "
+                                 f"{st.n_action_features} actions; this log needs {pa} (its active columns) and {m}")
         self.statistics_ = statistics
         timings["statistics"] = time.perf_counter() - t0
 
@@ -204,8 +215,8 @@ class RecommenderMethods(BaseEstimator):
                     timings[f"quadratic[{solver},{gauge}]"] = time.perf_counter() - t0
                     self.models_[("quadratic", gauge, solver)] = q
                     K = np.asarray(q.K_)
-                    Kaa_diag = np.diag(K)[p:]
-                    rank = _rank(K[:p, p:])
+                    Kaa_diag = np.diag(K)[pa:]
+                    rank = _rank(K[:pa, pa:])
                     self.ranks_[(gauge, solver)] = rank
                     t0 = time.perf_counter()
                     for n in ns:
@@ -213,12 +224,13 @@ class RecommenderMethods(BaseEstimator):
                             self.skipped_.append(("lga", gauge, solver, n, f"n > rank(Kca) = {rank}"))
                             bar.update(1)
                             continue
-                        lga = reg.fit_lga(K, p, n, norm=self.lga_norm, solver=self.lga_solver,
+                        lga = reg.fit_lga(K, pa, n, norm=self.lga_norm, solver=self.lga_solver,
                                           seed=self.random_state)
                         for mm in LGA_METHODS:
                             if mm in methods:
                                 W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
-                                self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, W, b, gauge, solver)
+                                self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, expand(W), b, gauge,
+                                                                                      solver)
                         bar.update(1)
                     timings[f"lga[{solver},{gauge}]"] = time.perf_counter() - t0
 
@@ -229,14 +241,15 @@ class RecommenderMethods(BaseEstimator):
                 self.models_[("bilinear", None, solver)] = bl
                 B = np.asarray(bl.B_)
                 for n in ns:
-                    W, b = blr_svd_affine(B, n, self.constant_feature)
-                    self.policies_[("blr-svd", None, solver, n)] = AffinePolicy("blr-svd", n, W, b, None, solver)
+                    W, b = blr_svd_affine(B, n, c0)
+                    self.policies_[("blr-svd", None, solver, n)] = AffinePolicy("blr-svd", n, expand(W), b, None,
+                                                                                solver)
                     bar.update(1)
                 timings[f"blr-svd[{solver}]"] = time.perf_counter() - t0
 
         pca_methods = [mm for mm in ("pca-qr", "pca-blr") if mm in methods]
         if pca_methods:
-            self._fit_pca(log, ns, solvers, pca_methods, timings, bar)
+            self._fit_pca(log, X, c0, expand, ns, solvers, pca_methods, timings, bar)
         bar.close()
         self.timings_ = timings
         self.n_features_in_ = p
@@ -250,12 +263,10 @@ class RecommenderMethods(BaseEstimator):
         k += len(ns) * len(solvers) * sum(mm in methods for mm in ("blr-svd", "pca-qr", "pca-blr"))
         return k
 
-    def _fit_pca(self, log: ClickLog, ns, solvers, pca_methods, timings, bar) -> None:
+    def _fit_pca(self, log: ClickLog, X, c, expand, ns, solvers, pca_methods, timings, bar) -> None:
         from sklearn.decomposition import PCA
 
-        X = log.contexts
         p, m = X.shape[1], log.n_articles
-        c = self.constant_feature
         rest = np.delete(np.arange(p), c)
         Xr = X[:, rest].tocsr()  # ψc with the constant feature set aside
         n_max = min(max(ns), Xr.shape[1], max(len(log) - 1, 0))
@@ -293,9 +304,24 @@ class RecommenderMethods(BaseEstimator):
                     W = np.zeros((p, m))
                     W[rest] = Wn @ lin[1:]
                     bias = b + lin[0] - mu @ W[rest]
-                    self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, W, bias, None, solver)
+                    self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, expand(W), bias, None, solver)
                     bar.update(1)
             timings[mm] = time.perf_counter() - t0
+
+
+def active_columns(contexts, constant_feature: int = 0) -> np.ndarray:
+    """Sorted indices of the context columns that are non-zero on some visit (always including
+    the constant feature)."""
+    c = sp.csr_matrix(contexts)
+    nz = np.bincount(c.indices, minlength=c.shape[1]) > 0
+    nz[constant_feature] = True
+    return np.flatnonzero(nz)
+
+
+def _expand_rows(W: np.ndarray, cols: np.ndarray, p: int) -> np.ndarray:
+    out = np.zeros((p, W.shape[1]))
+    out[cols] = W
+    return out
 
 
 def _rank(Kca: np.ndarray, rtol: float = 1e-10) -> int:
