@@ -26,7 +26,7 @@ def check_gauge(gauge: str) -> str:
 def statistics(kind: str, contexts, actions, rewards, n_actions: int):
     """Sufficient statistics (C++ RewardStatistics) of the `kind` ("quadratic" or "bilinear")
     regression of the rewards on (ψc = contexts (CSR or dense), ψa = e_actions)."""
-    from .. import RewardStatistics
+    from ..regression import RewardStatistics
 
     if sp.issparse(contexts):
         contexts = sp.csr_matrix(contexts)
@@ -51,14 +51,14 @@ def merge(a, b):
 
 
 def fit_quadratic(stats, solver: str = "exact", gauge: str = DEFAULT_GAUGE, ridge=None):
-    from .. import QuadraticRewardRegressor
+    from ..regression import QuadraticRewardRegressor
 
     kw = {} if ridge is None else {"ridge": float(ridge)}
     return QuadraticRewardRegressor(solver=solver, gauge=gauge, **kw).fit_statistics(stats)
 
 
 def fit_bilinear(stats, solver: str = "exact", ridge=None):
-    from .. import BilinearRewardRegressor
+    from ..regression import BilinearRewardRegressor
 
     kw = {} if ridge is None else {"ridge": float(ridge)}
     return BilinearRewardRegressor(solver=solver, **kw).fit_statistics(stats)
@@ -66,7 +66,7 @@ def fit_bilinear(stats, solver: str = "exact", ridge=None):
 
 def fit_lga(K, n_context_features: int, n: int, norm: str = "squared-frobenius", solver: str = "lbfgs",
             seed: int = 0):
-    from .. import LatentGoalAnalysis
+    from ..lga import LatentGoalAnalysis
 
     return LatentGoalAnalysis(n_components=n, norm=norm, solver=solver, random_state=seed).fit(
         np.asarray(K), n_context_features)

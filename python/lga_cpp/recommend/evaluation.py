@@ -123,3 +123,18 @@ def model_recommend(scores_or_model, pool_indptr, pool_indices, contexts=None) -
     if scores.ndim != 2:
         raise ValueError(f"scores must be an (N, m) matrix or a fitted policy, got an array of shape {scores.shape}")
     return _core.recommend_from_scores(scores, pool_indptr, pool_indices)
+
+
+def expected_nctr(probabilities, chosen, pool_indptr, pool_indices) -> float:
+    """Noise-free nCTR of a policy when the true click probabilities are known (simulated data):
+    Σ_t P[t, π(c_t)] / Σ_t mean_{a ∈ A(t)} P[t, a] (what the replay estimate estimates)."""
+    P = np.asarray(probabilities, dtype=np.float64)
+    chosen = np.asarray(chosen, dtype=np.int64)
+    indptr = np.asarray(pool_indptr, dtype=np.int64)
+    idx = np.asarray(pool_indices, dtype=np.int64)
+    n = chosen.shape[0]
+    if P.ndim != 2 or P.shape[0] != n or indptr.shape != (n + 1,):
+        raise ValueError(f"probabilities must be (N, m) and pool_indptr (N+1,) for N = len(chosen) = {n}")
+    rows = np.repeat(np.arange(n), np.diff(indptr))
+    rand = np.add.reduceat(P[rows, idx], indptr[:-1]) / np.diff(indptr)
+    return float(P[np.arange(n), chosen].sum() / rand.sum())

@@ -27,6 +27,7 @@ without forming an N×m score matrix.
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
@@ -184,6 +185,7 @@ class RecommenderMethods(BaseEstimator):
         self.policies_: Dict[tuple, AffinePolicy] = {}
         self.ranks_: Dict[tuple, int] = {}
         self.skipped_: List[tuple] = []
+        self.warnings_: List[str] = []
         self.models_: Dict[tuple, object] = {}
         bar = _bar(self.progress, total=self._n_steps(methods, ns, solvers, gauges), desc="fitting")
 
@@ -224,8 +226,12 @@ class RecommenderMethods(BaseEstimator):
                             self.skipped_.append(("lga", gauge, solver, n, f"n > rank(Kca) = {rank}"))
                             bar.update(1)
                             continue
-                        lga = reg.fit_lga(K, pa, n, norm=self.lga_norm, solver=self.lga_solver,
-                                          seed=self.random_state)
+                        with warnings.catch_warnings(record=True) as caught:
+                            warnings.simplefilter("always")
+                            lga = reg.fit_lga(K, pa, n, norm=self.lga_norm, solver=self.lga_solver,
+                                              seed=self.random_state)
+                        for w in caught:  # e.g. "E is flat to machine precision": recorded, not raised
+                            self.warnings_.append(f"lga[{gauge},{solver},n={n}]: {w.message}")
                         for mm in LGA_METHODS:
                             if mm in methods:
                                 W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
@@ -282,24 +288,29 @@ class RecommenderMethods(BaseEstimator):
         for mm in pca_methods:
             kind = "quadratic" if mm == "pca-qr" else "bilinear"
             t0 = time.perf_counter()
+            # x for n is the prefix [1, first n coordinates] of x for n_max, so the regression
+            # features z of n are a subset of those of n_max: one accumulation at n_max, then the
+            # statistics of every n are sub-blocks (G[idx, idx], b[idx]) -- exact, no re-reading.
+            x_max = np.ascontiguousarray(np.hstack([np.ones((len(log), 1)), centred]))  # x = [1; Wᵀ(ψc − μ)]
+            stats_max = reg.statistics(kind, x_max, log.displayed, log.clicks, m) if "exact" in solvers else None
             for n in ns:
                 if n > n_max:
                     for solver in solvers:
                         self.skipped_.append((mm, None, solver, n, f"n > {n_max} principal axes"))
                         bar.update(1)
                     continue
-                x = np.ascontiguousarray(np.hstack([np.ones((len(log), 1)), centred[:, :n]]))  # x = [1; Wᵀ(ψc − μ)]
-                stats = reg.statistics(kind, x, log.displayed, log.clicks, m)
                 Wn = axes[:, :n]
                 for solver in solvers:
-                    if kind == "quadratic":
-                        q = reg.fit_quadratic(stats, solver=solver, gauge=reg.DEFAULT_GAUGE, ridge=self.ridge)
-                        K = np.asarray(q.K_)
-                        Kca, Kaa = K[: n + 1, n + 1:], np.diag(K)[n + 1:]
-                        lin, b = 2.0 * Kca, Kaa.copy()  # score = 2xᵀKca e_a + Kaa[a,a]
-                    else:
-                        bl = reg.fit_bilinear(stats, solver=solver, ridge=self.ridge)
-                        lin, b = np.asarray(bl.B_), np.zeros(m)  # score = xᵀ B e_a
+                    if solver == "exact":
+                        lin, b = _prefix_solve(stats_max, kind, n + 1, m)
+                    else:  # the paper's gradient descent needs its own statistics (and whitening) per n
+                        stats = reg.statistics(kind, np.ascontiguousarray(x_max[:, : n + 1]), log.displayed,
+                                               log.clicks, m)
+                        if kind == "quadratic":
+                            K = np.asarray(reg.fit_quadratic(stats, solver=solver, ridge=self.ridge).K_)
+                            lin, b = 2.0 * K[: n + 1, n + 1:], np.diag(K)[n + 1:].copy()
+                        else:
+                            lin, b = np.asarray(reg.fit_bilinear(stats, solver=solver, ridge=self.ridge).B_), np.zeros(m)
                     # back to ψc-space: x = [1; Wᵀ(ψc − μ)] → bias += lin[0] − μᵀW lin[1:], W_ψ = W lin[1:]
                     W = np.zeros((p, m))
                     W[rest] = Wn @ lin[1:]
@@ -307,6 +318,38 @@ class RecommenderMethods(BaseEstimator):
                     self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, expand(W), bias, None, solver)
                     bar.update(1)
             timings[mm] = time.perf_counter() - t0
+
+
+def min_norm_solve(G: np.ndarray, b: np.ndarray, rtol: float = 1e-10) -> np.ndarray:
+    """Minimum-norm least-squares θ from the statistics (G = ZᵀZ, b = Zᵀr): the pseudo-inverse with
+    a relative eigenvalue cut-off rtol·λ_max (spec lga_batch.md §4); parameters with G_tt = 0 are 0."""
+    theta = np.zeros(b.shape[0])
+    act = np.flatnonzero(np.diag(G) > 0)
+    if act.size == 0:
+        return theta
+    lam, V = np.linalg.eigh(G[np.ix_(act, act)])
+    keep = lam > rtol * lam[-1]
+    theta[act] = V[:, keep] @ ((V[:, keep].T @ b[act]) / lam[keep])
+    return theta
+
+
+def _prefix_solve(stats, kind: str, k: int, m: int):
+    """Exact (minimum-norm) fit on the first k context features of `stats`; returns (lin, bias)
+    with the score xᵀ lin[:, a] + bias[a]: quadratic 2xᵀKca e_a + Kaa[a,a], bilinear xᵀB e_a."""
+    ca = np.array([[stats.ca_index(i, a) for a in range(m)] for i in range(k)], dtype=np.int64)
+    if kind == "quadratic":
+        cc = np.array([stats.cc_index(i, j) for i in range(k) for j in range(i, k)], dtype=np.int64)
+        aa = np.array([stats.aa_index(a, a) for a in range(m)], dtype=np.int64)
+        idx = np.concatenate([cc, ca.ravel(), aa])
+    else:
+        idx = ca.ravel()
+    G = np.asarray(stats.gram)[np.ix_(idx, idx)]
+    b = np.asarray(stats.moment)[idx]
+    theta = np.zeros(np.asarray(stats.moment).shape[0])
+    theta[idx] = min_norm_solve(G, b)
+    if kind == "quadratic":
+        return 2.0 * theta[ca], theta[aa]  # θ of Kca, Kaa entries (z_ij = 2φiφj off the diagonal)
+    return theta[ca], np.zeros(m)
 
 
 def active_columns(contexts, constant_feature: int = 0) -> np.ndarray:

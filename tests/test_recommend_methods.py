@@ -1,0 +1,137 @@
+"""The methods of Fig. 3: identities between them, invariances, agreement with the regressions."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from _recommend_data import tiny_log
+from lga_cpp.recommend import RecommenderMethods, log_nctr, model_recommend, oracle_policy, split_log
+from lga_cpp.recommend import _regression as reg
+from lga_cpp.recommend.evaluation import expected_nctr
+from lga_cpp.recommend.methods import _prefix_solve, active_columns, lga_affine
+from lga_cpp.regression import BilinearRewardRegressor, QuadraticRewardRegressor
+
+
+@pytest.fixture(scope="module")
+def data():
+    log, P = tiny_log(n=12000, p=10, m=6, pool=4, seed=7)
+    return log, P
+
+
+def _choices(pol, log):
+    return model_recommend(pol, log.pool_indptr, log.pool_indices, contexts=log.contexts)
+
+
+def test_lga_at_full_rank_equals_the_quadratic_model(data):
+    log, _ = data
+    model = RecommenderMethods(n_components=10, methods=("lga",), gauges=("minimum-norm", "ranking")).fit(log)
+    full = QuadraticRewardRegressor(solver="exact").fit(log.contexts, log.displayed, log.clicks, log.n_articles)
+    ref = model_recommend(full.scores(log.contexts), log.pool_indptr, log.pool_indices)
+    for gauge in ("minimum-norm", "ranking"):
+        rank = model.ranks_[(gauge, "exact")]
+        assert 1 <= rank <= log.n_articles
+        pol = model.policies_[("lga", gauge, "exact", rank)]
+        ch = _choices(pol, log)
+        np.testing.assert_array_equal(ch, ref)
+        assert log_nctr(log, ch).nctr == log_nctr(log, ref).nctr
+        # beyond the rank nothing is fitted, and it is reported
+        assert ("lga", gauge, "exact", rank + 1) not in model.policies_
+        assert any(s[3] == rank + 1 for s in model.skipped_)
+
+
+def test_lga_policy_is_independent_of_v_s_but_the_no_cost_variant_is_not(data, rng):
+    log, _ = data
+    cols = active_columns(log.contexts)
+    X = log.contexts[:, cols]
+    stats = reg.statistics("quadratic", X, log.displayed, log.clicks, log.n_articles)
+    K = np.asarray(reg.fit_quadratic(stats, gauge="ranking").K_)
+    p = X.shape[1]
+    lga = reg.fit_lga(K, p, 3)
+    Kaa = np.diag(K)[p:]
+    before = {c: lga_affine(lga, Kaa, c) for c in (True, False)}
+    v, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    lga.set_latent_basis(v, np.array([0.2, 3.0, 11.0]))
+    after = {c: lga_affine(lga, Kaa, c) for c in (True, False)}
+
+    def pick(Wb):
+        return model_recommend(X @ Wb[0] + Wb[1], log.pool_indptr, log.pool_indices)
+
+    np.testing.assert_array_equal(pick(before[True]), pick(after[True]))
+    np.testing.assert_allclose(before[True][0], after[True][0], atol=1e-10)
+    np.testing.assert_allclose(before[True][1], after[True][1], atol=1e-10)
+    assert np.mean(pick(before[False]) != pick(after[False])) > 0.01
+
+
+def test_oracle_beats_every_method_held_out(data):
+    log, P = data
+    fit, ev = split_log(log, "held-out")
+    model = RecommenderMethods(n_components=3).fit(fit)
+    order = np.argsort(log.timestamps, kind="stable")
+    Pev = P[order][len(fit):]
+    och = oracle_policy(ev, Pev)
+    oracle = expected_nctr(Pev, och, ev.pool_indptr, ev.pool_indices)
+    assert model.policies_
+    values = {key: expected_nctr(Pev, _choices(pol, ev), ev.pool_indptr, ev.pool_indices)
+              for key, pol in model.policies_.items()}
+    for key, v in values.items():
+        assert v <= oracle + 1e-12, key
+    assert max(values.values()) > 1.5  # the methods do learn something (the random policy scores 1)
+    # the replay estimate of the oracle covers its true value
+    r = log_nctr(ev, och)
+    assert r.ci_low <= oracle <= r.ci_high
+
+
+def test_pca_prefix_statistics_equal_a_direct_fit(data):
+    log, _ = data
+    rng = np.random.default_rng(1)
+    x = np.hstack([np.ones((len(log), 1)), rng.normal(size=(len(log), 4))])
+    m = log.n_articles
+    for kind in ("quadratic", "bilinear"):
+        stats = reg.statistics(kind, x, log.displayed, log.clicks, m)
+        for k in (1, 3, 5):
+            lin, b = _prefix_solve(stats, kind, k, m)
+            xs = np.ascontiguousarray(x[:, :k])
+            if kind == "quadratic":
+                direct = QuadraticRewardRegressor().fit(xs, log.displayed, log.clicks, m).scores(xs)
+            else:
+                direct = BilinearRewardRegressor().fit(xs, log.displayed, log.clicks, m).scores(xs)
+            mine = xs @ lin + b
+            # scores agree up to a per-visit constant (the Kcc term, constant over the articles)
+            d = (mine - mine.mean(1, keepdims=True)) - (direct - direct.mean(1, keepdims=True))
+            assert np.abs(d).max() < 1e-8 * max(1.0, np.abs(direct).max()), (kind, k)
+
+
+def test_blr_svd_at_full_rank_equals_the_bilinear_model(data):
+    log, _ = data
+    model = RecommenderMethods(n_components=[log.n_articles], methods=("blr-svd",)).fit(log)
+    bl = BilinearRewardRegressor().fit(log.contexts, log.displayed, log.clicks, log.n_articles)
+    ref = model_recommend(bl.scores(log.contexts), log.pool_indptr, log.pool_indices)
+    np.testing.assert_array_equal(_choices(model.policies_[("blr-svd", None, "exact", log.n_articles)], log), ref)
+
+
+def test_pca_methods_fit_every_n_and_n0_is_context_free(data):
+    log, _ = data
+    model = RecommenderMethods(n_components=4, methods=("pca-qr", "pca-blr")).fit(log)
+    for mm in ("pca-qr", "pca-blr"):
+        assert sorted(n for (m_, _, _, n) in model.policies_ if m_ == mm) == [0, 1, 2, 3, 4]
+        assert not model.policies_[(mm, None, "exact", 0)].W_.any()  # n = 0: x = [1], a bias per article
+
+
+def test_bad_methods_solvers_gauges(data):
+    log, _ = data
+    with pytest.raises(ValueError, match="unknown method 'svd'"):
+        RecommenderMethods(methods=("svd",)).fit(log)
+    with pytest.raises(ValueError, match="unknown solver 'sgd'"):
+        RecommenderMethods(solvers=("sgd",)).fit(log)
+    with pytest.raises(ValueError, match="unknown gauge 'centred'"):
+        RecommenderMethods(gauges=("centred",)).fit(log)
+    with pytest.raises(ValueError, match="n_components must be >= 0"):
+        RecommenderMethods(n_components=-1).fit(log)
+    bad = log.subset(np.arange(10))
+    bad.contexts = bad.contexts.tolil()
+    bad.contexts[3, 0] = 0
+    bad.contexts = bad.contexts.tocsr()
+    bad.contexts.eliminate_zeros()
+    with pytest.raises(ValueError, match="constant feature"):
+        RecommenderMethods().fit(bad)
