@@ -11,15 +11,19 @@ from . import _core
 from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
+from .regression import BilinearRewardRegressor, QuadraticRewardRegressor, RewardStatistics
 from .recommend import ClickLog, RecommenderMethods, model_recommend, nctr
 
 __version__ = _core.__version__
 
 __all__ = [
+    "BilinearRewardRegressor",
     "GoalSpaceProblem",
     "LatentGoalAnalysis",
     "NotFittedError",
     "ParseError",
+    "QuadraticRewardRegressor",
+    "RewardStatistics",
     "__version__",
     "solve_goal_space_lbfgs",
     "solve_goal_space_paper",
