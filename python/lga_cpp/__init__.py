@@ -11,6 +11,7 @@ from . import _core
 from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
+from .simulator import SimulatorConfig, SimulatorTruth, simulate_r6b
 from .regression import BilinearRewardRegressor, QuadraticRewardRegressor, RewardStatistics
 from .recommend import ClickLog, RecommenderMethods, model_recommend, nctr
 
@@ -28,5 +29,6 @@ __all__ = [
     "solve_goal_space_lbfgs",
     "solve_goal_space_paper",
     "R6BBatch", "R6BReader", "n_features", "read_r6b",
+    "SimulatorConfig", "SimulatorTruth", "simulate_r6b",
     "ClickLog", "RecommenderMethods", "model_recommend", "nctr",
 ]
