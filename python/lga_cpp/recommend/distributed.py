@@ -49,14 +49,16 @@ def dask_client(scheduler: Optional[str] = None, workers: Optional[int] = None) 
         cluster.close()
 
 
-def _file_statistics(path: str, kind: str, articles: Sequence[str], batch_size: int):
-    """Worker task: read one R6B file (fixed article vocabulary) and accumulate its statistics."""
+def _file_statistics(path: str, kind: str, articles: Sequence[str], batch_size: int, columns=None):
+    """Worker task: read one R6B file (fixed article vocabulary) and accumulate its statistics
+    (of the context columns `columns` only, if given)."""
     from ..r6b import R6BReader
 
     reader = R6BReader(path, batch_size=batch_size, articles=list(articles))
     total = None
     for b in reader:
-        s = reg.statistics(kind, b.contexts, b.displayed, b.clicks, len(articles))
+        X = b.contexts if columns is None else b.contexts[:, columns].tocsr()
+        s = reg.statistics(kind, X, b.displayed, b.clicks, len(articles))
         total = s if total is None else reg.merge(total, s)
     if total is None:
         raise ValueError(f"{path}: no events")
@@ -78,23 +80,26 @@ def _tree_reduce(client, futures: List[object]):
 
 
 def statistics_from_files(paths: Sequence[str], articles: Sequence[str], kind: str = "quadratic", client=None,
-                          batch_size: int = 200_000):
+                          batch_size: int = 200_000, columns=None):
     """Statistics of the `kind` regression over R6B files, one task per file on `client` (or
     in-process when client is None), tree-merged. `articles` fixes the vocabulary so that every
-    shard uses the same article indices."""
+    shard uses the same article indices; `columns` (sorted context column indices, e.g. the active
+    ones) restricts ψc."""
     paths = [str(p) for p in paths]
     if not paths:
         raise ValueError("paths must name at least one file")
     articles = list(articles)
     if not articles:
         raise ValueError("articles must be the (non-empty) article vocabulary shared by the shards")
+    if columns is not None:
+        columns = np.asarray(columns, dtype=np.int64)
     if client is None:
-        stats = [_file_statistics(p, kind, articles, batch_size) for p in paths]
+        stats = [_file_statistics(p, kind, articles, batch_size, columns) for p in paths]
         total = stats[0]
         for s in stats[1:]:
             total = reg.merge(total, s)
         return total
-    futures = [client.submit(_file_statistics, p, kind, articles, batch_size, pure=False) for p in paths]
+    futures = [client.submit(_file_statistics, p, kind, articles, batch_size, columns, pure=False) for p in paths]
     return _tree_reduce(client, futures).result()
 
 
@@ -133,7 +138,9 @@ def split_r6b_file(path: str, n_shards: int, out_dir: str) -> List[str]:
         raise ValueError(f"n_shards must be >= 1, got {n_shards}")
     import gzip
 
-    opener = gzip.open if open(path, "rb").read(2) == b"\x1f\x8b" else open
+    with open(path, "rb") as f:
+        magic = f.read(2)
+    opener = gzip.open if magic == b"\x1f\x8b" else open
     with opener(path, "rt") as f:
         lines = f.readlines()
     bounds = np.linspace(0, len(lines), n_shards + 1).astype(np.int64)
