@@ -99,7 +99,7 @@ def _load(config: RecommendConfig, progress):
 
     if config.data:
         t0 = time.perf_counter()
-        log = read_log(config.data, skip_malformed=config.skip_malformed)
+        log = read_log(config.data, skip_malformed=config.skip_malformed, progress=progress)
         return log, None, {"source": "r6b", "files": [os.path.abspath(p) for p in config.data],
                            "read_s": time.perf_counter() - t0,
                            "n_malformed": int(getattr(log, "n_malformed", 0))}
@@ -111,7 +111,7 @@ def _load(config: RecommendConfig, progress):
     sim_path, truth = simulation.simulate(path, config.events, config.seed)
     sim_s = time.perf_counter() - t0
     t0 = time.perf_counter()
-    log = read_log(sim_path)
+    log = read_log(sim_path, progress=progress)
     return log, simulation.probabilities_fn(truth, log), {
         "source": "simulated", "file": os.path.abspath(sim_path), "seed": config.seed, "events": config.events,
         "simulate_s": sim_s, "read_s": time.perf_counter() - t0, "n_malformed": 0}

@@ -105,11 +105,26 @@ def log_from_batch(batch, articles=None) -> ClickLog:
                     batch.pool_indices, m, names)
 
 
-def read_log(paths, skip_malformed: bool = False, articles=None) -> ClickLog:
-    """Read R6B files into one ClickLog (see :func:`lga_cpp.read_r6b`)."""
-    from ..r6b import read_r6b
+def read_log(paths, skip_malformed: bool = False, articles=None, progress: bool = False,
+             batch_size: int = 500_000) -> ClickLog:
+    """Read R6B files into one ClickLog (the C++ reader of :mod:`lga_cpp.r6b`, batch by batch; a
+    tqdm bar over the bytes read with `progress`). The malformed-line count is ``log.n_malformed``."""
+    from ..r6b import R6BBatch, R6BReader
 
-    batch, names = read_r6b(paths, skip_malformed=skip_malformed, articles=articles)
-    log = log_from_batch(batch, names)
-    log.n_malformed = int(batch.reader.n_malformed)
+    reader = R6BReader(paths, batch_size=batch_size, skip_malformed=skip_malformed, articles=articles)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=reader.total_bytes, unit="B", unit_scale=True, desc="reading", leave=False)
+    batches = []
+    for b in reader:
+        batches.append(b)
+        if bar is not None:
+            bar.update(reader.bytes_read - bar.n)
+    if bar is not None:
+        bar.close()
+    batch = R6BBatch.concatenate(batches, reader.n_articles, reader.articles)
+    log = log_from_batch(batch, reader.articles)
+    log.n_malformed = int(reader.n_malformed)
     return log

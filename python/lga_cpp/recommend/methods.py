@@ -320,16 +320,27 @@ class RecommenderMethods(BaseEstimator):
             timings[mm] = time.perf_counter() - t0
 
 
-def min_norm_solve(G: np.ndarray, b: np.ndarray, rtol: float = 1e-10) -> np.ndarray:
-    """Minimum-norm least-squares θ from the statistics (G = ZᵀZ, b = Zᵀr): the pseudo-inverse with
-    a relative eigenvalue cut-off rtol·λ_max (spec lga_batch.md §4); parameters with G_tt = 0 are 0."""
+def min_norm_solve(G: np.ndarray, b: np.ndarray, rtol: float = 1e-10, refinements: int = 4) -> np.ndarray:
+    """Minimum-norm least-squares θ from the statistics (G = ZᵀZ, b = Zᵀr), spec lga_batch.md §4:
+    ridge λ = rtol·trace(G) (≥ rtol·λ_max) by Cholesky, then iterated Tikhonov refinement
+    θ ← θ + (G + λI)⁻¹(b − Gθ), which removes the ridge bias from every direction G sees and stays
+    in its row space. Parameters with G_tt = 0 (invisible to the data) are 0."""
+    from scipy.linalg import cho_factor, cho_solve
+
     theta = np.zeros(b.shape[0])
     act = np.flatnonzero(np.diag(G) > 0)
     if act.size == 0:
         return theta
-    lam, V = np.linalg.eigh(G[np.ix_(act, act)])
-    keep = lam > rtol * lam[-1]
-    theta[act] = V[:, keep] @ ((V[:, keep].T @ b[act]) / lam[keep])
+    Ga, ba = G[np.ix_(act, act)], b[act]
+    lam = rtol * float(np.trace(Ga))
+    try:
+        c = cho_factor(Ga + lam * np.eye(act.size), lower=True, check_finite=False)
+    except np.linalg.LinAlgError as e:
+        raise RuntimeError(f"min_norm_solve: the Cholesky factorisation of G + λI broke down ({e})") from None
+    t = cho_solve(c, ba, check_finite=False)
+    for _ in range(refinements):
+        t = t + cho_solve(c, ba - Ga @ t, check_finite=False)
+    theta[act] = t
     return theta
 
 
