@@ -135,3 +135,14 @@ def test_bad_methods_solvers_gauges(data):
     bad.contexts.eliminate_zeros()
     with pytest.raises(ValueError, match="constant feature"):
         RecommenderMethods().fit(bad)
+
+
+def test_paper_solver_agrees_with_the_exact_one(data):
+    log, _ = data
+    small = log.subset(np.arange(4000))
+    model = RecommenderMethods(n_components=[1], methods=("lga", "blr-svd"), solvers=("exact", "paper"),
+                               gauges=("ranking",)).fit(small)
+    for method, gauge in (("lga", "ranking"), ("blr-svd", None)):
+        a = _choices(model.policies_[(method, gauge, "exact", 1)], small)
+        b = _choices(model.policies_[(method, gauge, "paper", 1)], small)
+        assert np.mean(a == b) > 0.95, method
