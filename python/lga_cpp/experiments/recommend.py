@@ -246,6 +246,7 @@ def plot_nctr(result: dict, path: str) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     protocols = result["config"]["protocols"]
     fig, axes = plt.subplots(1, len(protocols), figsize=(6.4 * len(protocols), 4.8), squeeze=False)
@@ -265,6 +266,7 @@ def plot_nctr(result: dict, path: str) -> None:
             if v:
                 c, ls = refstyle[k]
                 ax.axhline(v["nctr"], color=c, ls=ls, lw=1, label=f"{k} ({v['nctr']:.2f})")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_xlabel("number of components n")
         ax.set_ylabel("nCTR")
         ax.set_title(f"{protocol}")
