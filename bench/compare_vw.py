@@ -38,19 +38,20 @@ from lga_cpp.recommend.log import read_log  # noqa: E402
 
 
 def vw_lines(log, namespace_u="u", namespace_a="a"):
-    """One VW regression line per event: "{r} |u u1 u9 ... |a id-NNN"."""
+    """One VW regression line per event: "{r} |u u1 u9 ... |a id-NNN" (a generator)."""
     X = log.contexts
-    feats = [" ".join(f"u{j + 1}" for j in X.indices[X.indptr[t]:X.indptr[t + 1]]) for t in range(len(log))]
     names = log.article_names
-    return [f"{int(r)} |{namespace_u} {f} |{namespace_a} {names[a]}\n" for r, f, a in zip(log.clicks, feats, log.displayed)]
+    for t in range(len(log)):
+        f = " ".join(f"u{j + 1}" for j in X.indices[X.indptr[t]:X.indptr[t + 1]])
+        yield f"{int(log.clicks[t])} |{namespace_u} {f} |{namespace_a} {names[log.displayed[t]]}\n"
 
 
 def vw_cb_lines(log):
-    """cb_adf multi-line examples (blank line separated)."""
+    """cb_adf multi-line examples (blank line separated), one list of lines per event (a generator)."""
     X = log.contexts
     names = log.article_names
-    out = []
     for t in range(len(log)):
+        out = []
         out.append("shared |U " + " ".join(f"u{j + 1}" for j in X.indices[X.indptr[t]:X.indptr[t + 1]]) + "\n")
         pool = log.pool_indices[log.pool_indptr[t]:log.pool_indptr[t + 1]]
         p = 1.0 / pool.shape[0]
@@ -60,7 +61,7 @@ def vw_cb_lines(log):
             else:
                 out.append(f"|A {names[a]}\n")
         out.append("\n")
-    return out
+        yield "".join(out)
 
 
 def probe_affine(ws, log, cb=False, eps=0.01, n_candidates=500, seed=0):
@@ -192,6 +193,7 @@ def main(argv=None) -> int:
     log = read_log(path)
     read_s = time.perf_counter() - t0
     fit_log, eval_log = split_log(log, "held-out", args.fit_fraction)
+    n_fit = len(fit_log)
     t0 = time.perf_counter()
     model = RecommenderMethods(n_components=args.components, solvers=("exact",), gauges=("ranking",)).fit(fit_log)
     fit_s = time.perf_counter() - t0
@@ -205,6 +207,8 @@ def main(argv=None) -> int:
     rnd = log_nctr(eval_log, random_policy(eval_log, args.seed))
     eval_s = time.perf_counter() - t0
     lga_total = time.perf_counter() - t_all
+    model.statistics_ = None  # free the statistics (G ≈ 1.25 GB for a full day) before the next fit
+    model.models_ = None
 
     # ---- VW side ----
     t0 = time.perf_counter()
@@ -238,6 +242,7 @@ def main(argv=None) -> int:
 
     # ---- LGA over the whole file (reading + exact fit + evaluating all methods) for the ratio ----
     t0 = time.perf_counter()
+    del log, fit_log
     full = read_log(path)
     mfull = RecommenderMethods(n_components=args.components, solvers=("exact",), gauges=("ranking",)).fit(full)
     for pol in mfull.policies_.values():
@@ -248,7 +253,7 @@ def main(argv=None) -> int:
         r = res.get((method, "ranking" if method.startswith("lga") else None, "exact", n))
         return f"{r.nctr:6.3f} [{r.ci_low:5.3f}, {r.ci_high:5.3f}]" if r else "   -"
 
-    print(f"file {path}: {len(log)} events, held-out: fit {len(fit_log)}, scored {len(eval_log)}")
+    print(f"file {path}: {len(full)} events, held-out: fit {n_fit}, scored {len(eval_log)}")
     print(f"references: random {rnd.nctr:.3f}, popularity {pop.nctr:.3f} [{pop.ci_low:.3f}, {pop.ci_high:.3f}]")
     print(f"lga_cpp: read {read_s:.2f} s, exact fit of all methods n=0..{args.components} {fit_s:.2f} s, "
           f"evaluate {len(res)} policies {eval_s:.2f} s (total {lga_total:.2f} s)")
@@ -263,7 +268,7 @@ def main(argv=None) -> int:
     ratio = lga_full_s / vw_pass_s
     print(f"ratio: lga_cpp (read + exact fit + evaluate all methods n=0..{args.components}, {len(full)} events) "
           f"{lga_full_s:.2f} s / VW single -q ua pass {vw_pass_s:.2f} s = {ratio:.2f}")
-    summary = {"file": path, "n_events": len(log), "n_fit": len(fit_log), "n_eval": len(eval_log),
+    summary = {"file": path, "n_events": len(full), "n_fit": n_fit, "n_eval": len(eval_log),
                "random": rnd.nctr, "popularity": pop.as_dict(), "vw": vw_rows,
                "lga": {str(n): res[("lga", "ranking", "exact", n)].as_dict() for n in [0] + list(args.ns)
                        if ("lga", "ranking", "exact", n) in res},
