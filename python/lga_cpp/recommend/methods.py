@@ -143,7 +143,9 @@ class RecommenderMethods(BaseEstimator):
     v, s), constant_feature (the context column that is 1 on every visit), random_state.
 
     After fit: ``policies_`` {(method, gauge, solver, n): AffinePolicy}, ``popularity_``,
-    ``ranks_`` {(gauge, solver): rank of Kca}, ``skipped_`` (n beyond a rank), ``timings_``.
+    ``ranks_`` {(gauge, solver): rank of Kca}, ``skipped_`` (n beyond a rank, with the reason),
+    ``warnings_`` (messages of the LGA search, recorded instead of raised), ``active_columns_`` (the
+    context columns fitted), ``statistics_``, ``models_`` (the fitted regressors), ``timings_``.
     """
 
     def __init__(self, n_components=20, methods=METHODS, solvers=("exact",), gauges=None, ridge=None,
