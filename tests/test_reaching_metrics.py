@@ -1,0 +1,71 @@
+"""Evaluation metrics of the reaching experiment (spec reaching.md "Evaluation, every epoch")."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lga_cpp.reaching.metrics import epoch_metrics, linear_fit_nrmse, pc1_nrmse
+
+
+def test_perfect_linear_encoding_has_zero_nrmse(rng):
+    x = rng.normal(size=(500, 2))
+    R = np.array([[0.3, -0.4], [0.4, 0.3]])  # rotation + scale 0.5
+    internal = x @ R.T + np.array([1.0, -2.0])
+    assert linear_fit_nrmse(internal, x) == pytest.approx(0.0, abs=1e-10)
+
+
+def test_noise_has_nrmse_near_one(rng):
+    x = rng.normal(size=(5000, 2))
+    internal = rng.normal(size=(5000, 2))
+    assert linear_fit_nrmse(internal, x) == pytest.approx(1.0, abs=0.02)
+    assert linear_fit_nrmse(internal, x) <= 1.0  # least squares never beats... the mean (with bias)
+
+
+def test_known_value_partial_encoding(rng):
+    # y = u + noise with Var(u) = 1, Var(noise) = s^2: the best fit leaves the noise, NRMSE = s/sqrt(1+s^2).
+    n, s = 200_000, 0.5
+    u = rng.normal(size=n)
+    y = u + s * rng.normal(size=n)
+    assert linear_fit_nrmse(u, y) == pytest.approx(s / np.sqrt(1 + s * s), rel=0.01)
+
+
+def test_pc1_picks_the_high_variance_axis(rng):
+    n = 2000
+    top_down = rng.normal(size=n)
+    other = rng.normal(size=n)
+    # internal: first axis (high variance) encodes y, second (low variance) encodes the other coordinate
+    internal = np.column_stack([3.0 * top_down, 0.5 * other])
+    # (the sample PC1 tilts slightly by the sample correlation of the axes: ~1e-3)
+    assert pc1_nrmse(internal, top_down) == pytest.approx(0.0, abs=0.01)
+    assert pc1_nrmse(internal[:, :1] @ np.array([[0.6, 0.8]]), top_down) == pytest.approx(0.0, abs=1e-9)
+    internal_swapped = np.column_stack([3.0 * other, 0.5 * top_down])
+    assert pc1_nrmse(internal_swapped, top_down) == pytest.approx(1.0, abs=0.05)
+    # A constant internal representation encodes nothing.
+    assert pc1_nrmse(np.ones((n, 2)), top_down) == pytest.approx(1.0)
+
+
+def test_epoch_metrics_record(rng):
+    n = 100
+    hand = rng.normal(size=(n, 2))
+    obj = rng.normal(size=(n, 2))
+    rec = {"hand": hand, "object": obj, "outcome": 2 * hand, "goal": rng.normal(size=(n, 2)),
+           "hand_contact": np.arange(n) < 25, "arm_contact": np.arange(n) < 60, "reward": np.full(n, 0.7),
+           "models": {"h": 1, "f": 5}}
+    m = epoch_metrics(3, 3000, rec)
+    assert m["epoch"] == 3 and m["samples"] == 3000
+    assert m["self_nrmse"] == pytest.approx(0.0, abs=1e-10)
+    assert m["goal_nrmse"] > 0.8
+    assert m["hand_contact"] == pytest.approx(0.25) and m["arm_contact"] == pytest.approx(0.6)
+    assert m["mean_reward"] == pytest.approx(0.7)
+    assert m["models"] == {"h": 1, "f": 5}
+
+
+def test_bad_inputs_raise():
+    with pytest.raises(ValueError, match="same number of rows"):
+        linear_fit_nrmse(np.zeros((5, 2)), np.zeros((4, 2)))
+    with pytest.raises(ValueError, match="non-finite"):
+        linear_fit_nrmse(np.full((5, 2), np.nan), np.zeros((5, 2)))
+    with pytest.raises(ValueError, match="at least 2 samples"):
+        linear_fit_nrmse(np.zeros((1, 2)), np.zeros((1, 2)))
+    assert np.isnan(linear_fit_nrmse(np.random.default_rng(0).normal(size=(5, 2)), np.ones((5, 2))))
