@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from . import _core
 from .exceptions import NotFittedError, ParseError
-from ._core import ObjectMotion  # reaching experiment (branch reach)
+from ._core import ObjectMotion, ReachingExperiment, ReachingParams  # reaching experiment (branch reach)
 
 __version__ = _core.__version__
 
 __all__ = ["NotFittedError", "ParseError", "__version__"]
-__all__ += ["ObjectMotion"]  # reaching experiment (branch reach)
+__all__ += ["ObjectMotion", "ReachingExperiment", "ReachingParams"]  # reaching experiment (branch reach)

@@ -1,0 +1,137 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lga/reaching_experiment.hpp"
+
+using lga::EpochRecord;
+using lga::ReachingExperiment;
+using lga::ReachingParams;
+
+namespace {
+ReachingParams small() {
+  ReachingParams p;
+  p.epoch_samples = 200;
+  p.replay_size = 500;
+  p.replay_passes = 2;
+  return p;
+}
+}  // namespace
+
+TEST(ReachingExperiment, DefaultsAreThePapersValues) {
+  const ReachingParams p;
+  EXPECT_EQ(p.epoch_samples, 1000);
+  EXPECT_EQ(p.replay_size, 10000);
+  EXPECT_EQ(p.replay_passes, 10);
+  EXPECT_TRUE(p.consolidation);
+  EXPECT_DOUBLE_EQ(p.eta_d, 0.015);
+  EXPECT_DOUBLE_EQ(p.eta_c, 0.005);
+  EXPECT_DOUBLE_EQ(p.epsilon, 0.05);
+  EXPECT_DOUBLE_EQ(p.radius_h, 2.0);
+  EXPECT_DOUBLE_EQ(p.radius_f, 0.25);
+  EXPECT_DOUBLE_EQ(p.radius_ec, 0.5);
+  EXPECT_DOUBLE_EQ(p.radius_ea, 0.5);
+  EXPECT_DOUBLE_EQ(p.gb_eta, 0.02);
+  EXPECT_DOUBLE_EQ(p.gb_sigma, 0.15);
+  EXPECT_DOUBLE_EQ(p.noise_std, 0.5);
+  EXPECT_EQ(p.noise_dims, 2);
+  EXPECT_EQ(p.latent_dim, 2);
+}
+
+TEST(ReachingExperiment, EpochRecordIsConsistent) {
+  ReachingExperiment e(small(), 1);
+  const EpochRecord r = e.run_epoch();
+  EXPECT_EQ(r.epoch, 1);
+  EXPECT_EQ(r.samples, 200);
+  ASSERT_EQ(r.context.rows(), 200);
+  ASSERT_EQ(r.context.cols(), 6);
+  for (lga::Index i = 0; i < 200; ++i) {
+    // c_t = (o_t; x_{t-1}; eps_t): the object part is o_t, the hand part the previous true hand.
+    EXPECT_EQ(r.context.row(i).head(2), r.object.row(i));
+    if (i > 0) EXPECT_EQ(r.context.row(i).segment(2, 2), r.hand.row(i - 1));
+    // x_t = hand(a_t), and the actions respect the joint limits.
+    const lga::PlanarArm::Joints q = r.action.row(i).transpose();
+    EXPECT_TRUE(e.arm().within_limits(q));
+    EXPECT_LT((e.arm().hand(q) - r.hand.row(i).transpose()).norm(), 1e-12);
+    const lga::PlanarArm::Joints q0 = r.inverse_action.row(i).transpose();
+    EXPECT_EQ(r.hand_contact[i] != 0, e.arm().hand_contact(q0, r.object.row(i).transpose()));
+    if (r.hand_contact[i]) EXPECT_TRUE(r.arm_contact[i]);
+    EXPECT_TRUE(std::isfinite(r.reward(i)));
+    EXPECT_GE(r.reward(i), 0.0);
+  }
+  // The noise dimensions have the configured spread N(0, 0.5^2).
+  const double sd = std::sqrt(r.context.col(4).array().square().mean());
+  EXPECT_NEAR(sd, 0.5, 0.08);
+  EXPECT_GT(r.replay_mse, 0.0);
+  EXPECT_EQ(e.replay_stored(), 200);
+  EXPECT_GE(r.models_h, 1);
+  EXPECT_GE(r.models_ec, 1);
+}
+
+TEST(ReachingExperiment, DeterministicAndSaveLoadContinuesBitIdentically) {
+  ReachingExperiment a(small(), 42), b(small(), 42), c(small(), 43);
+  a.run_epoch();
+  b.run_epoch();
+  c.run_epoch();
+  EXPECT_TRUE(a == b);
+  EXPECT_FALSE(a == c);
+  a.run_epoch();
+  a.run_epoch();  // the replay buffer wraps (600 > 500)
+  const std::string state = a.save();
+  ReachingExperiment d = ReachingExperiment::from_bytes(state);
+  EXPECT_EQ(d.samples(), 600);
+  EXPECT_EQ(d.epochs(), 3);
+  const EpochRecord ra = a.run_epoch();
+  const EpochRecord rd = d.run_epoch();
+  EXPECT_EQ(ra.reward, rd.reward);
+  EXPECT_EQ(ra.goal, rd.goal);
+  EXPECT_EQ(ra.outcome, rd.outcome);
+  EXPECT_EQ(ra.replay_mse, rd.replay_mse);
+  EXPECT_TRUE(a == d);
+}
+
+TEST(ReachingExperiment, CorruptStateIsRejectedAndLeavesTheExperimentUnchanged) {
+  ReachingExperiment a(small(), 5);
+  a.run_epoch();
+  const std::string state = a.save();
+  ReachingExperiment b(small(), 5);
+  const std::string before = b.save();
+  EXPECT_THROW(b.load(state.substr(0, state.size() / 2)), std::invalid_argument);
+  EXPECT_EQ(b.save(), before);
+  ReachingExperiment other_seed(small(), 6);
+  EXPECT_THROW(other_seed.load(state), std::invalid_argument);
+  ReachingParams p = small();
+  p.replay_passes = 3;
+  ReachingExperiment other_params(p, 5);
+  EXPECT_THROW(other_params.load(state), std::invalid_argument);
+  EXPECT_THROW(ReachingExperiment::from_bytes("garbage"), std::invalid_argument);
+}
+
+TEST(ReachingExperiment, BadParametersRaiseNamingTheField) {
+  auto expect_bad = [](auto set, const char* name) {
+    ReachingParams p;
+    set(p);
+    try {
+      ReachingExperiment e(p, 0);
+      ADD_FAILURE() << "no exception for " << name;
+    } catch (const std::invalid_argument& ex) {
+      EXPECT_NE(std::string(ex.what()).find(name), std::string::npos) << ex.what();
+    }
+  };
+  expect_bad([](ReachingParams& p) { p.object_r_min = -0.1; }, "object_r_min");
+  expect_bad([](ReachingParams& p) { p.radius_f = -1.0; }, "radius_f");
+  expect_bad([](ReachingParams& p) { p.epoch_samples = 0; }, "epoch_samples");
+  expect_bad([](ReachingParams& p) { p.latent_dim = 3; }, "latent_dim");
+  expect_bad([](ReachingParams& p) { p.epsilon = 1.0; }, "epsilon");
+  expect_bad([](ReachingParams& p) { p.noise_std = NAN; }, "noise_std");
+  expect_bad([](ReachingParams& p) { p.replay_size = 0; }, "replay_size");
+}
+
+TEST(ReachingExperiment, WithoutConsolidationNoReplay) {
+  ReachingParams p = small();
+  p.consolidation = false;
+  ReachingExperiment e(p, 2);
+  const EpochRecord r = e.run_epoch();
+  EXPECT_EQ(r.replay_mse, 0.0);
+  EXPECT_EQ(e.lga().n_updates(), 200);
+}
