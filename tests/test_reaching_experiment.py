@@ -1,0 +1,91 @@
+"""lga_cpp.ReachingExperiment and run_reaching: determinism, learning, state, parameters."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+import lga_cpp
+from lga_cpp.experiments.reaching import ReachingConfig, make_params, run_reaching, summarise_trial
+
+# A reduced consolidation keeps the tests fast; the shipped default stays the paper's (checked below).
+FAST = dict(epoch_samples=500, replay_size=2000, replay_passes=2)
+
+
+def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
+    cfg = ReachingConfig()
+    cpp = lga_cpp.ReachingParams()
+    for name in lga_cpp.ReachingParams.field_names:
+        assert getattr(cfg, name) == pytest.approx(getattr(cpp, name)), name
+    assert (cfg.samples, cfg.trials, cfg.epoch_samples, cfg.replay_size, cfg.replay_passes) == (10**6, 5, 1000, 10_000, 10)
+    assert (cfg.eta_d, cfg.eta_c, cfg.epsilon, cfg.gb_eta, cfg.gb_sigma) == (0.015, 0.005, 0.05, 0.02, 0.15)
+    assert (cfg.radius_h, cfg.radius_f, cfg.radius_ec, cfg.radius_ea) == (2.0, 0.25, 0.5, 0.5)
+    assert cfg.consolidation is True and cfg.object_angle_max == pytest.approx(math.pi)
+
+
+def test_short_run_is_deterministic_and_goal_detection_improves():
+    cfg = ReachingConfig(samples=30 * 500, trials=1, **FAST)
+    a = run_reaching(cfg, seed=3)
+    b = run_reaching(cfg, seed=3)
+    ea, eb = a.trials[0]["epochs"], b.trials[0]["epochs"]
+    assert len(ea) == 30
+    assert ea == eb  # bit-identical metrics (floats compared exactly)
+    goal = [e["goal_nrmse"] for e in ea]
+    assert np.mean(goal[-5:]) < goal[0] - 0.1, goal
+    assert all(0.0 <= e["hand_contact"] <= e["arm_contact"] + 1e-12 <= 1.0 + 1e-12 for e in ea)
+    assert ea[-1]["samples"] == 15_000 and ea[-1]["models"]["ec"] > ea[0]["models"]["ec"]
+    s = summarise_trial(a.trials[0])
+    assert s["epochs"] == 30 and s["final"]["goal_nrmse"] == ea[-1]["goal_nrmse"]
+    c = run_reaching(dataclasses.replace(cfg, samples=4 * 500), seed=4)
+    assert c.trials[0]["epochs"][0] != ea[0]  # another seed, another run
+
+
+def test_epoch_arrays_and_state_round_trip():
+    p = make_params(ReachingConfig(**FAST))
+    e = lga_cpp.ReachingExperiment(p, seed=8)
+    r = e.run_epoch()
+    n = 500
+    assert r["context"].shape == (n, 6) and r["goal"].shape == (n, 2) and r["inverse_action"].shape == (n, 3)
+    assert r["hand_contact"].dtype == np.bool_ and r["hand_contact"].shape == (n,)
+    np.testing.assert_array_equal(r["context"][:, :2], r["object"])
+    np.testing.assert_array_equal(r["context"][1:, 2:4], r["hand"][:-1])
+    # The goal of the record is ĥ(c) of the model used at that time: for the last sample, after the
+    # epoch's updates, it differs only a little from the current ĥ.
+    assert np.linalg.norm(e.goal(r["context"][-1]) - r["goal"][-1]) < 0.1
+    state = e.save()
+    f = lga_cpp.ReachingExperiment.from_bytes(state)
+    g = pickle.loads(pickle.dumps(e))
+    r1, r2, r3 = e.run_epoch(), f.run_epoch(), g.run_epoch()
+    for k in ("reward", "goal", "outcome", "inverse_action"):
+        np.testing.assert_array_equal(r1[k], r2[k])
+        np.testing.assert_array_equal(r1[k], r3[k])
+    with pytest.raises(ValueError, match="ReachingExperiment"):
+        f.load(state[: len(state) // 3])
+
+
+@pytest.mark.parametrize("override,match", [
+    ({"object_r_min": -0.2}, "object_r_min"),
+    ({"radius_h": 0.0}, "radius_h"),
+    ({"latent_dim": 3}, "latent_dim must be 2"),
+    ({"epoch_samples": 0}, "epoch_samples"),
+    ({"samples": 0}, "samples must be a positive"),
+    ({"samples": 10, "epoch_samples": 100}, "at least one epoch"),
+    ({"trials": 0}, "trials"),
+])
+def test_bad_parameters_raise(override, match):
+    with pytest.raises(ValueError, match=match):
+        run_reaching(ReachingConfig(**{"samples": 1000, "trials": 1, **override}))
+
+
+def test_bad_driver_arguments_raise(tmp_path):
+    cfg = ReachingConfig(samples=500, trials=1, **FAST)
+    with pytest.raises(ValueError, match="workers"):
+        run_reaching(cfg, workers=0)
+    with pytest.raises(ValueError, match="output directory"):
+        run_reaching(cfg, checkpoint_every=1)
+    with pytest.raises(ValueError, match="context|c must have"):
+        lga_cpp.ReachingExperiment().goal(np.zeros(5))
