@@ -178,6 +178,7 @@ def _snapshot(exp, rec: dict) -> dict:
 def _config_key(config: ReachingConfig) -> dict:
     d = asdict(config)
     d.pop("trials", None)  # a trial does not depend on how many others run
+    d.pop("samples", None)  # a checkpointed run may be extended to more samples with --resume
     return d
 
 
@@ -211,6 +212,11 @@ def run_trial(config: ReachingConfig, seed: int, checkpoint_dir: str | None = No
             epochs = ck.meta["epochs"]
             snapshots = ck.meta.get("snapshots", {})
             resumed_from = ck.epoch
+            if resumed_from > n_epochs:
+                raise ValueError(f"checkpoint {ck.path} is at epoch {resumed_from}, beyond the {n_epochs} epochs "
+                                 "requested")
+            if snap_at["late"] > resumed_from:
+                snapshots.pop("late", None)  # an extended run: the late picture is taken at its new end
     if exp is None:
         exp = _core.ReachingExperiment(params, int(seed))
 
@@ -230,7 +236,7 @@ def run_trial(config: ReachingConfig, seed: int, checkpoint_dir: str | None = No
             bar.set_postfix(hand=f"{m['hand_contact']:.2f}", arm=f"{m['arm_contact']:.2f}",
                             goal=f"{m['goal_nrmse']:.2f}", refresh=False)
             bar.update(1)
-        if checkpoint_dir and checkpoint_every and rec["epoch"] % checkpoint_every == 0 and rec["epoch"] < n_epochs:
+        if checkpoint_dir and checkpoint_every and (rec["epoch"] % checkpoint_every == 0 or rec["epoch"] == n_epochs):
             meta = {"seed": int(seed), "config": _config_key(config), "epochs": epochs, "snapshots": snapshots}
             save_rotating(checkpoint_dir, rec["epoch"], meta, exp.save())
     if bar is not None:
