@@ -139,6 +139,10 @@ void bind_reaching_experiment(py::module_& m) {
         d["argmax"] = py::make_tuple(s.argmax().x, s.argmax().y);
         return d;
       }, py::arg("q"), py::arg("o"), "Render posture q with the object at o: image, saliency maps, reward.")
+      .def_property_readonly("lga", [](const ReachingExperiment& e) { return e.lga(); },
+                             "copy of the online LGA learner (lga_cpp.OnlineLGA)")
+      .def_property_readonly("babbling", [](const ReachingExperiment& e) { return e.babbling(); },
+                             "copy of the goal-babbling inverse model (lga_cpp.GoalBabbling)")
       .def("model_counts", [](const ReachingExperiment& e) {
         py::dict d;
         d["h"] = e.lga().h().size();

@@ -89,3 +89,16 @@ def test_bad_driver_arguments_raise(tmp_path):
         run_reaching(cfg, checkpoint_every=1)
     with pytest.raises(ValueError, match="context|c must have"):
         lga_cpp.ReachingExperiment().goal(np.zeros(5))
+
+
+def test_parallel_workers_and_dask_give_the_serial_results():
+    from dask.distributed import LocalCluster
+
+    cfg = ReachingConfig(samples=1000, trials=2, epoch_samples=250, replay_size=500, replay_passes=1)
+    ref = run_reaching(cfg, seed=1)
+    par = run_reaching(cfg, seed=1, workers=2)
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cluster:
+        dsk = run_reaching(cfg, seed=1, scheduler=cluster.scheduler_address)
+    for other in (par, dsk):
+        assert [t["seed"] for t in other.trials] == [1, 2]
+        assert [t["epochs"] for t in other.trials] == [t["epochs"] for t in ref.trials]

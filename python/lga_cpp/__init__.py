@@ -11,6 +11,8 @@ from . import _core
 from ._core import GoalBabbling, LocalLinearMap, OnlineLGA
 from .exceptions import NotFittedError, ParseError
 from ._core import ObjectMotion, ReachingExperiment, ReachingParams  # reaching experiment (branch reach)
+from .r6b import R6BBatch, R6BReader, n_features, read_r6b
+from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 
 __version__ = _core.__version__
 
@@ -20,6 +22,14 @@ __all__ = [
     "NotFittedError",
     "OnlineLGA",
     "ParseError",
+    "PlanarArm",
+    "R6BBatch",
+    "R6BReader",
+    "SaliencyReward",
+    "SceneRenderer",
     "__version__",
+    "n_features",
+    "read_r6b",
+    "sample_objects",
 ]
 __all__ += ["ObjectMotion", "ReachingExperiment", "ReachingParams"]  # reaching experiment (branch reach)

@@ -26,6 +26,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from .._core import SALIENCY_NORMALISER as _SALIENCY_NORMALISER
+
 __all__ = ["ReachingConfig", "ReachingResult", "run_reaching", "run_trial", "write_outputs", "add_parser",
            "make_params", "summarise_trial"]
 
@@ -50,7 +52,7 @@ class ReachingConfig:
     noise_dims: int = 2                # ε ∈ R² in c = (o; x_{t−1}; ε)
     noise_std: float = 0.5             # ε_i ~ N(0, 0.5²) (paper's "N(0.5, 0)" read as intended)
     # reward
-    reward_normaliser: float = 0.69    # C (lga_cpp: kSaliencyNormaliser, measured for the renderer)
+    reward_normaliser: float = _SALIENCY_NORMALISER  # C, measured for the renderer (docs/saliency.md)
     saliency_sigma: float = 10.0       # σ of the visual field [px]
     # online LGA (paper values)
     latent_dim: int = 2                # n
