@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from . import _core
 from ._core import GoalBabbling, LocalLinearMap, OnlineLGA
+from ._core import ObjectMotion, ReachingExperiment, ReachingParams  # reaching experiment (branch reach)
 from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
