@@ -4,12 +4,13 @@ raise anything else.
 
     PYTHONPATH=python python3 bench/fuzz_r6b.py -max_total_time=180 [-dict=...] [corpus_dir]
 
-Prints the number of inputs tried at the end (also in libFuzzer's own stats lines).
+libFuzzer prints the number of inputs tried ("Done N runs in T second(s)"). The C++ core is not
+coverage-instrumented, so pass a seed corpus of real lines (a few simulated lines per file) to
+get longer, format-like inputs; -len_control=0 -max_len=4096 lets them grow at once.
 """
 
 from __future__ import annotations
 
-import atexit
 import gzip
 import os
 import sys
@@ -24,7 +25,6 @@ with atheris.instrument_imports(include=["lga_cpp"]):
 
 _DIR = tempfile.mkdtemp(prefix="fuzz_r6b_", dir="/dev/shm" if os.path.isdir("/dev/shm") else None)
 _PATH = os.path.join(_DIR, "input")
-_count = [0]
 SEED = b"1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224\n"
 
 
@@ -48,7 +48,6 @@ def _check(data: bytes, skip: bool) -> None:
 
 
 def test_one_input(data: bytes) -> None:
-    _count[0] += 1
     fdp = atheris.FuzzedDataProvider(data)
     mode = fdp.ConsumeIntInRange(0, 3)
     skip = fdp.ConsumeBool()
@@ -64,11 +63,6 @@ def test_one_input(data: bytes) -> None:
         _check(z[: len(z) * (len(body) % 7 + 1) // 8] + body, skip)  # truncated / corrupt gzip
 
 
-def _report() -> None:
-    print(f"fuzz_r6b: {_count[0]} inputs tried", file=sys.stderr)
-
-
 if __name__ == "__main__":
-    atexit.register(_report)
     atheris.Setup(sys.argv, test_one_input)
     atheris.Fuzz()

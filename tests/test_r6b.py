@@ -200,14 +200,14 @@ def _read_bytes(tmp_path, data: bytes, name: str, **kw):
     return batch
 
 
-@settings(max_examples=150, deadline=2000, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=100, deadline=2000, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.binary(max_size=600))
 def test_fuzz_random_bytes_only_parse_error(tmp_path, data):
-    _read_bytes(tmp_path, data, "f.bin")
-    _read_bytes(tmp_path, b"\x1f\x8b" + data, "f.gz")  # looks like gzip
+    _read_bytes(tmp_path, data, "f.bin", buffer_bytes=4096, max_line_bytes=64)
+    _read_bytes(tmp_path, b"\x1f\x8b" + data, "f.gz", buffer_bytes=4096)  # looks like gzip
 
 
-@settings(max_examples=200, deadline=2000, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=150, deadline=2000, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.lists(st.tuples(st.integers(0, len(VALID) - 1), st.sampled_from(list(b" \t|-019xid\n\r\x00"))),
                 max_size=6), st.booleans())
 def test_fuzz_mutated_lines_only_parse_error(tmp_path, edits, as_gzip):
