@@ -26,6 +26,11 @@ with atheris.instrument_imports(include=["lga_cpp"]):
 _DIR = tempfile.mkdtemp(prefix="fuzz_r6b_", dir="/dev/shm" if os.path.isdir("/dev/shm") else None)
 _PATH = os.path.join(_DIR, "input")
 SEED = b"1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224\n"
+# several valid lines (shared and changing pools, anonymous and logged-in users) to mutate
+VALID = (SEED + SEED +
+         b"1317513292  id-552077\t1 |user 1 136 14 13 |id-552077 |id-560620 |id-555224\r\n"
+         b"1317513293 id-555224 0 |user 1 |id-552077 |id-555224 |id-560999\n"
+         b"1317513294 id-560999 1 |user 1 2 3 4 5 6 7 8 9 10 |id-560999\n")
 
 
 def _check(data: bytes, skip: bool) -> None:
@@ -49,7 +54,7 @@ def _check(data: bytes, skip: bool) -> None:
 
 def test_one_input(data: bytes) -> None:
     fdp = atheris.FuzzedDataProvider(data)
-    mode = fdp.ConsumeIntInRange(0, 3)
+    mode = fdp.ConsumeIntInRange(0, 5)
     skip = fdp.ConsumeBool()
     body = fdp.ConsumeBytes(fdp.remaining_bytes())
     if mode == 0:
@@ -58,9 +63,17 @@ def test_one_input(data: bytes) -> None:
         _check(SEED + body, skip)                              # a valid line, then junk
     elif mode == 2:
         _check(gzip.compress(SEED + body, mtime=0), skip)      # valid gzip around junk text
-    else:
+    elif mode == 3:
         z = gzip.compress(SEED * 3, mtime=0)
         _check(z[: len(z) * (len(body) % 7 + 1) // 8] + body, skip)  # truncated / corrupt gzip
+    else:
+        # structured: a few byte edits (position, byte) of valid lines; mode 5 also gzips them
+        text = bytearray(VALID * (1 + len(body) % 4))
+        for i in range(0, len(body) - 2, 3):
+            pos = (body[i] << 8 | body[i + 1]) % len(text)
+            text[pos] = body[i + 2]
+        data = bytes(text)
+        _check(gzip.compress(data, mtime=0) if mode == 5 else data, skip)
 
 
 if __name__ == "__main__":
