@@ -33,9 +33,10 @@ def test_predict_is_latent_distance_plus_efforts(rng):
     np.testing.assert_allclose(m.outcomes(A), [m.outcome(a) for a in A], atol=0)
 
 
-def test_update_with_zero_epsilon_is_gradient_step(rng):
-    """d theta = -eta grad(e^2/2): eta_d/2 for h^, f^ (dr^/dx^ = 2 (x^* - x^)), eta_c for e^ and k.
-    Checked on k and e^_a via finite differences of the loss through the public predict()."""
+def test_update_steps_k_by_gradient_and_f_by_the_spec_rule(rng):
+    """eps = 0: dk = eta_c e (= -eta_c d(e^2/2)/dk) and d theta_f = eta_d e (x^* - x^)^T df^/dtheta_f.
+    (The full finite-difference check over every parameter of all four maps is the gtest
+    OnlineLGA.UpdateWithZeroEpsilonIsAGradientStepOnHalfSquaredError.)"""
     m = OnlineLGA(**SMALL, epsilon=0.0, seed=2)
     C, A, r = toy_samples(rng, 300)
     m.update_many(C, A, r)

@@ -4,6 +4,11 @@
 // replaced global operator new that forwards to malloc (counting only inside these tests).
 // Eigen's own heap allocations go through malloc directly and are not seen here; the hot path
 // uses only preallocated member vectors for them (OnlineLGA::xs_, xh_, diff_, u_, s1_).
+#if defined(__GNUC__) && !defined(__clang__)
+// The replaced operator delete frees what the replaced operator new malloc'ed: GCC cannot see the
+// pairing and warns at every inlined `new TestClass` of gtest.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 #include <gtest/gtest.h>
 
 #include <atomic>
