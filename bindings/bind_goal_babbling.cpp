@@ -2,6 +2,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "learner_gil.hpp"
 #include "lga/goal_babbling.hpp"
 
 namespace lga_py {
@@ -71,11 +72,8 @@ units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, too coarse at the lear
           [](const GoalBabbling& g, const DoubleArray& goal) -> py::object {
             if (goal.ndim() == 2) {
               auto G = as_matrix(goal, "goal");
-              lga::RowMatrix out;
-              {
-                py::gil_scoped_release nogil;
-                out = g.inverse_many(G);
-              }
+              lga::RowMatrix out =
+                  const_call_without_gil(g, G.rows(), [&](const GoalBabbling& gg) { return gg.inverse_many(G); });
               return py::cast(out);
             }
             return py::cast(g.inverse(as_vector(goal, "goal")));

@@ -2,6 +2,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "learner_gil.hpp"
 #include "lga/local_linear_map.hpp"
 
 namespace lga_py {
@@ -31,11 +32,8 @@ const char* search_name(NS m) {
 py::object predict_any(const LocalLinearMap& m, const DoubleArray& x) {
   if (x.ndim() == 2) {
     auto X = as_matrix(x, "x");
-    lga::RowMatrix Y;
-    {
-      py::gil_scoped_release nogil;
-      Y = m.predict_many(X);
-    }
+    lga::RowMatrix Y =
+        const_call_without_gil(m, X.rows(), [&](const LocalLinearMap& mm) { return mm.predict_many(X); });
     return py::cast(Y);
   }
   return py::cast(m.predict(as_vector(x, "x")));

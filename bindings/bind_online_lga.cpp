@@ -2,6 +2,7 @@
 #include <string>
 
 #include "common.hpp"
+#include "learner_gil.hpp"
 #include "lga/online_lga.hpp"
 
 namespace lga_py {
@@ -71,11 +72,8 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
             if (c.ndim() == 2 || a.ndim() == 2) {
               auto C = as_matrix(c, "c");
               auto A = as_matrix(a, "a");
-              lga::Vector out;
-              {
-                py::gil_scoped_release nogil;
-                out = m.predict_many(C, A);
-              }
+              lga::Vector out =
+                  const_call_without_gil(m, C.rows(), [&](const OnlineLGA& mm) { return mm.predict_many(C, A); });
               return py::cast(out);
             }
             return py::cast(m.predict(as_vector(c, "c"), as_vector(a, "a")));
@@ -91,16 +89,14 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
           "goals",
           [](const OnlineLGA& m, const DoubleArray& C) {
             auto Cm = as_matrix(C, "C");
-            py::gil_scoped_release nogil;
-            return m.goals(Cm);
+            return const_call_without_gil(m, Cm.rows(), [&](const OnlineLGA& mm) { return mm.goals(Cm); });
           },
           py::arg("C"), "h^ of every row of C")
       .def(
           "outcomes",
           [](const OnlineLGA& m, const DoubleArray& A) {
             auto Am = as_matrix(A, "A");
-            py::gil_scoped_release nogil;
-            return m.outcomes(Am);
+            return const_call_without_gil(m, Am.rows(), [&](const OnlineLGA& mm) { return mm.outcomes(Am); });
           },
           py::arg("A"), "f^ of every row of A")
       .def(
@@ -122,8 +118,8 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
             auto Cm = as_matrix(C, "C");
             auto Am = as_matrix(A, "A");
             auto Rv = as_vector(R, "r");
-            py::gil_scoped_release nogil;
-            return m.update_many(Cm, Am, Rv);
+            return mutating_call_without_gil(m, Cm.rows(),
+                                             [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
           },
           py::arg("C"), py::arg("A"), py::arg("r"), "update with every row in order; returns the errors")
       .def(
@@ -132,8 +128,7 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
             auto Cm = as_matrix(C, "C");
             auto Am = as_matrix(A, "A");
             auto Rv = as_vector(R, "r");
-            py::gil_scoped_release nogil;
-            m.update_many(Cm, Am, Rv);
+            mutating_call_without_gil(m, Cm.rows(), [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
             return m;
           },
           py::arg("C"), py::arg("A"), py::arg("r"), py::return_value_policy::reference_internal,

@@ -112,3 +112,27 @@ def test_bad_parameters_and_inputs_raise():
         m.outcomes(np.zeros((4, 2)))
     with pytest.raises(ValueError, match="truncated"):
         OnlineLGA.from_bytes(m.to_bytes()[:40])
+
+
+def test_concurrent_threads_on_one_object_do_not_corrupt_it(rng):
+    """Batched calls release the GIL on a private copy: another thread using the same object
+    meanwhile sees a consistent state, and the result equals the sequential run."""
+    import threading
+
+    C, A, r = toy_samples(rng, 4000)
+    m = OnlineLGA(**SMALL, seed=6)
+    ref = OnlineLGA(**SMALL, seed=6)
+    ref.update_many(C, A, r)
+    seen = []
+
+    def reader():
+        for _ in range(20):
+            seen.append(m.goals(C[:300]).shape)
+            m.predict(C[0], A[0])
+
+    t = threading.Thread(target=reader)
+    t.start()
+    m.update_many(C, A, r)
+    t.join()
+    assert seen == [(300, 2)] * 20
+    assert m == ref
