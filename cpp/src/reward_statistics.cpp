@@ -114,8 +114,17 @@ void RewardStatistics::accumulate(const ContextBatch& contexts, const ActionBatc
   require(actions.dim() == m_, one_hot_ ? "n_actions" : "actions", " must be ", m_,
           one_hot_ ? "" : " feature columns", " for these statistics, got ", actions.dim());
   validate_rewards(rewards, n_rewards, contexts.rows());
-  if (one_hot_ && contexts.is_binary())
+  if (one_hot_ && contexts.is_binary()) {
     accumulate_binary_one_hot(contexts, actions, rewards, n_threads);
+    return;
+  }
+  if (one_hot_) {
+    // Dense-ish contexts (at least half the entries non-zero on average): grouped matrix products.
+    if (2 * contexts.stored_entries() >= contexts.rows() * p_ && p_ <= 256) {
+      accumulate_dense_one_hot(contexts, actions, rewards, n_threads);
+      return;
+    }
+  }
   else
     accumulate_generic(contexts, actions, rewards, n_threads);
 }
@@ -189,6 +198,114 @@ void RewardStatistics::accumulate_generic(const ContextBatch& C, const ActionBat
     c_gram_ += cgt[t];
     sum_r2_ += r2t[t];
     sum_r_ += r1t[t];
+  }
+  n_ += N;
+}
+
+void RewardStatistics::accumulate_dense_one_hot(const ContextBatch& C, const ActionBatch& A, const double* r,
+                                              int n_threads) {
+  const Index N = C.rows(), p = p_, m = m_;
+  const bool quad = design_ == RewardDesign::Quadratic;
+  const Index ncc = quad ? p * (p + 1) / 2 : 0;
+  const Index L = quad ? ncc + p + 1 : p;  // length of the per-action non-zero part w of z
+  // Global θ index of each entry of w, for action a: cc entries are shared by all actions.
+  auto global_index = [&](Index l, Index a) -> Index {
+    if (!quad) return ca_index(l, a);
+    if (l < ncc) return l;  // cc_index(i, j) enumerates i ≤ j row-major, as w does
+    if (l < ncc + p) return ca_index(l - ncc, a);
+    return aa_index(a, a);
+  };
+  // Group the events by action (counting sort, stable).
+  std::vector<Index> start(m + 1, 0), order(N);
+  std::vector<std::int64_t> ai(1);
+  std::vector<double> av(1);
+  std::vector<Index> act(N);
+  for (Index e = 0; e < N; ++e) {
+    A.nonzeros(e, ai.data(), av.data());
+    act[e] = ai[0];
+    ++start[ai[0] + 1];
+  }
+  for (Index a = 0; a < m; ++a) start[a + 1] += start[a];
+  {
+    std::vector<Index> pos(start.begin(), start.end() - 1);
+    for (Index e = 0; e < N; ++e) order[pos[act[e]]++] = e;
+  }
+  constexpr Index kChunk = 1024;
+  int T = thread_count(n_threads);
+  T = static_cast<int>(std::min<Index>(T, m));
+  // Per thread: the shared cc-cc block (quadratic) accumulated privately, merged at the end.
+  std::vector<Matrix> Scc(T, Matrix::Zero(ncc, ncc));
+  std::vector<Matrix> Sa(m);  // per-action L×L sums (cc-cc part excluded when quadratic)
+  std::vector<Vector> ba(m);
+  std::vector<Vector> cst(T, Vector::Zero(p));
+  std::vector<Matrix> cgt(T, Matrix::Zero(p, p));
+  std::vector<double> r2t(T, 0.0), r1t(T, 0.0);
+#pragma omp parallel num_threads(T)
+  {
+    const int t = this_thread();
+    Matrix W(L, kChunk);  // columns: w of one event
+    Vector rw(kChunk);
+    std::vector<std::int64_t> ci(p);
+    std::vector<double> cv(p);
+    Vector x(p);
+#pragma omp for schedule(dynamic)
+    for (Index a = 0; a < m; ++a) {
+      Matrix S = Matrix::Zero(L, L);
+      Vector bv = Vector::Zero(L);
+      for (Index c0 = start[a]; c0 < start[a + 1]; c0 += kChunk) {
+        const Index nb = std::min<Index>(kChunk, start[a + 1] - c0);
+        for (Index k = 0; k < nb; ++k) {
+          const Index e = order[c0 + k];
+          x.setZero();
+          const Index nc = C.nonzeros(e, ci.data(), cv.data());
+          for (Index u = 0; u < nc; ++u) x[ci[u]] = cv[u];
+          double* w = W.col(k).data();
+          if (quad) {
+            Index l = 0;
+            for (Index i = 0; i < p; ++i)  // z_ij = w_ij ψc_i ψc_j, w_ii = 1, w_ij = 2
+              for (Index j = i; j < p; ++j) w[l++] = (i == j ? 1.0 : 2.0) * x[i] * x[j];
+            for (Index i = 0; i < p; ++i) w[l++] = 2.0 * x[i];  // Kca: z = 2 ψc_i (ψa = e_a)
+            w[l] = 1.0;                                          // Kaa[a,a]
+          } else {
+            for (Index i = 0; i < p; ++i) w[i] = x[i];  // B: z = ψc_i
+          }
+          rw[k] = r[e];
+          cst[t] += x;
+          cgt[t].noalias() += x * x.transpose();
+          r2t[t] += r[e] * r[e];
+          r1t[t] += r[e];
+        }
+        auto Wb = W.leftCols(nb);
+        S.selfadjointView<Eigen::Lower>().rankUpdate(Wb);  // S += W Wᵀ (lower triangle)
+        bv.noalias() += Wb * rw.head(nb);
+      }
+      S.triangularView<Eigen::StrictlyUpper>() = S.transpose();
+      if (quad) {
+        Scc[t] += S.topLeftCorner(ncc, ncc);
+        S.topLeftCorner(ncc, ncc).setZero();
+      }
+      Sa[a] = std::move(S);
+      ba[a] = std::move(bv);
+    }
+  }
+  // Scatter into G, b (serial: m small blocks).
+  for (int t = 0; t < T; ++t) {
+    if (quad) G_.topLeftCorner(ncc, ncc) += Scc[t];
+    c_sum_ += cst[t];
+    c_gram_ += cgt[t];
+    sum_r2_ += r2t[t];
+    sum_r_ += r1t[t];
+  }
+  std::vector<Index> g(L);
+  for (Index a = 0; a < m; ++a) {
+    if (start[a + 1] == start[a]) continue;
+    for (Index l = 0; l < L; ++l) g[l] = global_index(l, a);
+    const Matrix& S = Sa[a];
+    for (Index j = 0; j < L; ++j) {
+      double* col = G_.col(g[j]).data();
+      for (Index i = 0; i < L; ++i) col[g[i]] += S(i, j);
+      b_[g[j]] += ba[a][j];
+    }
   }
   n_ += N;
 }

@@ -34,6 +34,8 @@ class ContextBatch {
   // Non-zero entries of row r: writes column indices into idx and values into val (both of
   // capacity ≥ cols()); returns their number. Columns come in increasing order.
   Index nonzeros(Index r, std::int64_t* idx, double* val) const;
+  // Stored entries: indptr[N] for CSR, N·p for dense storage (a measure of density, zeros included).
+  Index stored_entries() const noexcept { return indptr_ ? static_cast<Index>(indptr_[n_rows_]) : n_rows_ * n_cols_; }
   // Row r as a dense vector of length cols().
   Vector dense_row(Index r) const;
 

@@ -14,6 +14,11 @@
 // path: per event, counts of the subsets of its active features of size ≤ 4 (action independent) and
 // ≤ 3 (per action) are accumulated (x_i² = x_i makes every entry of G such a count), then G is
 // assembled from them once per batch. OpenMP over chunks of events, merged per thread.
+// One-hot actions with dense (non-binary, mostly non-zero) contexts — e.g. the PCA-reduced contexts of
+// the PCA&QR baseline — take a second fast path: the events are grouped by action, and for each action
+// the non-zero part of z, w = [upper-tri(ψcψcᵀ)·w_ij; 2ψc; 1] (quadratic) or w = ψc (bilinear), is
+// stacked in chunks W so that Σ wwᵀ = WWᵀ is one matrix product (BLAS-3 speed instead of scattered
+// rank-1 updates); the per-action blocks are then scattered into G.
 #pragma once
 
 #include <cstdint>
@@ -75,6 +80,7 @@ class RewardStatistics {
  private:
   void accumulate_generic(const ContextBatch& c, const ActionBatch& a, const double* r, int n_threads);
   void accumulate_binary_one_hot(const ContextBatch& c, const ActionBatch& a, const double* r, int n_threads);
+  void accumulate_dense_one_hot(const ContextBatch& c, const ActionBatch& a, const double* r, int n_threads);
 
   RewardDesign design_;
   Index p_, m_;
