@@ -125,8 +125,7 @@ void RewardStatistics::accumulate(const ContextBatch& contexts, const ActionBatc
       return;
     }
   }
-  else
-    accumulate_generic(contexts, actions, rewards, n_threads);
+  accumulate_generic(contexts, actions, rewards, n_threads);
 }
 
 void RewardStatistics::accumulate_generic(const ContextBatch& C, const ActionBatch& A, const double* r,
