@@ -4,7 +4,6 @@ every malformed-line kind, skip mode, truncated gzip, fixed vocabulary, and a pr
 from __future__ import annotations
 
 import gzip
-import os
 
 import numpy as np
 import pytest
@@ -35,7 +34,8 @@ def sim(tmp_path_factory):
     d = tmp_path_factory.mktemp("sim")
     plain, gz = str(d / "day.txt"), str(d / "day.txt.gz")
     truth = simulate_r6b(plain, n_events=30_000, seed=7)
-    simulate_r6b(gz, n_events=30_000, seed=7)
+    with open(plain, "rb") as f, gzip.open(gz, "wb", compresslevel=1) as g:
+        g.write(f.read())
     return truth, plain, gz
 
 
@@ -189,11 +189,11 @@ def test_exports():
 VALID = "1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224\n"
 
 
-def _read_bytes(tmp_path, data: bytes, name: str):
+def _read_bytes(tmp_path, data: bytes, name: str, **kw):
     p = tmp_path / name
     p.write_bytes(data)
     try:
-        batch, _ = read_r6b(str(p), batch_size=3)
+        batch, _ = read_r6b(str(p), batch_size=3, **kw)
     except ParseError as e:
         assert e.file == str(p) and e.line >= 1
         return None
@@ -215,8 +215,27 @@ def test_fuzz_mutated_lines_only_parse_error(tmp_path, edits, as_gzip):
     for pos, ch in edits:
         b[pos] = ch
     data = gzip.compress(bytes(b)) if as_gzip else bytes(b)
-    batch = _read_bytes(tmp_path, data, "m.gz" if as_gzip else "m.txt")
+    # tiny buffers: refills, lines across buffer ends and over-long lines on short inputs
+    batch = _read_bytes(tmp_path, data, "m.gz" if as_gzip else "m.txt", buffer_bytes=4096, max_line_bytes=120,
+                        skip_malformed=bool(edits) and edits[0][0] % 2 == 0)
+    if batch is not None:  # nothing dropped silently
+        assert len(batch) + batch.reader.n_malformed == batch.reader.n_lines
     if batch is not None:  # whatever parsed is consistent
         assert batch.contexts.shape[1] == 136
         for t in range(len(batch)):
             assert batch.displayed[t] in batch.pool(t)
+
+
+def test_batches_are_views_of_the_cpp_arrays(tmp_path):
+    from lga_cpp import _core
+    from lga_cpp.r6b import R6BBatch as B
+
+    r = _core.R6BReader([write(tmp_path, "v.txt", GOOD)])
+    d = r.next_batch()
+    b = B._from_core(d, r.n_articles, r.article_names())
+    assert np.shares_memory(b.contexts.indices, d["feature_indices"])
+    assert np.shares_memory(b.contexts.indptr, d["feature_indptr"])
+    assert b.pool_indices is d["pool_indices"] and b.contexts.has_canonical_format
+    assert r.next_batch() is None
+    with pytest.raises(IndexError, match="t must be in"):
+        b.pool(5)
