@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'recommend_from_scores', 'recommend_linear', 'recommend_matches', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -415,6 +415,61 @@ class LocalLinearMap:
     @property
     def radius(self) -> float:
         ...
+class ObjectMotion:
+    """
+    Continuous object path: straight segments at constant speed between random targets
+    uniform by area in the annulus sector r_min <= |o| <= r_max, angle_min..angle_max.
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, arg0: ObjectMotion) -> bool:
+        ...
+    def __init__(self, r_min: typing.SupportsFloat | typing.SupportsIndex = 0.4, r_max: typing.SupportsFloat | typing.SupportsIndex = 0.9, angle_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, angle_max: typing.SupportsFloat | typing.SupportsIndex = 3.141592653589793, speed: typing.SupportsFloat | typing.SupportsIndex = 0.02, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def contains(self, p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"]) -> bool:
+        ...
+    def load(self, data: bytes) -> None:
+        ...
+    def path(self, n: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Advance n steps; returns the n positions (n x 2).
+        """
+    def save(self) -> bytes:
+        ...
+    def step(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        Advance one step; returns o_t.
+        """
+    @property
+    def angle_max(self) -> float:
+        ...
+    @property
+    def angle_min(self) -> float:
+        ...
+    @property
+    def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        o_t, the current position
+        """
+    @property
+    def r_max(self) -> float:
+        ...
+    @property
+    def r_min(self) -> float:
+        ...
+    @property
+    def speed(self) -> float:
+        ...
+    @property
+    def steps(self) -> int:
+        ...
+    @property
+    def target(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @property
+    def targets_drawn(self) -> int:
+        ...
 class OnlineLGA:
     """
     Online LGA: r^(c, a) = -||h^(c) - f^(a)||^2 + e^_c(c) + e^_a(a) + k, learned sample by sample.
@@ -654,6 +709,289 @@ class R6BWriter:
         ...
     @property
     def events_written(self) -> int:
+        ...
+class ReachingParams:
+    """
+    Every parameter of the reaching experiment; defaults = paper/spec values.
+    """
+    field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes']
+    consolidation: bool
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first bad field.
+        """
+    @property
+    def cutoff(self) -> float:
+        ...
+    @cutoff.setter
+    def cutoff(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def epoch_samples(self) -> int:
+        ...
+    @epoch_samples.setter
+    def epoch_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def epsilon(self) -> float:
+        ...
+    @epsilon.setter
+    def epsilon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def eta_c(self) -> float:
+        ...
+    @eta_c.setter
+    def eta_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def eta_d(self) -> float:
+        ...
+    @eta_d.setter
+    def eta_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gb_eta(self) -> float:
+        ...
+    @gb_eta.setter
+    def gb_eta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gb_radius(self) -> float:
+        ...
+    @gb_radius.setter
+    def gb_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gb_sigma(self) -> float:
+        ...
+    @gb_sigma.setter
+    def gb_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gb_sigma_delta_ratio(self) -> float:
+        ...
+    @gb_sigma_delta_ratio.setter
+    def gb_sigma_delta_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def home_interval(self) -> int:
+        ...
+    @home_interval.setter
+    def home_interval(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def home_probability(self) -> float:
+        ...
+    @home_probability.setter
+    def home_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def home_q1(self) -> float:
+        ...
+    @home_q1.setter
+    def home_q1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def home_q2(self) -> float:
+        ...
+    @home_q2.setter
+    def home_q2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def home_q3(self) -> float:
+        ...
+    @home_q3.setter
+    def home_q3(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def init_sd(self) -> float:
+        ...
+    @init_sd.setter
+    def init_sd(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def latent_dim(self) -> int:
+        ...
+    @latent_dim.setter
+    def latent_dim(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def noise_dims(self) -> int:
+        ...
+    @noise_dims.setter
+    def noise_dims(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def noise_std(self) -> float:
+        ...
+    @noise_std.setter
+    def noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def object_angle_max(self) -> float:
+        ...
+    @object_angle_max.setter
+    def object_angle_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def object_angle_min(self) -> float:
+        ...
+    @object_angle_min.setter
+    def object_angle_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def object_r_max(self) -> float:
+        ...
+    @object_r_max.setter
+    def object_r_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def object_r_min(self) -> float:
+        ...
+    @object_r_min.setter
+    def object_r_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def object_speed(self) -> float:
+        ...
+    @object_speed.setter
+    def object_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radius_ea(self) -> float:
+        ...
+    @radius_ea.setter
+    def radius_ea(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radius_ec(self) -> float:
+        ...
+    @radius_ec.setter
+    def radius_ec(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radius_f(self) -> float:
+        ...
+    @radius_f.setter
+    def radius_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def radius_h(self) -> float:
+        ...
+    @radius_h.setter
+    def radius_h(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def replay_passes(self) -> int:
+        ...
+    @replay_passes.setter
+    def replay_passes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def replay_size(self) -> int:
+        ...
+    @replay_size.setter
+    def replay_size(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def reward_normaliser(self) -> float:
+        ...
+    @reward_normaliser.setter
+    def reward_normaliser(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def saliency_sigma(self) -> float:
+        ...
+    @saliency_sigma.setter
+    def saliency_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ReachingExperiment:
+    """
+    The closed loop of the reaching experiment (paper Sec. V), one epoch per call.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def from_bytes(data: bytes) -> ReachingExperiment:
+        ...
+    def __eq__(self, arg0: ReachingExperiment) -> bool:
+        ...
+    def __getstate__(self) -> bytes:
+        ...
+    def __init__(self, params: ReachingParams = ..., seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: bytes) -> None:
+        ...
+    def context_for(self, o: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], noise: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def goal(self, c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        x̂* = ĥ(c)
+        """
+    def inverse(self, goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        clip(g(goal)), the noise-free inverse model
+        """
+    def joints(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Shoulder, elbow, wrist, hand positions (4 x 2) of posture q.
+        """
+    def load(self, data: bytes) -> None:
+        """
+        Restore a state saved by an experiment with the same params and seed.
+        """
+    def model_counts(self) -> dict:
+        ...
+    def outcome(self, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        x̂ = f̂(a)
+        """
+    def run_epoch(self) -> dict:
+        """
+        Run epoch_samples samples and the consolidation; returns the epoch's arrays (dict).
+        """
+    def save(self) -> bytes:
+        """
+        The complete state as bytes.
+        """
+    def scene(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], o: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
+        """
+        Render posture q with the object at o: image, saliency maps, reward.
+        """
+    @property
+    def babbling(self) -> GoalBabbling:
+        """
+        copy of the goal-babbling inverse model (lga_cpp.GoalBabbling)
+        """
+    @property
+    def epochs(self) -> int:
+        ...
+    @property
+    def lga(self) -> OnlineLGA:
+        """
+        copy of the online LGA learner (lga_cpp.OnlineLGA)
+        """
+    @property
+    def object_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @property
+    def params(self) -> ReachingParams:
+        ...
+    @property
+    def previous_hand(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        ...
+    @property
+    def replay_stored(self) -> int:
+        ...
+    @property
+    def samples(self) -> int:
+        ...
+    @property
+    def seed(self) -> int:
         ...
 class QuadraticRewardModel:
     """
@@ -1014,6 +1352,32 @@ class SceneRenderer:
     @property
     def size(self) -> int:
         ...
+def recommend_from_scores(scores: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int64]:
+    """
+    Greedy policy π(c_t) = argmax over the pool A(t) of scores[t, a], for every visit t.
+    
+    scores: (N, m) float array; pool_indptr (N+1,) and pool_indices: the pools as CSR rows of article
+    indices. Ties go to the lowest article index. Returns an int64 array of N article indices.
+    Raises ValueError for an empty pool, a non-finite score in a pool or inconsistent shapes, and
+    IndexError for an article index outside [0, m).
+    """
+def recommend_linear(context_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], bias: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int64]:
+    """
+    Greedy policy of an affine score, without an N×m score matrix:
+    π(c_t) = argmax_{a ∈ A(t)} ψc(t)ᵀ W[:, a] + bias[a], ties to the lowest article index.
+    
+    Contexts ψc as CSR (context_indptr (N+1,), context_indices, context_data: same length as the
+    indices or empty for binary ones); W (p, m); bias (m,); pools as CSR of article indices.
+    Returns an int64 array of N article indices. ValueError for inconsistent shapes, an empty pool
+    or non-finite inputs; IndexError for a feature or article index out of range.
+    """
+def recommend_matches(scores: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], displayed: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.bool]:
+    """
+    Replay match mask: out[t] = (argmax over pool t of scores[t] == displayed[t]).
+    
+    Validates as recommend_from_scores and that each displayed article is in its visit's pool
+    (ValueError naming the visit otherwise).
+    """
 def solve_goal_space_lbfgs(problem: GoalSpaceProblem, gradient_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_iter: typing.SupportsInt | typing.SupportsIndex = 1000, history: typing.SupportsInt | typing.SupportsIndex = 10, n_starts: typing.SupportsInt | typing.SupportsIndex = 1, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> dict:
     """
     Default solver: normalise by c = max(d), L-BFGS over X = L L^T from X0 = D/c (+ n_starts-1 seeded random SPD starts), keep the best; returns a dict (X, v, s, objective, n_iter, best_start, ...)
