@@ -73,22 +73,22 @@ The constructor calls cv::setNumThreads(1) when single_threaded (a process-wide 
           py::arg("q"), py::arg("o") = py::none(), "Render posture q with the object at o (None: absent) and score.")
       .def(
           "rewards",
-          [](const SaliencyReward& s, const DoubleArray& Q, const DoubleArray& O) {
+          [](const SaliencyReward& s, const DoubleArray& Q, const DoubleArray& O, int n_threads) {
             auto Qm = as_matrix(Q, "Q");
             bool single = false;
             auto Om = as_rows(O, 2, "O", single);
             lga::Vector r;
             {
               py::gil_scoped_release release;
-              // A private copy (own buffers): concurrent calls from several Python threads are safe and
+              // Private copies (own buffers): concurrent calls from several Python threads are safe and
               // maps() keeps showing the last score()/reward() call.
-              SaliencyReward local(s);
-              r = local.rewards(Qm, Om);
+              r = s.rewards_parallel(Qm, Om, n_threads);
             }
             return py::array_t<double>(r.size(), r.data());
           },
-          py::arg("Q"), py::arg("O"),
-          "Rewards of the postures Q (N, 3) with objects O (N, 2) or one object (2,)/(1, 2); GIL released.")
+          py::arg("Q"), py::arg("O"), py::arg("n_threads") = 1,
+          "Rewards of the postures Q (N, 3) with objects O (N, 2) or one object (2,)/(1, 2); GIL released.\n"
+          "n_threads > 1 splits the rows over that many threads (each with its own buffers); same results.")
       .def_property_readonly("max_saliency", &SaliencyReward::max_saliency, "max Ŝ of the last call.")
       .def_property_readonly(
           "argmax", [](const SaliencyReward& s) { return py::make_tuple(s.argmax().x, s.argmax().y); },

@@ -58,7 +58,7 @@ def test_acceptance_best_posture_has_the_hand_in_the_object():
     hand, armonly, none_ = [], [], []
     for o in objs:
         Q = rng.uniform(arm.lower, arm.upper, size=(5000, 3))
-        r = s.rewards(Q, o)
+        r = s.rewards(Q, o, n_threads=2)
         assert r.min() >= 0.0 and r.max() <= 1.1
         best = Q[np.argmax(r)]
         inside += np.linalg.norm(arm.hand(best) - o) <= 0.1
@@ -94,6 +94,10 @@ def test_batched_rewards_match_single_and_broadcast(rng):
     np.testing.assert_array_equal(r, [s.reward(q, o) for q, o in zip(Q, O)])
     np.testing.assert_array_equal(s.rewards(Q, O[0]), s.rewards(Q, O[:1]))
     np.testing.assert_array_equal(s.rewards(Q, O[0]), [s.reward(q, O[0]) for q in Q])
+    Qb = np.tile(Q, (10, 1))  # 400 rows over 3 threads
+    np.testing.assert_array_equal(s.rewards(Qb, O[0], n_threads=3), np.tile(s.rewards(Q, O[0]), 10))
+    with pytest.raises(ValueError, match="n_threads must be >= 1, got 0"):
+        s.rewards(Q, O, n_threads=0)
     # Threads share one SaliencyReward safely (each batched call works on its own buffers).
     out = [None] * 4
 

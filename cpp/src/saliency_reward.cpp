@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
+#include <vector>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -199,6 +202,41 @@ Vector SaliencyReward::rewards(const Eigen::Ref<const RowMatrix>& Q, const Eigen
     const Point o = O.row(O.rows() == 1 ? 0 : i).transpose();
     r[i] = reward(q, o);
   }
+  return r;
+}
+
+Vector SaliencyReward::rewards_parallel(const Eigen::Ref<const RowMatrix>& Q, const Eigen::Ref<const RowMatrix>& O,
+                                        int n_threads) const {
+  require(n_threads >= 1, "n_threads must be >= 1, got ", n_threads);
+  require(Q.cols() == 3, "Q must have 3 columns (q1, q2, q3), got shape (", Q.rows(), ", ", Q.cols(), ")");
+  require(O.cols() == 2, "O must have 2 columns (x, y), got shape (", O.rows(), ", ", O.cols(), ")");
+  require(O.rows() == Q.rows() || O.rows() == 1, "O must have 1 row or as many rows as Q (", Q.rows(),
+          "), got ", O.rows());
+  require_finite(Q, "Q");
+  require_finite(O, "O");
+  const Index N = Q.rows();
+  Vector r(N);
+  const Index T = std::max<Index>(1, std::min<Index>(n_threads, N / 64));  // >= 64 rows per thread
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(T));
+  auto work = [&](Index t) {
+    try {
+      SaliencyReward local(*this);
+      const Index lo = N * t / T, hi = N * (t + 1) / T;
+      for (Index i = lo; i < hi; ++i) {
+        const Joints q = Q.row(i).transpose();
+        const Point o = O.row(O.rows() == 1 ? 0 : i).transpose();
+        r[i] = local.reward(q, o);
+      }
+    } catch (...) {
+      errors[static_cast<size_t>(t)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (Index t = 1; t < T; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   return r;
 }
 

@@ -177,6 +177,17 @@ TEST(SaliencyReward, BatchedRewardsAgreeAndValidate) {
     EXPECT_EQ(r[i], s.reward(q, o));
     EXPECT_EQ(r1[i], s.reward(q, o0));
   }
+  const lga::Vector rp = s.rewards_parallel(Q, O, 3);  // 30 rows: one thread (>= 64 rows each)
+  EXPECT_EQ((rp - r).cwiseAbs().maxCoeff(), 0.0);
+  lga::RowMatrix Qb(300, 3);
+  for (int i = 0; i < 300; ++i)
+    for (int k = 0; k < 3; ++k) Qb(i, k) = Q(i % 30, k);
+  const lga::Vector rb = s.rewards_parallel(Qb, O.topRows(1), 3);  // three threads
+  for (int i = 0; i < 300; ++i) EXPECT_EQ(rb[i], r1[i % 30]);
+  EXPECT_THROW(s.rewards_parallel(Q, O, 0), std::invalid_argument);
+  lga::RowMatrix Qnan = Qb;
+  Qnan(250, 0) = NAN;
+  EXPECT_THROW(s.rewards_parallel(Qnan, O.topRows(1), 3), std::invalid_argument);
   EXPECT_THROW(s.rewards(Q.leftCols(2), O), std::invalid_argument);
   EXPECT_THROW(s.rewards(Q, O.topRows(2)), std::invalid_argument);
   lga::RowMatrix bad = Q;

@@ -79,6 +79,11 @@ class SaliencyReward {
   // Batched rewards: row i of Q (N×3) with row i of O (N×2), or with the single row of O (1×2)
   // for every posture. Throws std::invalid_argument for bad shapes or non-finite values.
   Vector rewards(const Eigen::Ref<const RowMatrix>& Q, const Eigen::Ref<const RowMatrix>& O);
+  // The same rewards computed by n_threads std::threads (>= 1), each on its own copy of this
+  // object (own buffers) over a contiguous block of rows; this object is not modified. Results are
+  // identical to rewards(); exceptions of a worker are rethrown here.
+  Vector rewards_parallel(const Eigen::Ref<const RowMatrix>& Q, const Eigen::Ref<const RowMatrix>& O,
+                          int n_threads) const;
 
   // Intermediate maps of the last call (CV_32F), for pictures: pyramid level Lk (k < levels),
   // level Uk brought back to size×size, saliency S and smoothed saliency Ŝ.
