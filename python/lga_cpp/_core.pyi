@@ -1252,9 +1252,10 @@ class SaliencyReward:
         """
         Render posture q with the object at o (None: absent) and score.
         """
-    def rewards(self, Q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], O: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def rewards(self, Q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], O: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_threads: typing.SupportsInt | typing.SupportsIndex = 1) -> numpy.typing.NDArray[numpy.float64]:
         """
         Rewards of the postures Q (N, 3) with objects O (N, 2) or one object (2,)/(1, 2); GIL released.
+        n_threads > 1 splits the rows over that many threads (each with its own buffers); same results.
         """
     def score(self, image: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]) -> float:
         """
