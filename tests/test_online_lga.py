@@ -33,9 +33,10 @@ def test_predict_is_latent_distance_plus_efforts(rng):
     np.testing.assert_allclose(m.outcomes(A), [m.outcome(a) for a in A], atol=0)
 
 
-def test_update_with_zero_epsilon_is_gradient_step(rng):
-    """d theta = -eta grad(e^2/2): eta_d/2 for h^, f^ (dr^/dx^ = 2 (x^* - x^)), eta_c for e^ and k.
-    Checked on k and e^_a via finite differences of the loss through the public predict()."""
+def test_update_steps_k_by_gradient_and_f_by_the_spec_rule(rng):
+    """eps = 0: dk = eta_c e (= -eta_c d(e^2/2)/dk) and d theta_f = eta_d e (x^* - x^)^T df^/dtheta_f.
+    (The full finite-difference check over every parameter of all four maps is the gtest
+    OnlineLGA.UpdateWithZeroEpsilonIsAGradientStepOnHalfSquaredError.)"""
     m = OnlineLGA(**SMALL, epsilon=0.0, seed=2)
     C, A, r = toy_samples(rng, 300)
     m.update_many(C, A, r)
@@ -111,3 +112,27 @@ def test_bad_parameters_and_inputs_raise():
         m.outcomes(np.zeros((4, 2)))
     with pytest.raises(ValueError, match="truncated"):
         OnlineLGA.from_bytes(m.to_bytes()[:40])
+
+
+def test_concurrent_threads_on_one_object_do_not_corrupt_it(rng):
+    """Batched calls release the GIL on a private copy: another thread using the same object
+    meanwhile sees a consistent state, and the result equals the sequential run."""
+    import threading
+
+    C, A, r = toy_samples(rng, 4000)
+    m = OnlineLGA(**SMALL, seed=6)
+    ref = OnlineLGA(**SMALL, seed=6)
+    ref.update_many(C, A, r)
+    seen = []
+
+    def reader():
+        for _ in range(20):
+            seen.append(m.goals(C[:300]).shape)
+            m.predict(C[0], A[0])
+
+    t = threading.Thread(target=reader)
+    t.start()
+    m.update_many(C, A, r)
+    t.join()
+    assert seen == [(300, 2)] * 20
+    assert m == ref

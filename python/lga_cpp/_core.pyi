@@ -5,8 +5,9 @@ from __future__ import annotations
 import collections.abc
 import numpy
 import numpy.typing
+import scipy.sparse
 import typing
-__all__: list[str] = ['GoalBabbling', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'recommend_from_scores', 'recommend_linear', 'recommend_matches', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -124,6 +125,164 @@ class GoalBabbling:
         ...
     @property
     def upper(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class GoalSpaceProblem:
+    """
+    The n-dim problem of choosing X = v s^2 v^T (spec lga_batch.md §3):
+    E(X) = N(A + D X^-1 D) + N(B + X), D = diag(d), N = squared Frobenius or Frobenius norm
+    (offset_c/offset_a add the constant parts of the full Rc, Ra norms).
+    """
+    def __init__(self, A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], norm: str = 'squared-frobenius', offset_c: typing.SupportsFloat | typing.SupportsIndex = 0.0, offset_a: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def cost_matrices(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+        """
+        (Rc^(n), Ra^(n)) = (A + D X^-1 D, B + X)
+        """
+    def gradient(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        grad_X E = Ga - X^-1 D Gc D X^-1
+        """
+    def gradient_L(self, L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        grad_L E = 2 tril(grad_X E L)
+        """
+    def gradient_vs(self, v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+        """
+        (dE/dv, dE/ds) of the paper's parametrisation (v free)
+        """
+    def objective(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        E(X); +inf where X is not positive definite
+        """
+    def objective_L(self, L: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        E(L L^T) for lower-triangular L
+        """
+    def objective_vs(self, v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        E(v, s) = N(A + D v s^-2 v^T D) + N(B + v s^2 v^T)
+        """
+    def stationarity(self, X: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]]:
+        """
+        (X Ga X, D Gc D): equal at a stationary point
+        """
+    @property
+    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def n(self) -> int:
+        ...
+    @property
+    def norm(self) -> str:
+        ...
+class _LatentGoalAnalysis:
+    """
+    C++ core of lga_cpp.LatentGoalAnalysis (use that class)
+    """
+    def __init__(self, n_components: typing.SupportsInt | typing.SupportsIndex = 1, norm: str = 'squared-frobenius', scope: str = 'projected', solver: str = 'lbfgs', n_restarts: typing.SupportsInt | typing.SupportsIndex = 4, seed: typing.SupportsInt | typing.SupportsIndex = 0, max_iter: typing.SupportsInt | typing.SupportsIndex = -1, tol: typing.SupportsFloat | typing.SupportsIndex = -1.0, paper_step: typing.SupportsFloat | typing.SupportsIndex = 0.001, n_check_samples: typing.SupportsInt | typing.SupportsIndex = 8) -> None:
+        ...
+    def action_cost(self, psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def context_cost(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def context_cost_sparse(self, psi_c: scipy.sparse.csr_matrix) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def fit(self, K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_context_features: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def goals(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def goals_sparse(self, psi_c: scipy.sparse.csr_matrix) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def outcomes(self, psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def policy_scores(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], with_action_cost: bool = True) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def policy_scores_sparse(self, psi_c: scipy.sparse.csr_matrix, psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], with_action_cost: bool = True) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    def reward(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def reward_sparse(self, psi_c: scipy.sparse.csr_matrix, psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    def set_latent_basis(self, v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        ...
+    def truncated_reward(self, psi_c: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], psi_a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def H(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Kaa(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Kca(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Kcc(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def M(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Ra(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def Rc(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def U(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def V(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def X(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def fitted(self) -> bool:
+        ...
+    @property
+    def n_action_features(self) -> int:
+        ...
+    @property
+    def n_components(self) -> int:
+        ...
+    @property
+    def n_context_features(self) -> int:
+        ...
+    @property
+    def problem_A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def problem_B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def rank(self) -> int:
+        ...
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def self_check(self) -> dict:
+        ...
+    @property
+    def singular_values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def solution(self) -> dict:
+        ...
+    @property
+    def v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
 class LocalLinearMap:
     """
@@ -834,6 +993,241 @@ class ReachingExperiment:
     @property
     def seed(self) -> int:
         ...
+class QuadraticRewardModel:
+    """
+    Quadratic reward model r = φᵀKφ = ψcᵀKccψc + 2ψcᵀKcaψa + ψaᵀKaaψa (paper Sec. III), fitted from
+    RewardStatistics(design='quadratic'). solver 'exact' (minimum-norm least squares) or 'paper' (batch
+    gradient descent: epochs × step from 0, then whitened contexts, whitened_epochs × whitened_step).
+    gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; spec §4).
+    """
+    @staticmethod
+    def apply_ranking_gauge(K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_context_features: typing.SupportsInt | typing.SupportsIndex, constant_feature: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @staticmethod
+    def from_matrix(K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], n_context_features: typing.SupportsInt | typing.SupportsIndex, one_hot_actions: bool = True, solver: str = 'given', gauge: str = 'given') -> QuadraticRewardModel:
+        ...
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def fit(self, statistics: ..., *, solver: str = 'exact', ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, gauge: str = 'minimum-norm', constant_feature: typing.Any = None, step: typing.SupportsFloat | typing.SupportsIndex = 0.01, epochs: typing.SupportsInt | typing.SupportsIndex = 10000, whitened_step: typing.SupportsFloat | typing.SupportsIndex = 0.0001, whitened_epochs: typing.SupportsInt | typing.SupportsIndex = 1000) -> QuadraticRewardModel:
+        ...
+    def predict(self, contexts: typing.Any, actions: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        predicted rewards (N)
+        """
+    def scores(self, contexts: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        policy scores (N×m) for one-hot actions
+        """
+    def theta(self, layout: ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        θ in the layout of the given quadratic statistics
+        """
+    @property
+    def K(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def Kaa(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def Kca(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def Kcc(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def constant_feature(self) -> typing.Any:
+        ...
+    @property
+    def fitted(self) -> bool:
+        ...
+    @property
+    def gauge(self) -> str:
+        ...
+    @property
+    def loss_history(self) -> list[float]:
+        ...
+    @property
+    def n_action_features(self) -> int:
+        ...
+    @property
+    def n_active_parameters(self) -> int:
+        ...
+    @property
+    def n_context_features(self) -> int:
+        ...
+    @property
+    def one_hot_actions(self) -> bool:
+        ...
+    @property
+    def ridge_lambda(self) -> float:
+        ...
+    @property
+    def solver(self) -> str:
+        ...
+    @property
+    def train_rmse(self) -> float:
+        ...
+    @property
+    def whitening(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class BilinearRewardModel:
+    """
+    Bilinear reward model r = ψcᵀBψa (baseline, spec §5), fitted from RewardStatistics(design='bilinear').
+    Only the 'minimum-norm' gauge.
+    """
+    @staticmethod
+    def from_matrix(B: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], one_hot_actions: bool = True, solver: str = 'given') -> BilinearRewardModel:
+        ...
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def fit(self, statistics: ..., *, solver: str = 'exact', ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, gauge: str = 'minimum-norm', constant_feature: typing.Any = None, step: typing.SupportsFloat | typing.SupportsIndex = 0.01, epochs: typing.SupportsInt | typing.SupportsIndex = 10000, whitened_step: typing.SupportsFloat | typing.SupportsIndex = 0.0001, whitened_epochs: typing.SupportsInt | typing.SupportsIndex = 1000) -> BilinearRewardModel:
+        ...
+    def predict(self, contexts: typing.Any, actions: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        predicted rewards (N)
+        """
+    def scores(self, contexts: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        policy scores (N×m) for one-hot actions
+        """
+    def theta(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def B(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def constant_feature(self) -> typing.Any:
+        ...
+    @property
+    def fitted(self) -> bool:
+        ...
+    @property
+    def loss_history(self) -> list[float]:
+        ...
+    @property
+    def n_action_features(self) -> int:
+        ...
+    @property
+    def n_active_parameters(self) -> int:
+        ...
+    @property
+    def n_context_features(self) -> int:
+        ...
+    @property
+    def one_hot_actions(self) -> bool:
+        ...
+    @property
+    def ridge_lambda(self) -> float:
+        ...
+    @property
+    def solver(self) -> str:
+        ...
+    @property
+    def train_rmse(self) -> float:
+        ...
+    @property
+    def whitening(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class RewardStatistics:
+    """
+    Sufficient statistics of a reward regression (spec lga_batch.md §4): G = ZᵀZ, b = Zᵀr, Σr², N.
+    
+    design "quadratic": r = φᵀKφ, θ = upper triangle of K (z_ij = φiφj, ×2 off the diagonal; with one-hot
+    actions only the Kaa diagonal). design "bilinear": r = ψcᵀBψa, θ = vec(B). Accumulate batches with
+    accumulate(), combine shards with merge() (exactly the statistics of the concatenated data), serialise
+    with to_bytes()/from_bytes() or pickle.
+    """
+    @staticmethod
+    def from_bytes(data: bytes) -> RewardStatistics:
+        ...
+    def __copy__(self) -> RewardStatistics:
+        ...
+    def __deepcopy__(self, memo: dict) -> RewardStatistics:
+        ...
+    def __getstate__(self) -> tuple[bytes]:
+        ...
+    def __init__(self, design: str, n_context_features: typing.SupportsInt | typing.SupportsIndex, n_action_features: typing.SupportsInt | typing.SupportsIndex, one_hot_actions: bool = True) -> None:
+        """
+        design: 'quadratic' or 'bilinear'; n_action_features = number of actions when one_hot_actions.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def aa_index(self, k: typing.SupportsInt | typing.SupportsIndex, l: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def accumulate(self, contexts: typing.Any, actions: typing.Any, rewards: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        """
+        Adds a batch: contexts (N×p' float array or CSR matrix), actions (N integer indices or N×m' floats), rewards (N). Binary contexts with one-hot actions take the fast subset-count path.
+        """
+    def ca_index(self, i: typing.SupportsInt | typing.SupportsIndex, k: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def cc_index(self, i: typing.SupportsInt | typing.SupportsIndex, j: typing.SupportsInt | typing.SupportsIndex) -> int:
+        ...
+    def loss(self, theta: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        (1/2N)‖Zθ − r‖² from the statistics
+        """
+    def merge(self, other: RewardStatistics) -> RewardStatistics:
+        """
+        self += other (same design and dimensions); returns self.
+        """
+    def to_bytes(self) -> bytes:
+        ...
+    @property
+    def constant_feature(self) -> typing.Any:
+        """
+        index of a context feature equal to 1 in every event, or None
+        """
+    @property
+    def context_gram(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        ...
+    @property
+    def context_sum(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        ...
+    @property
+    def design(self) -> str:
+        ...
+    @property
+    def gram(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        """
+        G = ZᵀZ (q×q, read-only view)
+        """
+    @property
+    def moment(self) -> numpy.ndarray[typing.Any, numpy.dtype[typing.Any]]:
+        """
+        b = Zᵀr (read-only view)
+        """
+    @property
+    def n_action_features(self) -> int:
+        ...
+    @property
+    def n_actions(self) -> typing.Any:
+        """
+        number of actions (one-hot) or None
+        """
+    @property
+    def n_context_features(self) -> int:
+        ...
+    @property
+    def n_events(self) -> int:
+        ...
+    @property
+    def n_parameters(self) -> int:
+        ...
+    @property
+    def one_hot_actions(self) -> bool:
+        ...
+    @property
+    def sum_rewards(self) -> float:
+        ...
+    @property
+    def sum_squared_rewards(self) -> float:
+        ...
 class SaliencyReward:
     """
     The visual-saliency reward of the reaching experiment.
@@ -842,9 +1236,13 @@ class SaliencyReward:
     Ŝ = GaussianBlur(S, σ = 10, BORDER_CONSTANT); r = max Ŝ / C. `renderer` defaults to SceneRenderer().
     The constructor calls cv::setNumThreads(1) when single_threaded (a process-wide OpenCV setting).
     """
+    def __getstate__(self) -> tuple[typing.Any, int, float, bool, float, bool]:
+        ...
     def __init__(self, renderer: ... = None, levels: typing.SupportsInt | typing.SupportsIndex = 5, sigma: typing.SupportsFloat | typing.SupportsIndex = 10.0, constant_border: bool = True, normaliser: typing.SupportsFloat | typing.SupportsIndex = 0.644, single_threaded: bool = True) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def maps(self) -> dict:
         """
@@ -902,9 +1300,13 @@ class SceneRenderer:
     of radius 2.5 px at intensity 0.5, combined by max; object layer: a disk of radius 2.4 px at 1.0;
     image = arm layer + object layer (overlap reaches 1.5). render() returns a float32 copy.
     """
+    def __getstate__(self) -> tuple[typing.Any, int, float, float, float, float, float]:
+        ...
     def __init__(self, arm: PlanarArm = None, size: typing.SupportsInt | typing.SupportsIndex = 48, pixels_per_unit: typing.SupportsFloat | typing.SupportsIndex = 24.0, hand_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.5, object_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.4, arm_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.5, object_intensity: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def render(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], o: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
         """
@@ -950,6 +1352,40 @@ class SceneRenderer:
     @property
     def size(self) -> int:
         ...
+def recommend_from_scores(scores: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int64]:
+    """
+    Greedy policy π(c_t) = argmax over the pool A(t) of scores[t, a], for every visit t.
+    
+    scores: (N, m) float array; pool_indptr (N+1,) and pool_indices: the pools as CSR rows of article
+    indices. Ties go to the lowest article index. Returns an int64 array of N article indices.
+    Raises ValueError for an empty pool, a non-finite score in a pool or inconsistent shapes, and
+    IndexError for an article index outside [0, m).
+    """
+def recommend_linear(context_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], W: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], bias: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int64]:
+    """
+    Greedy policy of an affine score, without an N×m score matrix:
+    π(c_t) = argmax_{a ∈ A(t)} ψc(t)ᵀ W[:, a] + bias[a], ties to the lowest article index.
+    
+    Contexts ψc as CSR (context_indptr (N+1,), context_indices, context_data: same length as the
+    indices or empty for binary ones); W (p, m); bias (m,); pools as CSR of article indices.
+    Returns an int64 array of N article indices. ValueError for inconsistent shapes, an empty pool
+    or non-finite inputs; IndexError for a feature or article index out of range.
+    """
+def recommend_matches(scores: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], displayed: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.bool]:
+    """
+    Replay match mask: out[t] = (argmax over pool t of scores[t] == displayed[t]).
+    
+    Validates as recommend_from_scores and that each displayed article is in its visit's pool
+    (ValueError naming the visit otherwise).
+    """
+def solve_goal_space_lbfgs(problem: GoalSpaceProblem, gradient_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_iter: typing.SupportsInt | typing.SupportsIndex = 1000, history: typing.SupportsInt | typing.SupportsIndex = 10, n_starts: typing.SupportsInt | typing.SupportsIndex = 1, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> dict:
+    """
+    Default solver: normalise by c = max(d), L-BFGS over X = L L^T from X0 = D/c (+ n_starts-1 seeded random SPD starts), keep the best; returns a dict (X, v, s, objective, n_iter, best_start, ...)
+    """
+def solve_goal_space_paper(problem: GoalSpaceProblem, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-12, max_iter: typing.SupportsInt | typing.SupportsIndex = 1000000) -> dict:
+    """
+    The paper's solver: v = s = I, fixed step on (v, s), polar re-orthonormalisation of v; divergence is reported in the dict (diverged, message), never as NaNs
+    """
 HAND_RADIUS: float = 0.10416666666666667
 OBJECT_RADIUS: float = 0.1
 R6B_N_FEATURES: int = 136
