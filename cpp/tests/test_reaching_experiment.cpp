@@ -48,14 +48,18 @@ TEST(ReachingExperiment, EpochRecordIsConsistent) {
   for (lga::Index i = 0; i < 200; ++i) {
     // c_t = (o_t; x_{t-1}; eps_t): the object part is o_t, the hand part the previous true hand.
     EXPECT_EQ(r.context.row(i).head(2), r.object.row(i));
-    if (i > 0) EXPECT_EQ(r.context.row(i).segment(2, 2), r.hand.row(i - 1));
+    if (i > 0) {
+      EXPECT_EQ(r.context.row(i).segment(2, 2), r.hand.row(i - 1));
+    }
     // x_t = hand(a_t), and the actions respect the joint limits.
     const lga::PlanarArm::Joints q = r.action.row(i).transpose();
     EXPECT_TRUE(e.arm().within_limits(q));
     EXPECT_LT((e.arm().hand(q) - r.hand.row(i).transpose()).norm(), 1e-12);
     const lga::PlanarArm::Joints q0 = r.inverse_action.row(i).transpose();
     EXPECT_EQ(r.hand_contact[i] != 0, e.arm().hand_contact(q0, r.object.row(i).transpose()));
-    if (r.hand_contact[i]) EXPECT_TRUE(r.arm_contact[i]);
+    if (r.hand_contact[i]) {
+      EXPECT_TRUE(r.arm_contact[i]);
+    }
     EXPECT_TRUE(std::isfinite(r.reward(i)));
     EXPECT_GE(r.reward(i), 0.0);
   }
