@@ -13,12 +13,16 @@ from pathlib import Path
 
 import pytest
 
+import lga_cpp
+
 from lga_cpp.cli import main
 from lga_cpp.experiments.reaching import ReachingConfig, run_reaching
 from lga_cpp.reaching.checkpoint import list_checkpoints
 from lga_cpp.reaching.metrics import EPOCH_KEYS
 
-PYTHON_DIR = str(Path(__file__).resolve().parents[1] / "python")
+# The directory holding the lga_cpp this test imported (the installed package in CI, python/ in a
+# development build), so that the child process runs the same code.
+PYTHON_DIR = str(Path(lga_cpp.__file__).resolve().parents[1])
 TINY = ["--set", "epoch_samples=250", "--set", "replay_size=1000", "--set", "replay_passes=2"]
 
 
