@@ -29,33 +29,20 @@ BilinearRewardModel& BilinearRewardModel::fit(const RewardStatistics& stats, con
   require(stats.n_events() > 0, "cannot fit: the statistics are empty (no events accumulated)");
   const Index c0 = resolve_constant_feature(stats, opt.constant_feature);
   const Index p = stats.n_context_features(), m = stats.n_action_features();
-  std::vector<double> losses;
-  Matrix T;
-  Vector theta;
-  double lambda = 0.0;
-  Index n_active = stats.n_parameters();
-  if (opt.solver == "exact") {
-    MinNormSolution sol = solve_min_norm(stats, opt.ridge);
-    theta = std::move(sol.theta);
-    lambda = sol.lambda;
-    n_active = sol.n_active;
-  } else {
-    theta = gradient_descent(stats, Vector::Zero(stats.n_parameters()), opt.step, opt.epochs, opt.ridge, {}, &losses,
-                             msg("first phase (", opt.epochs, " epochs, step ", opt.step, ")"));
-    T = context_whitening(stats, c0);
-    const Matrix P = T.transpose() * T;  // B = TcᵀB' ⇒ ΔB = Tcᵀ ΔB' = −η TcᵀTc Γ_B
-    auto precondition = [&](Vector& grad) { grad = vec(P * unvec(grad, p, m)); };
-    theta = gradient_descent(stats, theta, opt.whitened_step, opt.whitened_epochs, opt.ridge, precondition, &losses,
-                             msg("whitened phase (", opt.whitened_epochs, " epochs, step ", opt.whitened_step, ")"));
-  }
+  // Whitened phase: B = TcᵀB' ⇒ ΔB = Tcᵀ ΔB' = −η TcᵀTc Γ_B.
+  ParameterFit fit = fit_parameters(stats, opt, c0, [&](const Matrix& T) -> std::function<void(Vector&)> {
+    Matrix P = T.transpose() * T;
+    return [P, p, m](Vector& grad) { grad = vec(P * unvec(grad, p, m)); };
+  });
+  const Vector& theta = fit.theta;
   B_ = unvec(theta, p, m);
   one_hot_ = stats.one_hot_actions();
   solver_ = opt.solver;
   c0_ = c0;
-  lambda_ = lambda;
-  n_active_ = n_active;
-  T_ = std::move(T);
-  losses_ = std::move(losses);
+  lambda_ = fit.lambda;
+  n_active_ = fit.n_active;
+  T_ = std::move(fit.whitening);
+  losses_ = std::move(fit.losses);
   rmse_ = std::sqrt(2.0 * stats.loss(theta));
   fitted_ = true;
   return *this;

@@ -72,27 +72,14 @@ QuadraticRewardModel& QuadraticRewardModel::fit(const RewardStatistics& stats, c
     require(stats.one_hot_actions(), "gauge='ranking' needs one-hot actions (integer action indices)");
   const Index c0 = resolve_constant_feature(stats, opt.constant_feature);
   const Index p = stats.n_context_features(), m = stats.n_action_features();
-  std::vector<double> losses;
-  Matrix T;
-  Vector theta;
-  double lambda = 0.0;
-  Index n_active = stats.n_parameters();
-  if (opt.solver == "exact") {
-    MinNormSolution sol = solve_min_norm(stats, opt.ridge);
-    theta = std::move(sol.theta);
-    lambda = sol.lambda;
-    n_active = sol.n_active;
-  } else {
-    theta = gradient_descent(stats, Vector::Zero(stats.n_parameters()), opt.step, opt.epochs, opt.ridge, {}, &losses,
-                             msg("first phase (", opt.epochs, " epochs, step ", opt.step, ")"));
+  ParameterFit fit = fit_parameters(stats, opt, c0, [&](const Matrix& T) -> std::function<void(Vector&)> {
     // Whitened contexts ψc' = Tcψc, φ' = T̃φ with T̃ = blockdiag(Tc, I). Gradient descent on θ' of the
     // whitened design, mapped back to K = T̃ᵀK'T̃: ΔK = −η T̃ᵀ(W∘(T̃ Γ T̃ᵀ))T̃, where Γ_ij = ∇θ_ij / w_ij
     // is (1/N)Σ residual·φφᵀ and w_ij = 1 (i = j) or 2 (i < j). Needs only T̃, not its inverse.
-    T = context_whitening(stats, c0);
     const Index d = p + m;
     Matrix Tt = Matrix::Identity(d, d);
     Tt.topLeftCorner(p, p) = T;
-    auto precondition = [&](Vector& grad) {
+    return [&stats, Tt](Vector& grad) {
       Matrix Gam = theta_to_K(stats, grad);
       Gam.array() *= 0.5;
       Gam.diagonal() *= 2.0;  // Γ = ∇θ / w
@@ -101,9 +88,8 @@ QuadraticRewardModel& QuadraticRewardModel::fit(const RewardStatistics& stats, c
       X.diagonal() *= 0.5;  // W ∘ (T̃ΓT̃ᵀ)
       grad = K_to_theta(stats, Tt.transpose() * X * Tt);
     };
-    theta = gradient_descent(stats, theta, opt.whitened_step, opt.whitened_epochs, opt.ridge, precondition, &losses,
-                             msg("whitened phase (", opt.whitened_epochs, " epochs, step ", opt.whitened_step, ")"));
-  }
+  });
+  const Vector& theta = fit.theta;
   Matrix K = theta_to_K(stats, theta);
   if (opt.gauge == "ranking") apply_ranking_gauge(K, p, c0);
   K_ = std::move(K);
@@ -113,10 +99,10 @@ QuadraticRewardModel& QuadraticRewardModel::fit(const RewardStatistics& stats, c
   solver_ = opt.solver;
   gauge_ = opt.gauge;
   c0_ = c0;
-  lambda_ = lambda;
-  n_active_ = n_active;
-  T_ = std::move(T);
-  losses_ = std::move(losses);
+  lambda_ = fit.lambda;
+  n_active_ = fit.n_active;
+  T_ = std::move(fit.whitening);
+  losses_ = std::move(fit.losses);
   rmse_ = std::sqrt(2.0 * stats.loss(K_to_theta(stats, K_)));
   fitted_ = true;
   return *this;

@@ -306,3 +306,27 @@ void validate_fit_options(const RewardFitOptions& opt, bool gauge_allowed) {
 }
 
 }  // namespace lga
+
+namespace lga {
+
+ParameterFit fit_parameters(const RewardStatistics& stats, const RewardFitOptions& opt, Index constant_feature,
+                            const std::function<std::function<void(Vector&)>(const Matrix& T)>& make_precondition) {
+  ParameterFit fit;
+  fit.n_active = stats.n_parameters();
+  if (opt.solver == "exact") {
+    MinNormSolution sol = solve_min_norm(stats, opt.ridge);
+    fit.theta = std::move(sol.theta);
+    fit.lambda = sol.lambda;
+    fit.n_active = sol.n_active;
+    return fit;
+  }
+  fit.theta = gradient_descent(stats, Vector::Zero(stats.n_parameters()), opt.step, opt.epochs, opt.ridge, {},
+                               &fit.losses, msg("first phase (", opt.epochs, " epochs, step ", opt.step, ")"));
+  fit.whitening = context_whitening(stats, constant_feature);
+  fit.theta = gradient_descent(stats, fit.theta, opt.whitened_step, opt.whitened_epochs, opt.ridge,
+                               make_precondition(fit.whitening), &fit.losses,
+                               msg("whitened phase (", opt.whitened_epochs, " epochs, step ", opt.whitened_step, ")"));
+  return fit;
+}
+
+}  // namespace lga

@@ -66,4 +66,17 @@ struct RewardFitOptions {
 Index resolve_constant_feature(const RewardStatistics& stats, Index requested);
 void validate_fit_options(const RewardFitOptions& opt, bool gauge_allowed);
 
+// θ of a reward model from its statistics, shared by both models. solver "exact": solve_min_norm;
+// "paper": the paper's first phase from θ = 0, then the context whitening T and the whitened phase
+// with the update direction make_precondition(T) (which maps a gradient to the whitened update).
+struct ParameterFit {
+  Vector theta;
+  double lambda = 0.0;
+  Index n_active = 0;
+  Matrix whitening;  // T (solver "paper" only)
+  std::vector<double> losses;
+};
+ParameterFit fit_parameters(const RewardStatistics& stats, const RewardFitOptions& opt, Index constant_feature,
+                            const std::function<std::function<void(Vector&)>(const Matrix& T)>& make_precondition);
+
 }  // namespace lga
