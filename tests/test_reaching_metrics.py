@@ -69,3 +69,26 @@ def test_bad_inputs_raise():
     with pytest.raises(ValueError, match="at least 2 samples"):
         linear_fit_nrmse(np.zeros((1, 2)), np.zeros((1, 2)))
     assert np.isnan(linear_fit_nrmse(np.random.default_rng(0).normal(size=(5, 2)), np.ones((5, 2))))
+
+
+def test_contact_by_sector_known_values():
+    from lga_cpp.reaching.metrics import contact_by_sector
+
+    # Two objects at 10 deg (one contact), one at 100 deg (contact), one at 170 deg (none).
+    deg = np.radians([10.0, 10.0, 100.0, 170.0])
+    o = 0.6 * np.c_[np.cos(deg), np.sin(deg)]
+    hit = np.array([True, False, True, False])
+    ih = o + np.array([[0.1, 0.0], [0.3, 0.0], [0.0, 0.0], [0.0, 0.2]])
+    rows = contact_by_sector(o, hit, ih, n_sectors=3)
+    assert [r["n"] for r in rows] == [2, 1, 1]
+    assert [r["from_deg"] for r in rows] == [0.0, 60.0, 120.0]
+    assert rows[0]["hand_contact"] == 0.5 and rows[1]["hand_contact"] == 1.0 and rows[2]["hand_contact"] == 0.0
+    assert np.isclose(rows[0]["hand_error"], 0.2) and np.isclose(rows[2]["hand_error"], 0.2)
+    empty = contact_by_sector(o, hit, n_sectors=6)[2]  # 60-90 deg: no object
+    assert empty["n"] == 0 and np.isnan(empty["hand_contact"]) and "hand_error" not in empty
+    with pytest.raises(ValueError, match="hand_contact has 3 entries"):
+        contact_by_sector(o, hit[:3])
+    with pytest.raises(ValueError, match="n_sectors"):
+        contact_by_sector(o, hit, n_sectors=0)
+    with pytest.raises(ValueError, match="inverse_hand must have the shape"):
+        contact_by_sector(o, hit, ih[:2])

@@ -19,7 +19,7 @@ from typing import Mapping
 
 import numpy as np
 
-__all__ = ["linear_fit_nrmse", "pc1_nrmse", "epoch_metrics", "EPOCH_KEYS"]
+__all__ = ["linear_fit_nrmse", "pc1_nrmse", "epoch_metrics", "contact_by_sector", "EPOCH_KEYS"]
 
 #: The keys of one epoch record of results.json, in order.
 EPOCH_KEYS = ("epoch", "samples", "self_nrmse", "goal_nrmse", "self_pc1_nrmse", "goal_pc1_nrmse",
@@ -101,3 +101,40 @@ def epoch_metrics(epoch: int, samples: int, record: Mapping[str, np.ndarray]) ->
         "models": {str(k): int(v) for k, v in dict(record["models"]).items()},
     }
     return out
+
+
+def contact_by_sector(objects, hand_contact, inverse_hand=None, n_sectors: int = 6) -> list:
+    """Where reaching fails: the hand-contact rate of g(ĥ(c)) per object-angle sector.
+
+    objects (N, 2) are the object positions o_t, hand_contact (N,) the booleans of the epoch record,
+    inverse_hand (N, 2) optionally the hand positions of the noise-free actions (then the mean
+    distance ‖hand − o‖ per sector is reported too). The angle atan2(o_y, o_x) ∈ [0°, 180°] of the
+    upper half-annulus is cut into n_sectors equal sectors. Returns one dict per sector:
+    {"from_deg", "to_deg", "n", "hand_contact" (NaN when empty), "hand_error" (if inverse_hand)}.
+    """
+    o = _as_2d(objects, "objects")
+    if o.shape[1] != 2:
+        raise ValueError(f"objects must have 2 columns (x, y), got {o.shape[1]}")
+    hc = np.asarray(hand_contact, dtype=bool).ravel()
+    if hc.shape[0] != o.shape[0]:
+        raise ValueError(f"hand_contact has {hc.shape[0]} entries for {o.shape[0]} objects")
+    if int(n_sectors) != n_sectors or n_sectors < 1:
+        raise ValueError(f"n_sectors must be a positive integer, got {n_sectors!r}")
+    err = None
+    if inverse_hand is not None:
+        ih = _as_2d(inverse_hand, "inverse_hand")
+        if ih.shape != o.shape:
+            raise ValueError(f"inverse_hand must have the shape of objects {o.shape}, got {ih.shape}")
+        err = np.linalg.norm(ih - o, axis=1)
+    ang = np.degrees(np.arctan2(o[:, 1], o[:, 0]))
+    edges = np.linspace(0.0, 180.0, int(n_sectors) + 1)
+    idx = np.clip(np.searchsorted(edges, ang, side="right") - 1, 0, int(n_sectors) - 1)
+    rows = []
+    for k in range(int(n_sectors)):
+        m = idx == k
+        row = {"from_deg": float(edges[k]), "to_deg": float(edges[k + 1]), "n": int(m.sum()),
+               "hand_contact": float(hc[m].mean()) if m.any() else float("nan")}
+        if err is not None:
+            row["hand_error"] = float(err[m].mean()) if m.any() else float("nan")
+        rows.append(row)
+    return rows
