@@ -1,0 +1,43 @@
+"""merge_results / trial_table: merged trials, summaries recomputed, refusal of mixed configs and
+repeated seeds."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from lga_cpp.reaching.results import merge_results, trial_table
+
+
+def _run(path, seeds, radius=0.06):
+    ep = lambda k, h: {"epoch": k, "samples": 1000 * k, "self_nrmse": 0.2, "goal_nrmse": 0.1,  # noqa: E731
+                       "self_pc1_nrmse": 0.5, "goal_pc1_nrmse": 0.5, "hand_contact": h, "arm_contact": h,
+                       "mean_reward": 0.9, "models": {"h": 1, "f": 2, "ec": 3, "ea": 4, "g": 5}}
+    data = {"config": {"gb_radius": radius, "epoch_samples": 1000, "trials": len(seeds)},
+            "timings": {"wall_s": 1.0}, "versions": {"lga_cpp": "x"},
+            "trials": [{"seed": s, "epochs": [ep(1, 0.4), ep(2, 0.6 + 0.1 * s), ep(3, 0.95)]} for s in seeds]}
+    path.write_text(json.dumps(data))
+    return path
+
+
+def test_merge_two_runs(tmp_path):
+    a, b = _run(tmp_path / "a.json", [2, 3]), _run(tmp_path / "b.json", [0])
+    m = merge_results([a, b])
+    assert [t["seed"] for t in m["trials"]] == [0, 2, 3]
+    assert m["config"]["trials"] == 3 and [r["seeds"] for r in m["runs"]] == [[2, 3], [0]]
+    s = {x["seed"]: x for x in m["summary"]}
+    assert s[0]["hand_contact_first_above_50"] == 2 and s[0]["hand_contact_first_above_90"] == 3
+    assert s[3]["hand_contact_first_above_50"] == 2 and s[3]["hand_contact_first_above_90"] == 3
+    t = trial_table(m)
+    assert t.count("\n") == 2 + 3 and "| 2 | 3 |" in t
+
+
+def test_merge_refuses_mixed_configs_and_repeated_seeds(tmp_path):
+    a, b = _run(tmp_path / "a.json", [0]), _run(tmp_path / "b.json", [1], radius=0.15)
+    with pytest.raises(ValueError, match=r"b.json: another configuration .*gb_radius"):
+        merge_results([a, b])
+    with pytest.raises(ValueError, match="seed 0 appears twice"):
+        merge_results([a, a])
+    with pytest.raises(ValueError, match="at least one"):
+        merge_results([])
