@@ -3,6 +3,9 @@ checkpoint for a few epochs (nothing is written back) and report where reaching 
 
   * hand contact of the noise-free g(ĥ(c)) and the mean distance ‖hand(g(ĥ(c))) − o‖ per
     object-angle sector (lga_cpp.reaching.metrics.contact_by_sector) and per object radius;
+  * per sector also the residuals of the epochs' best linear fits (the NRMSE fits of the spec):
+    goal detection ‖L(x̂*) − o‖ and self detection ‖L_f(x̂) − x‖ (x̂ = f̂(a_t) of the executed
+    action, x its true hand position): which of the two representations is off where reaching fails;
   * the goal-detection NRMSE of those epochs, and how much of x̂* = ĥ(c) the previous hand
     position x_{t−1} explains (NRMSE of the best linear fit from x_{t−1} alone, from o alone).
 
@@ -32,12 +35,23 @@ def diagnose(trial_dir: Path, epochs: int) -> None:
     recs = [exp.run_epoch() for _ in range(epochs)]
     cat = lambda k: np.concatenate([r[k] for r in recs])  # noqa: E731
     o, hc, ih, c, goal = cat("object"), cat("hand_contact"), cat("inverse_hand"), cat("context"), cat("goal")
+    outcome, hand = cat("outcome"), cat("hand")
+
+    def residuals(internal, actual):  # ‖L(internal) − actual‖ of the best affine fit L
+        A = np.c_[internal, np.ones(len(internal))]
+        return np.linalg.norm(A @ np.linalg.lstsq(A, actual, rcond=None)[0] - actual, axis=1)
+
+    goal_res, self_res = residuals(goal, o), residuals(outcome, hand)
     print(f"{trial_dir.name}: epochs {ck.epoch + 1}-{ck.epoch + epochs}, hand contact {hc.mean():.3f}, "
           f"goal NRMSE from o {linear_fit_nrmse(goal, o):.3f}, from x_(t-1) alone {linear_fit_nrmse(goal, c[:, 2:4]):.3f}"
           f" (x_(t-1) -> o NRMSE {linear_fit_nrmse(c[:, 2:4], o):.3f}); models {exp.model_counts()}")
-    print("   object angle   samples  hand contact  |hand(g(h(c))) - o|")
-    for r in contact_by_sector(o, hc, ih, n_sectors=6):
-        print(f"   {r['from_deg']:5.0f}-{r['to_deg']:3.0f} deg  {r['n']:8d}  {r['hand_contact']:12.3f}  {r['hand_error']:10.3f}")
+    print("   object angle   samples  hand contact  |hand(g(h(c))) - o|  goal |L(x*) - o|  self |L_f(x^) - x|")
+    edges = np.linspace(0.0, 180.0, 7)  # the sectors of contact_by_sector(n_sectors=6)
+    sector = np.clip(np.searchsorted(edges, np.degrees(np.arctan2(o[:, 1], o[:, 0])), side="right") - 1, 0, 5)
+    for k, r in enumerate(contact_by_sector(o, hc, ih, n_sectors=6)):
+        m = sector == k
+        print(f"   {r['from_deg']:5.0f}-{r['to_deg']:3.0f} deg  {r['n']:8d}  {r['hand_contact']:12.3f}  {r['hand_error']:18.3f}"
+              f"  {goal_res[m].mean():16.3f}  {self_res[m].mean():18.3f}")
     rad = np.hypot(o[:, 0], o[:, 1])
     print("   object radius  samples  hand contact  mean |hand(g(h(c)))|")
     for lo in np.arange(0.4, 0.9, 0.1):
