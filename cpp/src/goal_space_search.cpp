@@ -245,14 +245,22 @@ void factor_spd(const Matrix& X, Matrix& v, Vector& s) {
 namespace {
 
 // Evaluate Ê and its gradient in the packed-L variables; false if X = LLᵀ is not SPD.
+// E as a function of the packed lower triangle of L̃, with X = LLᵀ and L = L̃W, W = diag(w): a
+// fixed diagonal preconditioner. With w_j = d̂_j^{-1/2} the map dL̃ ↦ dX is the identity
+// (dX = dL̃ + dL̃ᵀ) at X = D̂, where the Hessian of E in X is well conditioned (A = B = 0: X* = D̂):
+// the plain X = LLᵀ form has a Hessian conditioned like d₁/dₙ (σ₁/σₙ of Kca), which stalled L-BFGS
+// at max_iter for σ₈/σ₁ ≈ 6e-4.
 struct LForm {
   const GoalSpaceProblem& p;
   Index n;
+  Vector w;
+  Matrix L_of(const Vector& x) const { return unpack_lower(x, n) * w.asDiagonal(); }
   bool eval(const Vector& x, double& f, Vector& g, Matrix* gradX = nullptr) const {
-    const Matrix L = unpack_lower(x, n);
+    const Matrix L = L_of(x);
     Matrix G;
     if (!p.objective_and_gradient(L * L.transpose(), f, G)) return false;
-    g = pack_lower(Matrix((2.0 * G * L).triangularView<Eigen::Lower>()));  // ∇_L = 2·tril(∇_X L)
+    // ∇_L = 2·tril(∇_X L), ∇_L̃ = ∇_L W
+    g = pack_lower(Matrix(Matrix((2.0 * G * L).triangularView<Eigen::Lower>()) * w.asDiagonal()));
     if (gradX) *gradX = G;
     return true;
   }
@@ -411,9 +419,10 @@ struct StartResult {
 
 StartResult run_lbfgs(const GoalSpaceProblem& P, const Matrix& X0, const LbfgsOptions& opts) {
   const Index n = P.n();
-  LForm F{P, n};
+  const Vector w = P.d().cwiseSqrt().cwiseInverse();  // w_j = d̂_j^{-1/2}
+  LForm F{P, n, w};
   Eigen::LLT<Matrix> chol(X0);
-  Vector x = pack_lower(chol.matrixL());
+  Vector x = pack_lower(Matrix(Matrix(chol.matrixL()) * w.cwiseInverse().asDiagonal()));  // L̃₀ = L₀ W⁻¹
   double f;
   Vector g;
   Matrix gX;
@@ -428,7 +437,7 @@ StartResult run_lbfgs(const GoalSpaceProblem& P, const Matrix& X0, const LbfgsOp
   long long it = 0;
   int evals = 0;
   auto current_X = [&]() {
-    const Matrix L = unpack_lower(x, n);
+    const Matrix L = F.L_of(x);
     return Matrix(L * L.transpose());
   };
   double rel = relative_gradient(P, current_X(), gX);

@@ -1,6 +1,8 @@
 // Tests of LatentGoalAnalysis and the constrained gradient search (spec lga_batch.md §1–3, §5).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <cmath>
@@ -209,6 +211,29 @@ TEST(GoalSpaceSearch, LbfgsAgreesWithPaperSolverAndIsStationary) {
     EXPECT_LT((a.X - b.X).norm(), 1e-4 * a.X.norm());
     auto [lhs, rhs] = P.stationarity(a.X);  // X Ga X = D Gc D
     EXPECT_LT((lhs - rhs).norm(), 1e-8 * rhs.norm());
+  }
+}
+
+// Singular values spread over 3.5 decades (σ₈/σ₁ = 6e-4, as in the demo's K): the diagonally
+// preconditioned L-BFGS still converges to the gradient tolerance well inside max_iter, and the
+// result is stationary. (Unpreconditioned, the demo's n = 8 stopped at max_iter = 1000 with a
+// stationarity residual 3.9e-6.)
+TEST(GoalSpaceSearch, LbfgsConvergesOnIllConditionedSingularValues) {
+  std::mt19937_64 rng(17);
+  const Index n = 8;
+  const Vector d = (Vector(n) << 2.974, 1.918, 1.107, 0.6404, 0.08984, 0.00575, 0.003784, 0.001854).finished();
+  for (lga::CostNorm norm : {lga::CostNorm::SquaredFrobenius, lga::CostNorm::Frobenius}) {
+    const Matrix Ga = randn(n, n, rng), Gb = randn(n, n, rng);
+    const lga::GoalSpaceProblem P(0.5 * Ga * Ga.transpose(), 0.1 * Gb * Gb.transpose(), d, norm);
+    const auto a = lga::solve_lbfgs(P);
+    std::printf("%s: %lld iterations, relative gradient %.3g (%s)\n", lga::cost_norm_name(norm).c_str(),
+                a.iterations, a.relative_gradient, a.message.c_str());
+    EXPECT_LT(a.iterations, 300) << a.message;
+    // Converged to gradient_tol = 1e-10, or (Frobenius: E = sqrt(...) is flatter) stopped where E
+    // is flat to machine precision just above it.
+    EXPECT_LE(a.relative_gradient, 3e-10) << a.message;
+    auto [lhs, rhs] = P.stationarity(a.X);  // X Ga X = D Gc D
+    EXPECT_LT((lhs - rhs).norm(), 1e-7 * rhs.norm());
   }
 }
 
