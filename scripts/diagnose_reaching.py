@@ -9,7 +9,8 @@ checkpoint for a few epochs (nothing is written back) and report where reaching 
   * the goal-detection NRMSE of those epochs, and how much of x̂* = ĥ(c) the previous hand
     position x_{t−1} explains (NRMSE of the best linear fit from x_{t−1} alone, from o alone).
 
-Usage: python3 scripts/diagnose_reaching.py OUT_DIR [--epochs 5]
+Usage: python3 scripts/diagnose_reaching.py OUT_DIR [OUT_DIR ...] [--epochs 5] [--plot FILE.png]
+(--plot: hand contact and the two residuals against the object angle, one line per trial.)
 (OUT_DIR is the --out of `lga reach ... --checkpoint-every K`: OUT_DIR/checkpoints/seed-*/).
 """
 
@@ -26,11 +27,12 @@ from lga_cpp.reaching.checkpoint import latest_checkpoint
 from lga_cpp.reaching.metrics import contact_by_sector, linear_fit_nrmse
 
 
-def diagnose(trial_dir: Path, epochs: int) -> None:
+def diagnose(trial_dir: Path, epochs: int):
+    """Print the tables of one trial; returns its sector rows with the residuals (or None)."""
     ck, rejected = latest_checkpoint(trial_dir)
     if ck is None:
         print(f"{trial_dir}: no valid checkpoint ({rejected})")
-        return
+        return None
     exp = _core.ReachingExperiment.from_bytes(ck.state)
     recs = [exp.run_epoch() for _ in range(epochs)]
     cat = lambda k: np.concatenate([r[k] for r in recs])  # noqa: E731
@@ -48,8 +50,10 @@ def diagnose(trial_dir: Path, epochs: int) -> None:
     print("   object angle   samples  hand contact  |hand(g(h(c))) - o|  goal |L(x*) - o|  self |L_f(x^) - x|")
     edges = np.linspace(0.0, 180.0, 7)  # the sectors of contact_by_sector(n_sectors=6)
     sector = np.clip(np.searchsorted(edges, np.degrees(np.arctan2(o[:, 1], o[:, 0])), side="right") - 1, 0, 5)
-    for k, r in enumerate(contact_by_sector(o, hc, ih, n_sectors=6)):
+    rows = contact_by_sector(o, hc, ih, n_sectors=6)
+    for k, r in enumerate(rows):
         m = sector == k
+        r["goal_residual"], r["self_residual"] = float(goal_res[m].mean()), float(self_res[m].mean())
         print(f"   {r['from_deg']:5.0f}-{r['to_deg']:3.0f} deg  {r['n']:8d}  {r['hand_contact']:12.3f}  {r['hand_error']:18.3f}"
               f"  {goal_res[m].mean():16.3f}  {self_res[m].mean():18.3f}")
     rad = np.hypot(o[:, 0], o[:, 1])
@@ -59,21 +63,52 @@ def diagnose(trial_dir: Path, epochs: int) -> None:
         if m.any():
             print(f"   {lo:.1f}-{lo + 0.1:.1f}        {m.sum():8d}  {hc[m].mean():12.3f}  {np.linalg.norm(ih[m], axis=1).mean():10.3f}"
                   f" (|o| {rad[m].mean():.3f})")
+    return {"trial": trial_dir.name, "epoch": ck.epoch, "rows": rows}
+
+
+def plot(results: list, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), constrained_layout=True)
+    for res in results:
+        mid = [0.5 * (r["from_deg"] + r["to_deg"]) for r in res["rows"]]
+        axes[0].plot(mid, [r["hand_contact"] for r in res["rows"]], "-o", label=res["trial"])
+        line, = axes[1].plot(mid, [r["self_residual"] for r in res["rows"]], "-o", label=f"{res['trial']} self")
+        axes[1].plot(mid, [r["goal_residual"] for r in res["rows"]], "--", color=line.get_color(), alpha=0.6)
+    axes[0].set_ylabel("hand contact of g(ĥ(c))")
+    axes[1].set_ylabel("residual of the linear fit")
+    axes[1].set_title("solid: self ‖L_f(x̂) − x‖,  dashed: goal ‖L(x̂*) − o‖", fontsize=10)
+    axes[0].set_title("hand contact by object angle", fontsize=10)
+    for ax in axes:
+        ax.set_xlabel("object angle (degrees)")
+        ax.set_xticks(range(0, 181, 30))
+        ax.grid(alpha=0.3)
+    axes[0].set_ylim(0, 1.05)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"where reaching fails ({len(results)} trials, the epochs after {results[0]['epoch']})")
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("out", type=Path, help="the --out directory of a checkpointed `lga reach` run")
+    ap.add_argument("out", type=Path, nargs="+", help="--out directories of checkpointed `lga reach` runs")
+    ap.add_argument("--plot", type=Path, default=None, help="write the sector curves of all trials to this PNG")
     ap.add_argument("--epochs", type=int, default=5, help="epochs to continue each trial for (default 5)")
     args = ap.parse_args(argv)
     if args.epochs < 1:
         ap.error(f"--epochs must be >= 1, got {args.epochs}")
-    trials = sorted((args.out / "checkpoints").glob("seed-*"))
+    trials = [t for out in args.out for t in sorted((out / "checkpoints").glob("seed-*"))]
     if not trials:
-        print(f"no checkpoints under {args.out / 'checkpoints'}", file=sys.stderr)
+        print(f"no checkpoints under {[str(o / 'checkpoints') for o in args.out]}", file=sys.stderr)
         return 2
-    for t in trials:
-        diagnose(t, args.epochs)
+    results = [r for r in (diagnose(t, args.epochs) for t in trials) if r is not None]
+    if args.plot and results:
+        plot(results, args.plot)
+        print(f"wrote {args.plot}")
     return 0
 
 
