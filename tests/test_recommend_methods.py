@@ -146,3 +146,24 @@ def test_paper_solver_agrees_with_the_exact_one(data):
         a = _choices(model.policies_[(method, gauge, "exact", 1)], small)
         b = _choices(model.policies_[(method, gauge, "paper", 1)], small)
         assert np.mean(a == b) > 0.95, method
+
+
+def test_second_gauge_is_a_regauge_of_one_solve(data):
+    log, _ = data
+    cols = active_columns(log.contexts)
+    stats = reg.statistics("quadratic", log.contexts[:, cols], log.displayed, log.clicks, log.n_articles)
+    mn = reg.fit_quadratic(stats, gauge="minimum-norm")
+    direct = reg.fit_quadratic(stats, gauge="ranking")
+    re = reg.regauge_quadratic(mn, "ranking")
+    assert re.gauge_ == "ranking" and mn.gauge_ == "minimum-norm"  # the source is not modified
+    np.testing.assert_allclose(re.K_, direct.K_, rtol=0, atol=1e-12 * np.abs(direct.K_).max())
+    assert reg.regauge_quadratic(mn, "minimum-norm") is mn
+    with pytest.raises(ValueError, match="cannot re-gauge a 'ranking' fit"):
+        reg.regauge_quadratic(direct, "minimum-norm")
+    # RecommenderMethods with both gauges: one solve, both policies as with one gauge each
+    both = RecommenderMethods(n_components=2, methods=("lga",), gauges=("ranking", "minimum-norm")).fit(log)
+    for g in ("ranking", "minimum-norm"):
+        one = RecommenderMethods(n_components=2, methods=("lga",), gauges=(g,)).fit(log)
+        for n in (0, 1, 2):
+            a, b = both.policies_[("lga", g, "exact", n)], one.policies_[("lga", g, "exact", n)]
+            np.testing.assert_array_equal(_choices(a, log), _choices(b, log))

@@ -57,6 +57,33 @@ def fit_quadratic(stats, solver: str = "exact", gauge: str = DEFAULT_GAUGE, ridg
     return QuadraticRewardRegressor(solver=solver, gauge=gauge, **kw).fit_statistics(stats)
 
 
+def regauge_quadratic(fitted, gauge: str):
+    """A copy of a fitted QuadraticRewardRegressor in another gauge, without solving again: every
+    gauge of the quadratic model is a re-parametrisation of one solution θ with identical
+    predictions (spec lga_batch.md §4). "ranking" is applied to the "minimum-norm" K; the way back
+    is not unique, so a "ranking" fit cannot be re-gauged to "minimum-norm" (ValueError)."""
+    import copy
+
+    from .. import _core
+
+    check_gauge(gauge)
+    if fitted.gauge_ == gauge:
+        return fitted
+    if fitted.gauge_ != "minimum-norm" or gauge != "ranking":
+        raise ValueError(f"cannot re-gauge a {fitted.gauge_!r} fit to {gauge!r}: fit 'minimum-norm' first")
+    c0 = fitted.constant_feature_
+    if c0 is None:
+        raise ValueError("gauge='ranking' needs a constant context feature (a column equal to 1 in every event); "
+                         "none was found")
+    p = fitted.n_context_features_
+    K = np.asarray(_core.QuadraticRewardModel.apply_ranking_gauge(np.asarray(fitted.K_), p, int(c0)))
+    out = copy.copy(fitted)
+    out.gauge = gauge
+    out.K_, out.Kcc_, out.Kca_, out.Kaa_ = K, K[:p, :p], K[:p, p:], K[p:, p:]
+    out.gauge_ = gauge
+    return out
+
+
 def fit_bilinear(stats, solver: str = "exact", ridge=None):
     from ..regression import BilinearRewardRegressor
 

@@ -163,6 +163,16 @@ class RecommenderMethods(BaseEstimator):
         self.progress = progress
 
     def fit(self, log: ClickLog, statistics=None):
+        # The BLAS calls of the fit are small (Cholesky of the PCA prefixes, q ≤ ~1.3k; SVDs of
+        # p'×m' matrices): one BLAS thread is faster than OpenBLAS's pool, whose busy-waiting threads
+        # compete with the OpenMP threads of the C++ core on a shared machine (a 1.3k Cholesky took
+        # 0.25 s instead of 8 ms, 2 cores under load). The large solves are the C++ core's (OpenMP).
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(limits=1, user_api="blas"):
+            return self._fit(log, statistics)
+
+    def _fit(self, log: ClickLog, statistics=None):
         methods = check_methods(self.methods)
         ns = _components(self.n_components)
         solvers = tuple(self.solvers)
@@ -213,9 +223,16 @@ class RecommenderMethods(BaseEstimator):
 
         if need_q:
             for solver in solvers:
+                # One solve per solver; every gauge re-parametrises it (with several gauges the
+                # minimum-norm one is solved and "ranking" is applied to its K, never a second solve).
+                solved = None
                 for gauge in gauges:
                     t0 = time.perf_counter()
-                    q = reg.fit_quadratic(statistics["quadratic"], solver=solver, gauge=gauge, ridge=self.ridge)
+                    if solved is None:
+                        solved = reg.fit_quadratic(statistics["quadratic"], solver=solver,
+                                                   gauge=gauge if len(set(gauges)) == 1 else "minimum-norm",
+                                                   ridge=self.ridge)
+                    q = reg.regauge_quadratic(solved, gauge)
                     timings[f"quadratic[{solver},{gauge}]"] = time.perf_counter() - t0
                     self.models_[("quadratic", gauge, solver)] = q
                     K = np.asarray(q.K_)
