@@ -33,7 +33,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 
-from lga_cpp.recommend import RecommenderMethods, log_nctr, model_recommend, random_policy, split_log  # noqa: E402
+from lga_cpp.recommend import (RecommenderMethods, log_nctr, model_recommend, model_recommend_many,  # noqa: E402
+                               random_policy, split_log)
 from lga_cpp.recommend.log import read_log  # noqa: E402
 
 
@@ -198,12 +199,13 @@ def main(argv=None) -> int:
     model = RecommenderMethods(n_components=args.components, solvers=("exact",), gauges=("ranking",)).fit(fit_log)
     fit_s = time.perf_counter() - t0
     t0 = time.perf_counter()
-    res = {}
-    for key, pol in model.policies_.items():
-        res[key] = log_nctr(eval_log, model_recommend(pol, eval_log.pool_indptr, eval_log.pool_indices,
-                                                      contexts=eval_log.contexts))
-    pop = log_nctr(eval_log, model_recommend(model.popularity_, eval_log.pool_indptr, eval_log.pool_indices,
-                                             contexts=eval_log.contexts))
+    keys = list(model.policies_)
+    # every policy (and popularity) in one shared C++ pass: the choices of model_recommend per policy
+    chosen = model_recommend_many([model.policies_[k] for k in keys] + [model.popularity_], eval_log.pool_indptr,
+                                  eval_log.pool_indices, eval_log.contexts)
+    res = {key: log_nctr(eval_log, chosen[k]) for k, key in enumerate(keys)}
+    pop = log_nctr(eval_log, chosen[-1])
+    del chosen
     rnd = log_nctr(eval_log, random_policy(eval_log, args.seed))
     eval_s = time.perf_counter() - t0
     lga_total = time.perf_counter() - t_all
@@ -245,9 +247,9 @@ def main(argv=None) -> int:
     del log, fit_log
     full = read_log(path)
     mfull = RecommenderMethods(n_components=args.components, solvers=("exact",), gauges=("ranking",)).fit(full)
-    for pol in mfull.policies_.values():
-        model_recommend(pol, full.pool_indptr, full.pool_indices, contexts=full.contexts)
+    chosen = model_recommend_many(list(mfull.policies_.values()), full.pool_indptr, full.pool_indices, full.contexts)
     lga_full_s = time.perf_counter() - t0
+    del chosen
 
     def at(method, n):
         r = res.get((method, "ranking" if method.startswith("lga") else None, "exact", n))

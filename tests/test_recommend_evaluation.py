@@ -7,8 +7,8 @@ import pytest
 import scipy.sparse as sp
 
 from _recommend_data import tiny_log
-from lga_cpp.recommend import (AffinePolicy, ClickLog, log_nctr, model_recommend, nctr, oracle_policy,
-                               random_policy, split_log)
+from lga_cpp.recommend import (AffinePolicy, ClickLog, RecommenderMethods, log_nctr, model_recommend,
+                               model_recommend_many, nctr, oracle_policy, random_policy, split_log)
 from lga_cpp.recommend.methods import blr_svd_affine, popularity_affine
 
 
@@ -120,3 +120,49 @@ def test_bad_inputs_raise_clear_errors():
         model_recommend(AffinePolicy("x", 0, np.zeros((3, 2)), np.zeros(2)), np.array([0, 1]), np.array([0]))
     with pytest.raises(ValueError, match="probabilities must have shape"):
         oracle_policy(log, np.zeros((3, 3)))
+
+
+def test_model_recommend_many_equals_per_policy_exactly():
+    # the fitted policies of every method (as the benchmark evaluates them), on a log with many
+    # anonymous visits (context = the constant feature only) so that the deduplication matters
+    log, _ = tiny_log(n=4000, p=8, m=6, pool=4, seed=3)
+    X = log.contexts.tolil()
+    for t in range(0, len(log), 3):
+        X.rows[t], X.data[t] = [0], [1.0]
+    log = ClickLog(log.timestamps, log.displayed, log.clicks, X.tocsr(), log.pool_indptr, log.pool_indices,
+                   log.n_articles, log.article_names)
+    model = RecommenderMethods(n_components=3).fit(log)
+    pols = list(model.policies_.values()) + [model.popularity_]
+    ref = np.stack([model_recommend(p, log.pool_indptr, log.pool_indices, contexts=log.contexts) for p in pols])
+    for dedup in (True, False):
+        for threads in (0, 1, 2):
+            got = model_recommend_many(pols, log.pool_indptr, log.pool_indices, log.contexts, n_threads=threads,
+                                       deduplicate=dedup)
+            assert got.shape == ref.shape
+            np.testing.assert_array_equal(got, ref)
+    for k in range(0, len(pols), 7):
+        assert log_nctr(log, got[k]).nctr == log_nctr(log, ref[k]).nctr
+
+
+def test_model_recommend_many_ties_valued_contexts_and_errors(rng):
+    log, _ = tiny_log(n=600, seed=2)
+    p, m = log.n_features, log.n_articles
+    # integer-valued weights and contexts with values: frequent exact ties, non-binary data path
+    Wv = [rng.integers(-2, 3, size=(p, m)) * 0.5 for _ in range(3)]
+    pols = [AffinePolicy("x", 1, W, rng.integers(0, 2, size=m) * 0.25) for W in Wv]
+    C = log.contexts.copy()
+    C.data = rng.integers(1, 4, size=C.nnz) * 0.5
+    ref = np.stack([model_recommend(q, log.pool_indptr, log.pool_indices, contexts=C) for q in pols])
+    np.testing.assert_array_equal(model_recommend_many(pols, log.pool_indptr, log.pool_indices, C), ref)
+    with pytest.raises(ValueError, match="at least one fitted policy"):
+        model_recommend_many([], log.pool_indptr, log.pool_indices, C)
+    with pytest.raises(ValueError, match=r"models\[1\] is not a fitted affine policy"):
+        model_recommend_many([pols[0], object()], log.pool_indptr, log.pool_indices, C)
+    with pytest.raises(ValueError, match=r"models\[1\] has \(3, 8\)"):
+        model_recommend_many([pols[0], AffinePolicy("y", 1, np.zeros((3, m)), np.zeros(m))], log.pool_indptr,
+                             log.pool_indices, C)
+    bad = AffinePolicy("z", 1, np.full((p, m), np.nan), np.zeros(m))
+    with pytest.raises(ValueError, match="W_stacked"):
+        model_recommend_many([bad], log.pool_indptr, log.pool_indices, C)
+    with pytest.raises(IndexError, match="pool_indices"):
+        model_recommend_many(pols, log.pool_indptr, log.pool_indices + m, C)

@@ -169,3 +169,105 @@ TEST(RecommendLinear, TiesToLowestIndexAndBadInputs) {
   EXPECT_THROW(lga::recommend_linear(iv({0, 1, 3}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 1, 2}), iv({3, 1})),
                std::invalid_argument);  // indptr[-1] != nnz
 }
+
+namespace {
+
+// A random CSR of binary (or valued) contexts with many exact duplicates and shared prefixes, small
+// integer weights (so that ties are frequent), pools drawn from a few distinct ones in random order.
+struct ManyCase {
+  lga::IndexVector ci, cj, pi, pj;
+  lga::Vector cd;
+  lga::RowMatrix W, B;  // W stacked (P·p × m), biases (P × m)
+  lga::Index n, p, m, P;
+};
+
+ManyCase make_many_case(std::uint32_t seed, bool valued, lga::Index P) {
+  std::mt19937 rng(seed);
+  ManyCase c;
+  c.n = 3000, c.p = 9, c.m = 11, c.P = P;
+  std::vector<std::int64_t> ind, ptr{0}, pind, pptr{0};
+  std::vector<double> val;
+  std::vector<std::vector<std::int64_t>> pools;
+  for (int k = 0; k < 5; ++k) {
+    std::vector<std::int64_t> all(c.m);
+    for (lga::Index a = 0; a < c.m; ++a) all[a] = a;
+    std::shuffle(all.begin(), all.end(), rng);
+    pools.emplace_back(all.begin(), all.begin() + 3 + k);
+  }
+  for (lga::Index t = 0; t < c.n; ++t) {
+    if (rng() % 3 == 0) {  // an "anonymous" visit: the constant feature only
+      ind.push_back(0);
+      val.push_back(1.0);
+    } else {
+      for (lga::Index j = 0; j < c.p; ++j)
+        if (j == 0 || rng() % 2 == 0) {
+          ind.push_back(j);
+          val.push_back(valued ? static_cast<double>(rng() % 3) * 0.5 : 1.0);
+        }
+    }
+    ptr.push_back(static_cast<std::int64_t>(ind.size()));
+    auto pool = pools[rng() % pools.size()];
+    if (rng() % 2) std::reverse(pool.begin(), pool.end());  // the same set in another order
+    pind.insert(pind.end(), pool.begin(), pool.end());
+    pptr.push_back(static_cast<std::int64_t>(pind.size()));
+  }
+  auto to_iv = [](const std::vector<std::int64_t>& v) {
+    lga::IndexVector out(static_cast<lga::Index>(v.size()));
+    for (std::size_t k = 0; k < v.size(); ++k) out(static_cast<lga::Index>(k)) = v[k];
+    return out;
+  };
+  c.ci = to_iv(ptr), c.cj = to_iv(ind), c.pi = to_iv(pptr), c.pj = to_iv(pind);
+  c.cd = valued ? Eigen::Map<lga::Vector>(val.data(), static_cast<lga::Index>(val.size())) : lga::Vector(0);
+  c.W.resize(P * c.p, c.m);
+  c.B.resize(P, c.m);
+  for (lga::Index r = 0; r < c.W.rows(); ++r)
+    for (lga::Index a = 0; a < c.m; ++a) c.W(r, a) = static_cast<double>(static_cast<int>(rng() % 5) - 2) * 0.25;
+  for (lga::Index k = 0; k < P; ++k)
+    for (lga::Index a = 0; a < c.m; ++a) c.B(k, a) = static_cast<double>(rng() % 3) * 0.125;
+  return c;
+}
+
+}  // namespace
+
+TEST(RecommendLinearMany, EqualsRecommendLinearPerPolicyExactly) {
+  for (bool valued : {false, true})
+    for (lga::Index P : {1, 8, 13}) {
+      const ManyCase c = make_many_case(11 + static_cast<std::uint32_t>(P), valued, P);
+      const lga::ChoiceMatrix ref_dedup = lga::recommend_linear_many(c.ci, c.cj, c.cd, c.W, c.B, c.pi, c.pj, 1, true);
+      for (int threads : {1, 2, 3})
+        for (bool dedup : {true, false}) {
+          const lga::ChoiceMatrix got = lga::recommend_linear_many(c.ci, c.cj, c.cd, c.W, c.B, c.pi, c.pj, threads, dedup);
+          ASSERT_EQ(got.rows(), c.n);
+          ASSERT_EQ(got.cols(), P);
+          EXPECT_TRUE((got.array() == ref_dedup.array()).all()) << "threads " << threads << " dedup " << dedup;
+        }
+      for (lga::Index k = 0; k < P; ++k) {
+        const lga::IndexVector one = lga::recommend_linear(c.ci, c.cj, c.cd, c.W.middleRows(k * c.p, c.p),
+                                                           c.B.row(k).transpose(), c.pi, c.pj);
+        for (lga::Index t = 0; t < c.n; ++t)
+          ASSERT_EQ(ref_dedup(t, k), one(t)) << "policy " << k << " visit " << t << " valued " << valued;
+      }
+    }
+}
+
+TEST(RecommendLinearMany, TiesToLowestIndexAndBadInputs) {
+  // One visit, pool {4, 1, 3} in that order, all scores equal: article 1.
+  lga::RowMatrix W = lga::RowMatrix::Zero(2 * 2, 5), B = lga::RowMatrix::Zero(2, 5);
+  B(1, 4) = 1.0;  // policy 1 prefers article 4
+  const auto out = lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), W, B, iv({0, 3}), iv({4, 1, 3}));
+  EXPECT_EQ(out(0, 0), 1);
+  EXPECT_EQ(out(0, 1), 4);
+  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), lga::RowMatrix::Zero(3, 5), B,
+                                          iv({0, 3}), iv({4, 1, 3})),
+               std::invalid_argument);  // 3 rows are not P·p for P = 2
+  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({2}), lga::Vector(0), W, B, iv({0, 3}), iv({4, 1, 3})),
+               std::out_of_range);  // feature 2 with p = 2
+  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), W, B, iv({0, 3}), iv({4, 1, 5})),
+               std::out_of_range);  // article 5 with m = 5
+  lga::RowMatrix Bn = B;
+  Bn(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), W, Bn, iv({0, 3}), iv({4, 1, 3})),
+               std::invalid_argument);
+  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), W, B, iv({0, 0}), lga::IndexVector(0)),
+               std::invalid_argument);  // empty pool
+}

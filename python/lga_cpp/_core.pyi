@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'recommend_from_scores', 'recommend_linear', 'recommend_matches', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_matches', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -1371,6 +1371,17 @@ def recommend_linear(context_indptr: typing.Annotated[numpy.typing.ArrayLike, nu
     indices or empty for binary ones); W (p, m); bias (m,); pools as CSR of article indices.
     Returns an int64 array of N article indices. ValueError for inconsistent shapes, an empty pool
     or non-finite inputs; IndexError for a feature or article index out of range.
+    """
+def recommend_linear_many(context_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], W_stacked: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], n_threads: typing.SupportsInt | typing.SupportsIndex = 0, deduplicate: bool = True) -> numpy.typing.NDArray[numpy.int32]:
+    """
+    Greedy choices of P affine policies in one pass (exactly recommend_linear per policy):
+    out[t, k] = argmax_{a ∈ A(t)} ψc(t)ᵀ W_k[:, a] + biases[k, a], ties to the lowest article index.
+    
+    W_stacked: (P·p, m), policy k's W in rows k·p … (k+1)·p − 1; biases: (P, m). Contexts and pools as
+    for recommend_linear. The visits are sorted by (context, pool): equal (context, pool) visits share
+    their choices and consecutive contexts share the sums of their common prefix (deduplicate=False:
+    every visit computed on its own; the same result). n_threads ≤ 0: OpenMP default; the result does
+    not depend on it. Returns an int32 array (N, P) of article indices.
     """
 def recommend_matches(scores: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], displayed: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.bool]:
     """

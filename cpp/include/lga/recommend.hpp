@@ -40,4 +40,30 @@ IndexVector recommend_linear(const Eigen::Ref<const IndexVector>& context_indptr
                              const Eigen::Ref<const Vector>& bias, const Eigen::Ref<const IndexVector>& pool_indptr,
                              const Eigen::Ref<const IndexVector>& pool_indices);
 
+// Choices of several policies, one row per visit (int32 article indices: N·P entries can be many).
+using ChoiceMatrix = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// P affine policies on the same visits in one pass: out(t, k) = π_k(c_t) (int32) = argmax_{a ∈ A(t)}
+// ψc(t)ᵀ W_k[:, a] + bias_k[a], with W_k = rows [k·p, (k+1)·p) of W_stacked ((P·p)×m) and bias_k = row k
+// of biases (P×m). Exactly recommend_linear per policy (the same additions in the same order, the same
+// tie rule), but the work is shared:
+//  * the visits are sorted by (context row, pool); a visit whose context and pool equal the previous
+//    one's reuses its choices (anonymous R6B visits share one context and ~24 pools exist per day);
+//  * the score vectors are accumulated along the prefix tree of the sorted context rows:
+//    s(j1..jd) = s(j1..jd-1) + x_d W[jd, :], starting from bias, so a prefix shared by consecutive
+//    visits is added once (the order of the additions is the row's stored order, as in recommend_linear);
+//  * policies are processed in blocks that keep their W in cache; visits in n_threads contiguous
+//    shards of the sorted order (n_threads ≤ 0: OpenMP default). Results do not depend on n_threads.
+// deduplicate = false disables the reuse of equal (context, pool) visits and the prefix sharing (every
+// visit accumulated from bias; for tests and measurements: the results are the same).
+// Validation as recommend_linear (shapes, finite W/biases/data, index ranges, non-empty pools).
+ChoiceMatrix recommend_linear_many(const Eigen::Ref<const IndexVector>& context_indptr,
+                                     const Eigen::Ref<const IndexVector>& context_indices,
+                                     const Eigen::Ref<const Vector>& context_data,
+                                     const Eigen::Ref<const RowMatrix>& W_stacked,
+                                     const Eigen::Ref<const RowMatrix>& biases,
+                                     const Eigen::Ref<const IndexVector>& pool_indptr,
+                                     const Eigen::Ref<const IndexVector>& pool_indices, int n_threads = 0,
+                                     bool deduplicate = true);
+
 }  // namespace lga

@@ -119,8 +119,8 @@ def _load(config: RecommendConfig, progress):
 
 def run_recommend(config: Optional[RecommendConfig] = None) -> dict:
     """Run the experiment; returns the result dict (also written to ``<out>/results.json``)."""
-    from ..recommend import (RecommenderMethods, log_nctr, model_recommend, oracle_policy, random_policy,
-                             split_log)
+    from ..recommend import (RecommenderMethods, log_nctr, model_recommend, model_recommend_many, oracle_policy,
+                             random_policy, split_log)
     from ..recommend.distributed import dask_client, statistics_from_log
 
     config = config or RecommendConfig()
@@ -157,16 +157,20 @@ def run_recommend(config: Optional[RecommendConfig] = None) -> dict:
             model.fit(fit_log, statistics=statistics)
             t_fit = time.perf_counter() - t0
             t0 = time.perf_counter()
-            for (method, gauge, solver, n), pol in sorted(model.policies_.items(), key=lambda kv: _key(kv[0])):
-                chosen = model_recommend(pol, eval_log.pool_indptr, eval_log.pool_indices, contexts=eval_log.contexts)
-                r = log_nctr(eval_log, chosen)
+            items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
+            # every policy in one shared C++ pass (the same choices as model_recommend per policy)
+            all_chosen = model_recommend_many([pol for _, pol in items] + [model.popularity_], eval_log.pool_indptr,
+                                              eval_log.pool_indices, eval_log.contexts) if items else None
+            for k, ((method, gauge, solver, n), pol) in enumerate(items):
+                r = log_nctr(eval_log, all_chosen[k])
                 rows.append({"method": method, "protocol": protocol, "gauge": gauge, "solver": solver, "n": int(n),
                              "nctr": r.nctr, "ci_low": r.ci_low, "ci_high": r.ci_high})
             ref = {}
             ref["random"] = _ref(log_nctr(eval_log, random_policy(eval_log, config.seed)))
-            pop = model.popularity_
-            ref["popularity"] = _ref(log_nctr(eval_log, model_recommend(pop, eval_log.pool_indptr, eval_log.pool_indices,
-                                                                       contexts=eval_log.contexts)))
+            pop_chosen = all_chosen[-1] if all_chosen is not None else model_recommend(
+                model.popularity_, eval_log.pool_indptr, eval_log.pool_indices, contexts=eval_log.contexts)
+            ref["popularity"] = _ref(log_nctr(eval_log, pop_chosen))
+            del all_chosen
             ref["oracle"] = _ref(log_nctr(eval_log, oracle_policy(eval_log, prob_fn))) if prob_fn else None
             references[protocol] = ref
             t_eval = time.perf_counter() - t0

@@ -125,6 +125,43 @@ def model_recommend(scores_or_model, pool_indptr, pool_indices, contexts=None) -
     return _core.recommend_from_scores(scores, pool_indptr, pool_indices)
 
 
+def model_recommend_many(models, pool_indptr, pool_indices, contexts, n_threads: int = 0,
+                         deduplicate: bool = True) -> np.ndarray:
+    """The greedy choices of several fitted affine policies (objects with ``W_`` (p', m) and
+    ``bias_`` (m,)) on the same visits, in one C++ pass: row k equals
+    ``model_recommend(models[k], pool_indptr, pool_indices, contexts=contexts)`` exactly.
+
+    The pass is shared: visits with the same context and pool (e.g. anonymous visits) are scored
+    once, consecutive contexts (sorted) share the sums of their common prefix of features, and the
+    policies are processed in cache-sized blocks, on n_threads threads (≤ 0: OpenMP default; the
+    result does not depend on it). Returns an int32 array of article indices of shape
+    (len(models), N) (a transposed view of the (N, len(models)) result; int32 halves the memory of
+    N·len(models) choices)."""
+    import scipy.sparse as sp
+
+    models = list(models)
+    if not models:
+        raise ValueError("models must hold at least one fitted policy, got none")
+    for k, mdl in enumerate(models):
+        if not (hasattr(mdl, "W_") and hasattr(mdl, "bias_")):
+            raise ValueError(f"models[{k}] is not a fitted affine policy (needs W_ and bias_), got {type(mdl).__name__}")
+    Ws = [np.asarray(mdl.W_, dtype=np.float64) for mdl in models]
+    bs = [np.asarray(mdl.bias_, dtype=np.float64).reshape(-1) for mdl in models]
+    shape = Ws[0].shape
+    for k, (W, b) in enumerate(zip(Ws, bs)):
+        if W.ndim != 2 or W.shape != shape or b.shape != (shape[1],):
+            raise ValueError(f"every policy needs W_ of shape {shape} and bias_ of shape ({shape[1]},) like models[0]; "
+                             f"models[{k}] has {W.shape} and {b.shape}")
+    c = sp.csr_matrix(contexts)
+    data = c.data if not np.all(c.data == 1.0) else np.empty(0)
+    out = _core.recommend_linear_many(c.indptr.astype(np.int64, copy=False), c.indices.astype(np.int64, copy=False),
+                                      data, np.concatenate(Ws, axis=0), np.stack(bs),
+                                      np.ascontiguousarray(pool_indptr, dtype=np.int64),
+                                      np.ascontiguousarray(pool_indices, dtype=np.int64), int(n_threads),
+                                      bool(deduplicate))
+    return out.T
+
+
 def expected_nctr(probabilities, chosen, pool_indptr, pool_indices) -> float:
     """Noise-free nCTR of a policy when the true click probabilities are known (simulated data):
     Σ_t P[t, π(c_t)] / Σ_t mean_{a ∈ A(t)} P[t, a] (what the replay estimate estimates)."""
