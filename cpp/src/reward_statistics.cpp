@@ -56,6 +56,18 @@ inline int sort_unique(std::int64_t* s, int n) {
   return static_cast<int>(std::unique(s, s + n) - s);
 }
 
+// The sorted distinct elements of {i, j, k, l} for i ≤ j and k ≤ l (two sorted pairs): the same as
+// sort_unique on the four, by a merge (the assembly of the Kcc-Kcc block calls it q²/2 times).
+inline int merge_pairs(std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t l, std::int64_t* out) {
+  const std::int64_t a[2] = {i, j}, b[2] = {k, l};
+  int ia = 0, ib = 0, n = 0;
+  while (ia < 2 || ib < 2) {
+    const std::int64_t x = (ib == 2 || (ia < 2 && a[ia] <= b[ib])) ? a[ia++] : b[ib++];
+    if (n == 0 || out[n - 1] != x) out[n++] = x;
+  }
+  return n;
+}
+
 std::uint64_t fnv1a(const char* data, std::size_t n) {
   std::uint64_t h = 1469598103934665603ULL;
   std::size_t k = 0;
@@ -66,6 +78,26 @@ std::uint64_t fnv1a(const char* data, std::size_t n) {
   }
   for (; k < n; ++k) h = (h ^ static_cast<unsigned char>(data[k])) * 1099511628211ULL;
   return h;
+}
+
+// G(j, i) = G(i, j) for i > j, j < n_cols: copies the lower part of the first n_cols columns of a
+// symmetric matrix to its upper part, in tiles (cache-friendly; writing G(j, i) directly while
+// filling column j would stride through memory). Exact copies: the result is the same matrix.
+void mirror_lower_columns(Matrix& G, Index n_cols, int n_threads) {
+  const Index q = G.rows(), tile = 64, nt = (n_cols + tile - 1) / tile;
+#pragma omp parallel for schedule(dynamic) num_threads(n_threads)
+  for (Index tj = 0; tj < nt; ++tj) {
+    const Index j0 = tj * tile, wj = std::min(tile, n_cols - j0);
+    for (Index i0 = j0; i0 < q; i0 += tile) {
+      const Index wi = std::min(tile, q - i0);
+      if (i0 == j0) {
+        for (Index j = j0; j < j0 + wj; ++j)
+          for (Index i = j + 1; i < j0 + wi; ++i) G(j, i) = G(i, j);
+      } else {
+        G.block(j0, i0, wj, wi) = G.block(i0, j0, wi, wj).transpose();
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -89,7 +121,11 @@ RewardStatistics::RewardStatistics(RewardDesign design, Index n_context_features
     q_ = p_ * m_;
   require(q_ <= kMaxParameters, "the ", to_string(design_), " design with n_context_features = ", p_,
           " and n_action_features = ", m_, " has ", q_, " parameters; at most ", kMaxParameters, " are supported");
-  G_ = Matrix::Zero(q_, q_);
+  // G (q×q, up to GBs) is zeroed by columns in parallel: the first touch of its pages (page faults
+  // and clearing) is spread over the threads.
+  G_.resize(q_, q_);
+#pragma omp parallel for schedule(static) if (q_ > 2048)
+  for (Index j = 0; j < q_; ++j) G_.col(j).setZero();
   b_ = Vector::Zero(q_);
   c_sum_ = Vector::Zero(p_);
   c_gram_ = Matrix::Zero(p_, p_);
@@ -458,27 +494,39 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
         pi[cc_index(i, j)] = i;
         pj[cc_index(i, j)] = j;
       }
+    // The per-action counts of the sets of size 1..3 once more with the action innermost, so that the
+    // Kcc-Kca assembly reads the m counts of one set contiguously (the per-action tables lie n3 apart).
+    const std::int64_t off2 = n1 * m, off3 = off2 + n2 * m;
+    std::vector<double> tam(static_cast<std::size_t>(off3 + n3 * m));
+#pragma omp parallel for schedule(static) num_threads(TA)
+    for (std::int64_t k = 0; k < n1 + n2 + n3; ++k) {
+      const std::int64_t src = k < n1 ? o_t1 + k : k < n1 + n2 ? o_t2 + (k - n1) : o_t3 + (k - n1 - n2);
+      const std::int64_t stride = k < n1 ? n1 : k < n1 + n2 ? n2 : n3;
+      for (Index a = 0; a < m; ++a) tam[k * m + a] = tb[src + a * stride];
+    }
+    auto counts_by_action = [&](const std::int64_t* st, int n) -> const double* {
+      switch (n) {
+        case 1: return tam.data() + st[0] * m;
+        case 2: return tam.data() + off2 + (c2[st[1]] + st[0]) * m;
+        default: return tam.data() + off3 + (c3[st[2]] + c2[st[1]] + st[0]) * m;
+      }
+    };
 #pragma omp parallel for schedule(dynamic, 16) num_threads(TA)
     for (Index u = 0; u < ncc; ++u) {
       const std::int64_t i = pi[u], j = pj[u];
       const double wu = i == j ? 1.0 : 2.0;
       std::int64_t s[4];
       for (Index v = u; v < ncc; ++v) {  // Kcc-Kcc: w_ij w_kl #(x_i x_j x_k x_l = 1)
-        s[0] = i, s[1] = j, s[2] = pi[v], s[3] = pj[v];
-        const int n = sort_unique(s, 4);
+        const int n = merge_pairs(i, j, pi[v], pj[v], s);
         const double val = wu * (pi[v] == pj[v] ? 1.0 : 2.0) * count_all(s, n);
-        G_(u, v) += val;
-        if (v != u) G_(v, u) += val;
+        G_(v, u) += val;  // lower triangle only (column u: contiguous); mirrored below
       }
       for (Index k = 0; k < p; ++k) {  // Kcc-Kca: 2 w_ij #_a(x_i x_j x_k = 1)
         s[0] = i, s[1] = j, s[2] = k;
         const int n = sort_unique(s, 3);
-        for (Index a = 0; a < m; ++a) {
-          const double val = 2.0 * wu * count_action(a, s, n);
-          const Index col = ca_index(k, a);
-          G_(u, col) += val;
-          G_(col, u) += val;
-        }
+        const double* cnt = counts_by_action(s, n);  // #_a(x_i x_j x_k = 1) for a = 0..m-1
+        double* g = &G_(ca_index(k, 0), u);           // rows ca_index(k, a) = ca_index(k, 0) + a
+        for (Index a = 0; a < m; ++a) g[a] += 2.0 * wu * cnt[a];
       }
       s[0] = i, s[1] = j;
       const int n = sort_unique(s, 2);
@@ -486,12 +534,14 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
       for (Index a = 0; a < m; ++a) {  // Kcc-Kaa: w_ij #_a(x_i x_j = 1)
         const double val = wu * count_action(a, s, n);
         const Index col = aa_index(a, a);
-        G_(u, col) += val;
         G_(col, u) += val;
         bu += n == 1 ? tb[o_r1 + a * n1 + s[0]] : tb[o_r2 + a * n2 + c2[s[1]] + s[0]];
       }
       b_[u] += wu * bu;  // b_ij = w_ij Σ r x_i x_j
     }
+    // G_ was symmetric before this batch, so mirroring the updated lower part of the Kcc columns gives
+    // the upper part exactly what adding the same values there would have given.
+    mirror_lower_columns(G_, ncc, TA);
 #pragma omp parallel for schedule(static) num_threads(TA)
     for (Index i = 0; i < p; ++i) {
       std::int64_t s[4];
