@@ -50,6 +50,12 @@ with to_bytes()/from_bytes() or pickle.)doc")
           py::arg("contexts"), py::arg("actions"), py::arg("rewards"), py::arg("n_threads") = 0,
           "Adds a batch: contexts (N×p' float array or CSR matrix), actions (N integer indices or N×m' floats), "
           "rewards (N). Binary contexts with one-hot actions take the fast subset-count path.")
+      .def("bilinear_part", [](const S& s) {
+            py::gil_scoped_release release;
+            return s.bilinear_part();
+          },
+           "The bilinear design's statistics on the same events, read off these quadratic one-hot statistics\n"
+           "(G_B = G[ca, ca]/4, b_B = b[ca]/2: bit-identical to accumulating them on binary contexts).")
       .def("merge", [](S& s, const S& other) -> S& { s.merge(other); return s; }, py::arg("other"),
            py::return_value_policy::reference_internal, "self += other (same design and dimensions); returns self.")
       .def("to_bytes", [](const S& s) {

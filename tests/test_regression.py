@@ -445,3 +445,26 @@ def test_unseen_actions_get_zero_parameters(rng, cls):
     np.testing.assert_array_equal(S[:, 3:], 0.0)
     small = cls().fit(X, A, r, n_actions=3)
     np.testing.assert_allclose(reg.predict(X, A), small.predict(X, A), rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("values", ["binary", "real"])
+def test_bilinear_part_of_quadratic_statistics(rng, values):
+    X, A, r = click_log(rng, N=700, p=8)
+    if values == "real":
+        X = X * rng.uniform(0.5, 2.0, size=X.shape)
+    quad = stats_of(sp.csr_matrix(X), A, r, 4, "quadratic")
+    quad.accumulate(sp.csr_matrix(X[:100]), A[:100], r[:100])  # two batches
+    direct = stats_of(sp.csr_matrix(X), A, r, 4, "bilinear")
+    direct.accumulate(sp.csr_matrix(X[:100]), A[:100], r[:100])
+    part = quad.bilinear_part()
+    assert part.design == "bilinear" and part.n_parameters == direct.n_parameters
+    assert part.n_events == direct.n_events and part.sum_squared_rewards == direct.sum_squared_rewards
+    if values == "binary":  # integer counts scaled by powers of two: bit-identical
+        np.testing.assert_array_equal(part.gram, direct.gram)
+        np.testing.assert_array_equal(part.moment, direct.moment)
+    else:
+        np.testing.assert_allclose(part.gram, direct.gram, rtol=1e-13, atol=1e-12)
+        np.testing.assert_allclose(part.moment, direct.moment, rtol=1e-13, atol=1e-12)
+    np.testing.assert_array_equal(part.context_gram, direct.context_gram)
+    with pytest.raises(ValueError, match="bilinear_part needs quadratic statistics"):
+        direct.bilinear_part()

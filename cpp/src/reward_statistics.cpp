@@ -607,6 +607,23 @@ void RewardStatistics::merge(const RewardStatistics& o) {
   n_ += o.n_;
 }
 
+RewardStatistics RewardStatistics::bilinear_part() const {
+  require(design_ == RewardDesign::Quadratic && one_hot_,
+          "bilinear_part needs quadratic statistics with one-hot actions, got design '", to_string(design_),
+          "' with one-hot = ", one_hot_);
+  RewardStatistics out(RewardDesign::Bilinear, p_, m_, true);
+  const Index o = ca_offset(), nq = p_ * m_;  // bilinear θ index i·m + k = quadratic ca_index(i, k) − o
+#pragma omp parallel for schedule(static) if (nq > 2048)
+  for (Index j = 0; j < nq; ++j) out.G_.col(j) = 0.25 * G_.col(o + j).segment(o, nq);  // z_B = z_ca / 2
+  out.b_ = 0.5 * b_.segment(o, nq);
+  out.sum_r2_ = sum_r2_;
+  out.sum_r_ = sum_r_;
+  out.c_sum_ = c_sum_;
+  out.c_gram_ = c_gram_;
+  out.n_ = n_;
+  return out;
+}
+
 Index RewardStatistics::constant_feature() const {
   if (n_ == 0) return -1;
   const double n = static_cast<double>(n_), tol = 1e-12 * n;

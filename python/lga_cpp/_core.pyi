@@ -1164,6 +1164,11 @@ class RewardStatistics:
         """
         Adds a batch: contexts (N×p' float array or CSR matrix), actions (N integer indices or N×m' floats), rewards (N). Binary contexts with one-hot actions take the fast subset-count path.
         """
+    def bilinear_part(self) -> RewardStatistics:
+        """
+        The bilinear design's statistics on the same events, read off these quadratic one-hot statistics
+        (G_B = G[ca, ca]/4, b_B = b[ca]/2: bit-identical to accumulating them on binary contexts).
+        """
     def ca_index(self, i: typing.SupportsInt | typing.SupportsIndex, k: typing.SupportsInt | typing.SupportsIndex) -> int:
         ...
     def cc_index(self, i: typing.SupportsInt | typing.SupportsIndex, j: typing.SupportsInt | typing.SupportsIndex) -> int:

@@ -47,6 +47,13 @@ class RewardStatistics {
   // this += other (same design and dimensions, else std::invalid_argument).
   void merge(const RewardStatistics& other);
 
+  // The statistics of the bilinear design r = ψcᵀBψa on the same events, read off quadratic statistics
+  // with one-hot actions (std::invalid_argument otherwise): with ψa = e_a the bilinear z = ψc ⊗ e_a is
+  // the quadratic Kca part of z divided by 2, so G_B = G[ca, ca]/4 and b_B = b[ca]/2 (the Kca-Kca block
+  // is already block-diagonal across actions). Powers of two: bit-identical to accumulating the bilinear
+  // design on binary contexts (whose counts are exact), equal to rounding otherwise.
+  RewardStatistics bilinear_part() const;
+
   // Versioned binary form: magic, version, design, dimensions, payload (G packed upper), FNV-1a checksum.
   std::string to_bytes() const;
   // Inverse of to_bytes; a truncated or corrupt buffer throws std::invalid_argument.

@@ -212,7 +212,11 @@ class RecommenderMethods(BaseEstimator):
                 statistics = {}
                 if need_q:
                     statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
-                if need_b:
+                if need_b and need_q and X.nnz and np.all(X.data == 1.0):
+                    # binary contexts: the bilinear statistics are a scaled sub-block of the quadratic
+                    # ones (bit-identical to accumulating them, one pass over the events less)
+                    statistics["bilinear"] = statistics["quadratic"].bilinear_part()
+                elif need_b:
                     statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
         for kind, st in (statistics or {}).items():
             if st.n_context_features != pa or st.n_action_features != m:
@@ -303,14 +307,17 @@ class RecommenderMethods(BaseEstimator):
             axes, mu = np.zeros((Xr.shape[1], 0)), np.asarray(Xr.mean(axis=0)).ravel()
         self.pca_axes_, self.pca_mean_ = axes, mu
         centred = np.asarray(Xr @ axes) - mu @ axes  # Wᵀ(ψc − μ) for all n_max axes
+        # x for n is the prefix [1, first n coordinates] of x for n_max, so the regression features
+        # z of n are a subset of those of n_max: one accumulation at n_max, then the statistics of
+        # every n are sub-blocks (G[idx, idx], b[idx]) -- exact, no re-reading. Built once for both.
+        x_max = np.empty((len(log), centred.shape[1] + 1))  # x = [1; Wᵀ(ψc − μ)]
+        x_max[:, 0] = 1.0
+        x_max[:, 1:] = centred
+        del centred
         timings["pca"] = time.perf_counter() - t0
         for mm in pca_methods:
             kind = "quadratic" if mm == "pca-qr" else "bilinear"
             t0 = time.perf_counter()
-            # x for n is the prefix [1, first n coordinates] of x for n_max, so the regression
-            # features z of n are a subset of those of n_max: one accumulation at n_max, then the
-            # statistics of every n are sub-blocks (G[idx, idx], b[idx]) -- exact, no re-reading.
-            x_max = np.ascontiguousarray(np.hstack([np.ones((len(log), 1)), centred]))  # x = [1; Wᵀ(ψc − μ)]
             stats_max = reg.statistics(kind, x_max, log.displayed, log.clicks, m) if "exact" in solvers else None
             for n in ns:
                 if n > n_max:
