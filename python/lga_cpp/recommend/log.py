@@ -106,11 +106,17 @@ def log_from_batch(batch, articles=None) -> ClickLog:
 
 
 def read_log(paths, skip_malformed: bool = False, articles=None, progress: bool = False,
-             batch_size: int = 500_000) -> ClickLog:
-    """Read R6B files into one ClickLog (the C++ reader of :mod:`lga_cpp.r6b`, batch by batch; a
-    tqdm bar over the bytes read with `progress`). The malformed-line count is ``log.n_malformed``."""
+             batch_size: Optional[int] = None) -> ClickLog:
+    """Read R6B files into one ClickLog (the C++ reader of :mod:`lga_cpp.r6b`; a tqdm bar over the
+    bytes read with `progress`). The malformed-line count is ``log.n_malformed``.
+
+    batch_size: events per reader batch; None reads everything as one batch (no concatenation
+    of batches afterwards: on a full day that was half of the reading time) unless `progress` asks
+    for a bar, which then advances every 500,000 events."""
     from ..r6b import R6BBatch, R6BReader
 
+    if batch_size is None:
+        batch_size = 500_000 if progress else 1 << 40
     reader = R6BReader(paths, batch_size=batch_size, skip_malformed=skip_malformed, articles=articles)
     bar = None
     if progress:
