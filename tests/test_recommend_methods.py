@@ -167,3 +167,25 @@ def test_second_gauge_is_a_regauge_of_one_solve(data):
         for n in (0, 1, 2):
             a, b = both.policies_[("lga", g, "exact", n)], one.policies_[("lga", g, "exact", n)]
             np.testing.assert_array_equal(_choices(a, log), _choices(b, log))
+
+
+def test_pca_from_the_statistics_gram_is_sklearns_pca_bit_for_bit(data):
+    from sklearn.decomposition import PCA
+
+    from lga_cpp.recommend.methods import pca_covariance_eigh
+
+    log, _ = data
+    X = log.contexts[:, 1:].tocsr()  # binary, the constant feature set aside
+    gram = (X.T @ X).toarray()  # exact counts (what the statistics hold)
+    for k in (1, 4, X.shape[1]):
+        ref = PCA(n_components=k, svd_solver="covariance_eigh").fit(X)
+        W, mu = pca_covariance_eigh(X, k, gram)
+        np.testing.assert_array_equal(W, ref.components_.T)
+        assert W.strides == ref.components_.T.strides  # products with it (BLAS) round alike
+        np.testing.assert_array_equal(mu, ref.mean_)
+    # and the fitted PCA methods do not depend on which of the two computed the axes
+    with_stats = RecommenderMethods(n_components=3, methods=("lga", "pca-qr", "pca-blr"), gauges=("ranking",)).fit(log)
+    alone = RecommenderMethods(n_components=3, methods=("pca-qr", "pca-blr")).fit(log)
+    for key, pol in alone.policies_.items():
+        np.testing.assert_array_equal(pol.W_, with_stats.policies_[key].W_)
+        np.testing.assert_array_equal(pol.bias_, with_stats.policies_[key].bias_)

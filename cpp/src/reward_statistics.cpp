@@ -268,16 +268,14 @@ void RewardStatistics::accumulate_dense_one_hot(const ContextBatch& C, const Act
   constexpr Index kChunk = 1024;
   int T = thread_count(n_threads);
   T = static_cast<int>(std::min<Index>(T, m));
-  // Per thread: the shared cc-cc block (quadratic) accumulated privately, merged at the end.
-  std::vector<Matrix> Scc(T, Matrix::Zero(ncc, ncc));
   std::vector<Matrix> Sa(m);  // per-action L×L sums (cc-cc part excluded when quadratic)
   std::vector<Vector> ba(m);
-  std::vector<Vector> cst(T, Vector::Zero(p));
-  std::vector<Matrix> cgt(T, Matrix::Zero(p, p));
-  std::vector<double> r2t(T, 0.0), r1t(T, 0.0);
+  // Per action (summed in action order afterwards: deterministic whatever thread took which action).
+  std::vector<Vector> cst(m, Vector::Zero(p));
+  std::vector<Matrix> cgt(m, Matrix::Zero(p, p));
+  std::vector<double> r2t(m, 0.0), r1t(m, 0.0);
 #pragma omp parallel num_threads(T)
   {
-    const int t = this_thread();
     Matrix W(L, kChunk);  // columns: w of one event
     Vector rw(kChunk);
     std::vector<std::int64_t> ci(p);
@@ -305,31 +303,35 @@ void RewardStatistics::accumulate_dense_one_hot(const ContextBatch& C, const Act
             for (Index i = 0; i < p; ++i) w[i] = x[i];  // B: z = ψc_i
           }
           rw[k] = r[e];
-          cst[t] += x;
-          cgt[t].noalias() += x * x.transpose();
-          r2t[t] += r[e] * r[e];
-          r1t[t] += r[e];
+          cst[a] += x;
+          cgt[a].noalias() += x * x.transpose();
+          r2t[a] += r[e] * r[e];
+          r1t[a] += r[e];
         }
         auto Wb = W.leftCols(nb);
         S.selfadjointView<Eigen::Lower>().rankUpdate(Wb);  // S += W Wᵀ (lower triangle)
         bv.noalias() += Wb * rw.head(nb);
       }
       S.triangularView<Eigen::StrictlyUpper>() = S.transpose();
-      if (quad) {
-        Scc[t] += S.topLeftCorner(ncc, ncc);
-        S.topLeftCorner(ncc, ncc).setZero();
-      }
       Sa[a] = std::move(S);
       ba[a] = std::move(bv);
     }
   }
-  // Scatter into G, b (serial: m small blocks).
-  for (int t = 0; t < T; ++t) {
-    if (quad) G_.topLeftCorner(ncc, ncc) += Scc[t];
-    c_sum_ += cst[t];
-    c_gram_ += cgt[t];
-    sum_r2_ += r2t[t];
-    sum_r_ += r1t[t];
+  // Scatter into G, b (serial: m small blocks). The cc-cc block, shared by all actions, is summed over
+  // the actions in their order (not per thread: the dynamic schedule would make the rounding of the
+  // sum depend on which thread took which action).
+  if (quad) {
+    for (Index a = 0; a < m; ++a)
+      if (start[a + 1] > start[a]) {
+        G_.topLeftCorner(ncc, ncc) += Sa[a].topLeftCorner(ncc, ncc);
+        Sa[a].topLeftCorner(ncc, ncc).setZero();
+      }
+  }
+  for (Index a = 0; a < m; ++a) {
+    c_sum_ += cst[a];
+    c_gram_ += cgt[a];
+    sum_r2_ += r2t[a];
+    sum_r_ += r1t[a];
   }
   std::vector<Index> g(L);
   for (Index a = 0; a < m; ++a) {

@@ -300,7 +300,11 @@ class RecommenderMethods(BaseEstimator):
         Xr = X[:, rest].tocsr()  # ψc with the constant feature set aside
         n_max = min(max(ns), Xr.shape[1], max(len(log) - 1, 0))
         t0 = time.perf_counter()
-        if n_max > 0:
+        stats = (self.statistics_ or {}).get("quadratic") or (self.statistics_ or {}).get("bilinear")
+        if n_max > 0 and stats is not None and stats.n_events == len(log) and Xr.nnz and np.all(Xr.data == 1.0):
+            # binary contexts: XᵀX is a matrix of exact counts, already in the statistics
+            axes, mu = pca_covariance_eigh(Xr, n_max, np.asarray(stats.context_gram)[np.ix_(rest, rest)])
+        elif n_max > 0:
             pca = PCA(n_components=n_max, svd_solver="covariance_eigh", random_state=self.random_state).fit(Xr)
             axes, mu = pca.components_.T, pca.mean_  # W (p'−1 × n_max), μ
         else:
@@ -344,6 +348,25 @@ class RecommenderMethods(BaseEstimator):
                     self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, expand(W), bias, None, solver)
                     bar.update(1)
             timings[mm] = time.perf_counter() - t0
+
+
+def pca_covariance_eigh(X, n_components: int, gram) -> Tuple[np.ndarray, np.ndarray]:
+    """(axes W (p × n_components), mean μ) of ``sklearn.decomposition.PCA(n_components,
+    svd_solver="covariance_eigh").fit(X)`` with XᵀX given as `gram`: the same operations as
+    scikit-learn's solver (C = XᵀX − N μμᵀ, C /= N − 1, eigh, descending, sign flip of each axis
+    so that its largest-magnitude entry is positive), without the sparse product XᵀX. For binary
+    X the counts XᵀX are exact, so the axes are bit-identical to scikit-learn's (checked by a test)."""
+    n = X.shape[0]
+    mean = np.asarray(X.mean(axis=0)).reshape(-1)  # as sklearn: xp.mean(X, axis=0)
+    C = np.array(gram, dtype=np.float64)
+    C -= n * mean.reshape(-1, 1) * mean.reshape(1, -1)
+    C /= n - 1
+    _, V = np.linalg.eigh(C)
+    Vt = np.flip(V, axis=1).T  # eigenvectors by decreasing eigenvalue, as rows (a view, as in sklearn)
+    signs = np.sign(Vt[np.arange(Vt.shape[0]), np.argmax(np.abs(Vt), axis=1)])  # svd_flip(u_based_decision=False)
+    Vt *= signs[:, np.newaxis]
+    # the memory layout of sklearn's components_ too (BLAS products with it round alike)
+    return np.asarray(Vt[:n_components, :], copy=True).T, mean
 
 
 def min_norm_solve(G: np.ndarray, b: np.ndarray, rtol: float = 1e-10, refinements: int = 4) -> np.ndarray:
