@@ -314,33 +314,48 @@ ChoiceMatrix recommend_linear_many(const Eigen::Ref<const IndexVector>& context_
   }
   // ---- the program: per sorted position its shared prefix with the previous one (lcp), whether it
   // repeats the previous (context, pool) exactly, and its suffix of (feature, value) to add ----
-  std::vector<Index> shard(T + 1);
-  for (int k = 0; k <= T; ++k) shard[k] = n * k / T;
   std::vector<std::int32_t> lcp(n, 0), len(n);
   std::vector<char> repeat(n, 0);
-  std::vector<Index> suf_ptr(n + 1, 0);
   Index max_len = 0;
-  {
-    int sh = 0;
-    for (Index i = 0; i < n; ++i) {
-      const Index r = order[i];
-      const Index rb = context_indptr(r), re = context_indptr(r + 1);
-      len[i] = static_cast<std::int32_t>(re - rb);
-      max_len = std::max<Index>(max_len, re - rb);
-      while (shard[sh + 1] <= i) ++sh;
-      if (deduplicate && i > shard[sh]) {  // each shard starts from the bias
-        const Index q = order[i - 1], qb = context_indptr(q), qe = context_indptr(q + 1);
-        const Index l = std::min(re - rb, qe - qb);
-        Index c = 0;
-        while (c < l && context_indices(rb + c) == context_indices(qb + c) &&
-               (binary || context_data(rb + c) == context_data(qb + c)))
-          ++c;
-        lcp[i] = static_cast<std::int32_t>(c);
-        repeat[i] = c == re - rb && c == qe - qb && pool_id[r] == pool_id[q];
-      }
-      suf_ptr[i + 1] = suf_ptr[i] + (repeat[i] ? 0 : (re - rb) - lcp[i]);
+#pragma omp parallel for schedule(static) num_threads(T) reduction(max : max_len)
+  for (Index i = 0; i < n; ++i) {
+    const Index r = order[i];
+    const Index rb = context_indptr(r), re = context_indptr(r + 1);
+    len[i] = static_cast<std::int32_t>(re - rb);
+    max_len = std::max<Index>(max_len, re - rb);
+    if (deduplicate && i > 0) {
+      const Index q = order[i - 1], qb = context_indptr(q), qe = context_indptr(q + 1);
+      const Index l = std::min(re - rb, qe - qb);
+      Index c = 0;
+      while (c < l && context_indices(rb + c) == context_indices(qb + c) &&
+             (binary || context_data(rb + c) == context_data(qb + c)))
+        ++c;
+      lcp[i] = static_cast<std::int32_t>(c);
+      repeat[i] = c == re - rb && c == qe - qb && pool_id[r] == pool_id[q];
     }
   }
+  // Shards of the sorted order with about equal work (the sorted order is uneven: e.g. all anonymous
+  // visits, mostly repeats, come first), 4 per thread for a dynamic schedule. Work of a position:
+  // its additions plus ~2 for its argmax; repeats ~0. A shard starts from the bias (lcp = 0, no
+  // repeat), which does not change any result.
+  const int n_shards = static_cast<int>(std::min<Index>(4 * T, n));
+  std::vector<Index> shard(n_shards + 1, n);
+  {
+    double total = 0.0;
+    for (Index i = 0; i < n; ++i) total += repeat[i] ? 0.05 : 2.0 + (len[i] - lcp[i]);
+    double acc = 0.0;
+    int k = 1;
+    shard[0] = 0;
+    for (Index i = 0; i < n && k < n_shards; ++i) {
+      if (acc >= total * k / n_shards) shard[k++] = i;
+      acc += repeat[i] ? 0.05 : 2.0 + (len[i] - lcp[i]);
+    }
+    for (; k < n_shards; ++k) shard[k] = n;
+    for (k = 1; k < n_shards; ++k)
+      if (shard[k] < n) lcp[shard[k]] = 0, repeat[shard[k]] = 0;
+  }
+  std::vector<Index> suf_ptr(n + 1, 0);
+  for (Index i = 0; i < n; ++i) suf_ptr[i + 1] = suf_ptr[i] + (repeat[i] ? 0 : len[i] - lcp[i]);
   std::vector<std::int32_t> suf_j(suf_ptr[n]);
   std::vector<double> suf_x(binary ? 0 : suf_ptr[n]);
 #pragma omp parallel for schedule(static) num_threads(T)
@@ -377,14 +392,9 @@ ChoiceMatrix recommend_linear_many(const Eigen::Ref<const IndexVector>& context_
   std::vector<std::int32_t> chosen(static_cast<std::size_t>(n_blocks) * n * kBlock);
 #pragma omp parallel num_threads(T)
   {
-#ifdef _OPENMP
-    const int th = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-    const int th = 0, team = 1;
-#endif
-    // With fewer threads than shards (the runtime may give fewer), a thread takes several shards.
     RowMatrix S(max_len + 1, w);  // S.row(d): scores after the first d features of the current row
-    for (int sh = th; sh < T; sh += team) {
+#pragma omp for schedule(dynamic, 1)
+    for (int sh = 0; sh < n_shards; ++sh) {
       for (Index blk = 0; blk < n_blocks; ++blk) {
         const Index k0 = blk * kBlock, nb = std::min(kBlock, P - k0);
         const RowMatrix& Wk = Wb[blk];
