@@ -13,7 +13,7 @@ from ._core import ObjectMotion, ReachingExperiment, ReachingParams  # reaching 
 from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 from .r6b import R6BBatch, R6BReader, n_features, read_r6b
-from .recommend import ClickLog, RecommenderMethods, model_recommend, nctr
+from .recommend import ClickLog, RecommenderMethods, model_recommend, model_recommend_many, nctr
 from .regression import BilinearRewardRegressor, QuadraticRewardRegressor, RewardStatistics
 from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 from .simulator import SimulatorConfig, SimulatorTruth, simulate_r6b
