@@ -163,6 +163,16 @@ class RecommenderMethods(BaseEstimator):
         self.progress = progress
 
     def fit(self, log: ClickLog, statistics=None):
+        # The BLAS calls of the fit are small (Cholesky of the PCA prefixes, q ≤ ~1.3k; SVDs of
+        # p'×m' matrices): one BLAS thread is faster than OpenBLAS's pool, whose busy-waiting threads
+        # compete with the OpenMP threads of the C++ core on a shared machine (a 1.3k Cholesky took
+        # 0.25 s instead of 8 ms, 2 cores under load). The large solves are the C++ core's (OpenMP).
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(limits=1, user_api="blas"):
+            return self._fit(log, statistics)
+
+    def _fit(self, log: ClickLog, statistics=None):
         methods = check_methods(self.methods)
         ns = _components(self.n_components)
         solvers = tuple(self.solvers)
@@ -202,7 +212,11 @@ class RecommenderMethods(BaseEstimator):
                 statistics = {}
                 if need_q:
                     statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
-                if need_b:
+                if need_b and need_q and X.nnz and np.all(X.data == 1.0):
+                    # binary contexts: the bilinear statistics are a scaled sub-block of the quadratic
+                    # ones (bit-identical to accumulating them, one pass over the events less)
+                    statistics["bilinear"] = statistics["quadratic"].bilinear_part()
+                elif need_b:
                     statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
         for kind, st in (statistics or {}).items():
             if st.n_context_features != pa or st.n_action_features != m:
@@ -213,9 +227,16 @@ class RecommenderMethods(BaseEstimator):
 
         if need_q:
             for solver in solvers:
+                # One solve per solver; every gauge re-parametrises it (with several gauges the
+                # minimum-norm one is solved and "ranking" is applied to its K, never a second solve).
+                solved = None
                 for gauge in gauges:
                     t0 = time.perf_counter()
-                    q = reg.fit_quadratic(statistics["quadratic"], solver=solver, gauge=gauge, ridge=self.ridge)
+                    if solved is None:
+                        solved = reg.fit_quadratic(statistics["quadratic"], solver=solver,
+                                                   gauge=gauge if len(set(gauges)) == 1 else "minimum-norm",
+                                                   ridge=self.ridge)
+                    q = reg.regauge_quadratic(solved, gauge)
                     timings[f"quadratic[{solver},{gauge}]"] = time.perf_counter() - t0
                     self.models_[("quadratic", gauge, solver)] = q
                     K = np.asarray(q.K_)
@@ -279,21 +300,28 @@ class RecommenderMethods(BaseEstimator):
         Xr = X[:, rest].tocsr()  # ψc with the constant feature set aside
         n_max = min(max(ns), Xr.shape[1], max(len(log) - 1, 0))
         t0 = time.perf_counter()
-        if n_max > 0:
+        stats = (self.statistics_ or {}).get("quadratic") or (self.statistics_ or {}).get("bilinear")
+        if n_max > 0 and stats is not None and stats.n_events == len(log) and Xr.nnz and np.all(Xr.data == 1.0):
+            # binary contexts: XᵀX is a matrix of exact counts, already in the statistics
+            axes, mu = pca_covariance_eigh(Xr, n_max, np.asarray(stats.context_gram)[np.ix_(rest, rest)])
+        elif n_max > 0:
             pca = PCA(n_components=n_max, svd_solver="covariance_eigh", random_state=self.random_state).fit(Xr)
             axes, mu = pca.components_.T, pca.mean_  # W (p'−1 × n_max), μ
         else:
             axes, mu = np.zeros((Xr.shape[1], 0)), np.asarray(Xr.mean(axis=0)).ravel()
         self.pca_axes_, self.pca_mean_ = axes, mu
         centred = np.asarray(Xr @ axes) - mu @ axes  # Wᵀ(ψc − μ) for all n_max axes
+        # x for n is the prefix [1, first n coordinates] of x for n_max, so the regression features
+        # z of n are a subset of those of n_max: one accumulation at n_max, then the statistics of
+        # every n are sub-blocks (G[idx, idx], b[idx]) -- exact, no re-reading. Built once for both.
+        x_max = np.empty((len(log), centred.shape[1] + 1))  # x = [1; Wᵀ(ψc − μ)]
+        x_max[:, 0] = 1.0
+        x_max[:, 1:] = centred
+        del centred
         timings["pca"] = time.perf_counter() - t0
         for mm in pca_methods:
             kind = "quadratic" if mm == "pca-qr" else "bilinear"
             t0 = time.perf_counter()
-            # x for n is the prefix [1, first n coordinates] of x for n_max, so the regression
-            # features z of n are a subset of those of n_max: one accumulation at n_max, then the
-            # statistics of every n are sub-blocks (G[idx, idx], b[idx]) -- exact, no re-reading.
-            x_max = np.ascontiguousarray(np.hstack([np.ones((len(log), 1)), centred]))  # x = [1; Wᵀ(ψc − μ)]
             stats_max = reg.statistics(kind, x_max, log.displayed, log.clicks, m) if "exact" in solvers else None
             for n in ns:
                 if n > n_max:
@@ -320,6 +348,25 @@ class RecommenderMethods(BaseEstimator):
                     self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, expand(W), bias, None, solver)
                     bar.update(1)
             timings[mm] = time.perf_counter() - t0
+
+
+def pca_covariance_eigh(X, n_components: int, gram) -> Tuple[np.ndarray, np.ndarray]:
+    """(axes W (p × n_components), mean μ) of ``sklearn.decomposition.PCA(n_components,
+    svd_solver="covariance_eigh").fit(X)`` with XᵀX given as `gram`: the same operations as
+    scikit-learn's solver (C = XᵀX − N μμᵀ, C /= N − 1, eigh, descending, sign flip of each axis
+    so that its largest-magnitude entry is positive), without the sparse product XᵀX. For binary
+    X the counts XᵀX are exact, so the axes are bit-identical to scikit-learn's (checked by a test)."""
+    n = X.shape[0]
+    mean = np.asarray(X.mean(axis=0)).reshape(-1)  # as sklearn: xp.mean(X, axis=0)
+    C = np.array(gram, dtype=np.float64)
+    C -= n * mean.reshape(-1, 1) * mean.reshape(1, -1)
+    C /= n - 1
+    _, V = np.linalg.eigh(C)
+    Vt = np.flip(V, axis=1).T  # eigenvectors by decreasing eigenvalue, as rows (a view, as in sklearn)
+    signs = np.sign(Vt[np.arange(Vt.shape[0]), np.argmax(np.abs(Vt), axis=1)])  # svd_flip(u_based_decision=False)
+    Vt *= signs[:, np.newaxis]
+    # the memory layout of sklearn's components_ too (BLAS products with it round alike)
+    return np.asarray(Vt[:n_components, :], copy=True).T, mean
 
 
 def min_norm_solve(G: np.ndarray, b: np.ndarray, rtol: float = 1e-10, refinements: int = 4) -> np.ndarray:
