@@ -341,7 +341,7 @@ def add_parser(sub) -> None:
     p = sub.add_parser("reach", help="reaching experiment (paper Sec. V, Fig. 5): goals from visual saliency",
                        description="Online LGA + goal babbling on a 3-joint planar arm with a visual-saliency "
                                    "reward. Writes results.json, fig5_curves.png and fig5_arm_*.png. "
-                                   "Paper reproduction: --trials 5 --samples 1000000 --workers 2.")
+                                   "Paper reproduction: --trials 5 --samples 1000000 --workers 5 (19 min on 2 cores).")
     p.add_argument("--trials", type=int, default=2, help="independent trials (paper: 5; default 2)")
     p.add_argument("--samples", type=int, default=60_000,
                    help="samples per trial (paper: 1000000; default 60000, ~1-2 min per trial, reaching emerges)")
