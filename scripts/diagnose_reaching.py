@@ -24,7 +24,7 @@ import numpy as np
 
 from lga_cpp import _core
 from lga_cpp.reaching.checkpoint import latest_checkpoint
-from lga_cpp.reaching.metrics import contact_by_sector, linear_fit_nrmse
+from lga_cpp.reaching.metrics import contact_by_sector, linear_fit_nrmse, linear_fit_residuals, object_sectors
 
 
 def diagnose(trial_dir: Path, epochs: int):
@@ -38,18 +38,12 @@ def diagnose(trial_dir: Path, epochs: int):
     cat = lambda k: np.concatenate([r[k] for r in recs])  # noqa: E731
     o, hc, ih, c, goal = cat("object"), cat("hand_contact"), cat("inverse_hand"), cat("context"), cat("goal")
     outcome, hand = cat("outcome"), cat("hand")
-
-    def residuals(internal, actual):  # ‖L(internal) − actual‖ of the best affine fit L
-        A = np.c_[internal, np.ones(len(internal))]
-        return np.linalg.norm(A @ np.linalg.lstsq(A, actual, rcond=None)[0] - actual, axis=1)
-
-    goal_res, self_res = residuals(goal, o), residuals(outcome, hand)
+    goal_res, self_res = linear_fit_residuals(goal, o), linear_fit_residuals(outcome, hand)
     print(f"{trial_dir.name}: epochs {ck.epoch + 1}-{ck.epoch + epochs}, hand contact {hc.mean():.3f}, "
           f"goal NRMSE from o {linear_fit_nrmse(goal, o):.3f}, from x_(t-1) alone {linear_fit_nrmse(goal, c[:, 2:4]):.3f}"
           f" (x_(t-1) -> o NRMSE {linear_fit_nrmse(c[:, 2:4], o):.3f}); models {exp.model_counts()}")
     print("   object angle   samples  hand contact  |hand(g(h(c))) - o|  goal |L(x*) - o|  self |L_f(x^) - x|")
-    edges = np.linspace(0.0, 180.0, 7)  # the sectors of contact_by_sector(n_sectors=6)
-    sector = np.clip(np.searchsorted(edges, np.degrees(np.arctan2(o[:, 1], o[:, 0])), side="right") - 1, 0, 5)
+    sector = object_sectors(o, 6)
     rows = contact_by_sector(o, hc, ih, n_sectors=6)
     for k, r in enumerate(rows):
         m = sector == k

@@ -92,3 +92,16 @@ def test_contact_by_sector_known_values():
         contact_by_sector(o, hit, n_sectors=0)
     with pytest.raises(ValueError, match="inverse_hand must have the shape"):
         contact_by_sector(o, hit, ih[:2])
+
+
+def test_linear_fit_residuals_agree_with_the_nrmse(rng):
+    from lga_cpp.reaching.metrics import linear_fit_residuals
+
+    x = rng.normal(size=(400, 2))
+    y = x @ np.array([[0.4, -1.0], [2.0, 0.3]]) + 0.7
+    assert np.max(linear_fit_residuals(x, y)) < 1e-12  # an exact affine encoding
+    noisy = y + 0.3 * rng.normal(size=y.shape)
+    r = linear_fit_residuals(x, noisy)
+    var = np.mean(np.sum((noisy - noisy.mean(0)) ** 2, axis=1))
+    assert r.shape == (400,)
+    assert np.isclose(np.sqrt(np.mean(r ** 2) / var), linear_fit_nrmse(x, noisy), rtol=1e-12)

@@ -19,7 +19,8 @@ from typing import Mapping
 
 import numpy as np
 
-__all__ = ["linear_fit_nrmse", "pc1_nrmse", "epoch_metrics", "contact_by_sector", "EPOCH_KEYS"]
+__all__ = ["linear_fit_nrmse", "linear_fit_residuals", "pc1_nrmse", "epoch_metrics", "object_sectors",
+           "contact_by_sector", "EPOCH_KEYS"]
 
 #: The keys of one epoch record of results.json, in order.
 EPOCH_KEYS = ("epoch", "samples", "self_nrmse", "goal_nrmse", "self_pc1_nrmse", "goal_pc1_nrmse",
@@ -37,12 +38,9 @@ def _as_2d(a, name: str) -> np.ndarray:
     return a
 
 
-def linear_fit_nrmse(internal, actual) -> float:
-    """NRMSE of the best affine fit from ``internal`` (N×n) to ``actual`` (N×m).
-
-    Least squares with a bias column; the error is normalised by the total variance of ``actual``
-    (sum over its coordinates). Returns NaN when ``actual`` is constant.
-    """
+def _affine_fit(internal, actual):
+    """The residuals R = actual − L(internal) (N×m) of the least-squares affine fit L and the
+    centred actual values."""
     X = _as_2d(internal, "internal")
     Y = _as_2d(actual, "actual")
     if X.shape[0] != Y.shape[0]:
@@ -50,15 +48,30 @@ def linear_fit_nrmse(internal, actual) -> float:
     if X.shape[0] < 2:
         raise ValueError(f"need at least 2 samples, got {X.shape[0]}")
     Yc = Y - Y.mean(axis=0)
-    denom = float(np.mean(np.sum(Yc * Yc, axis=1)))
-    if denom <= 0.0:
-        return float("nan")
     # Centre X too (the bias absorbs the means); lstsq on centred data is the fit with bias.
     Xc = X - X.mean(axis=0)
     W, *_ = np.linalg.lstsq(Xc, Yc, rcond=None)
-    R = Yc - Xc @ W  # L(x̂) − x
+    return Yc - Xc @ W, Yc
+
+
+def linear_fit_nrmse(internal, actual) -> float:
+    """NRMSE of the best affine fit from ``internal`` (N×n) to ``actual`` (N×m).
+
+    Least squares with a bias column; the error is normalised by the total variance of ``actual``
+    (sum over its coordinates). Returns NaN when ``actual`` is constant.
+    """
+    R, Yc = _affine_fit(internal, actual)  # R = x − L(x̂)
+    denom = float(np.mean(np.sum(Yc * Yc, axis=1)))
+    if denom <= 0.0:
+        return float("nan")
     num = float(np.mean(np.sum(R * R, axis=1)))
     return float(np.sqrt(max(num, 0.0) / denom))
+
+
+def linear_fit_residuals(internal, actual) -> np.ndarray:
+    """Per sample ‖L(internal_t) − actual_t‖ of the same best affine fit L as linear_fit_nrmse."""
+    R, _ = _affine_fit(internal, actual)
+    return np.linalg.norm(R, axis=1)
 
 
 def pc1_nrmse(internal, actual_y) -> float:
@@ -103,6 +116,17 @@ def epoch_metrics(epoch: int, samples: int, record: Mapping[str, np.ndarray]) ->
     return out
 
 
+def object_sectors(objects, n_sectors: int = 6) -> np.ndarray:
+    """Index (0 … n_sectors−1) of the angle sector of atan2(o_y, o_x) ∈ [0°, 180°] of each object
+    (N, 2): the sectors of contact_by_sector."""
+    o = _as_2d(objects, "objects")
+    if int(n_sectors) != n_sectors or n_sectors < 1:
+        raise ValueError(f"n_sectors must be a positive integer, got {n_sectors!r}")
+    edges = np.linspace(0.0, 180.0, int(n_sectors) + 1)
+    ang = np.degrees(np.arctan2(o[:, 1], o[:, 0]))
+    return np.clip(np.searchsorted(edges, ang, side="right") - 1, 0, int(n_sectors) - 1)
+
+
 def contact_by_sector(objects, hand_contact, inverse_hand=None, n_sectors: int = 6) -> list:
     """Where reaching fails: the hand-contact rate of g(ĥ(c)) per object-angle sector.
 
@@ -118,17 +142,14 @@ def contact_by_sector(objects, hand_contact, inverse_hand=None, n_sectors: int =
     hc = np.asarray(hand_contact, dtype=bool).ravel()
     if hc.shape[0] != o.shape[0]:
         raise ValueError(f"hand_contact has {hc.shape[0]} entries for {o.shape[0]} objects")
-    if int(n_sectors) != n_sectors or n_sectors < 1:
-        raise ValueError(f"n_sectors must be a positive integer, got {n_sectors!r}")
+    idx = object_sectors(o, n_sectors)
     err = None
     if inverse_hand is not None:
         ih = _as_2d(inverse_hand, "inverse_hand")
         if ih.shape != o.shape:
             raise ValueError(f"inverse_hand must have the shape of objects {o.shape}, got {ih.shape}")
         err = np.linalg.norm(ih - o, axis=1)
-    ang = np.degrees(np.arctan2(o[:, 1], o[:, 0]))
     edges = np.linspace(0.0, 180.0, int(n_sectors) + 1)
-    idx = np.clip(np.searchsorted(edges, ang, side="right") - 1, 0, int(n_sectors) - 1)
     rows = []
     for k in range(int(n_sectors)):
         m = idx == k
