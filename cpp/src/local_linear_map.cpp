@@ -43,10 +43,33 @@ LocalLinearMap::LocalLinearMap(Index input_dim, Index output_dim, double radius,
       }
     }
   }
+  hash_reset();
   y_.assign(dout_, 0.0);
   dx_.assign(din_, 0.0);
   cache_x_.assign(din_, 0.0);
   init_value_ = Vector::Zero(dout_);
+}
+
+namespace {
+std::uint64_t mix64(std::uint64_t z) {  // splitmix64 finaliser
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+std::uint64_t bits_of(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+}  // namespace
+
+void LocalLinearMap::hash_reset() {
+  centres_hash_ = mix64(static_cast<std::uint64_t>(din_) ^ mix64(bits_of(r_)) ^ (mix64(bits_of(cutoff_)) << 1));
+}
+
+void LocalLinearMap::hash_centre(Index k) {
+  const double* c = c_ptr(k);
+  for (Index i = 0; i < din_; ++i) centres_hash_ = mix64(centres_hash_ ^ bits_of(c[i]) ^ 0x9E3779B97F4A7C15ULL);
 }
 
 void LocalLinearMap::set_init(const Eigen::Ref<const Vector>& init_value, double init_sd, std::uint64_t seed) {
@@ -96,6 +119,7 @@ void LocalLinearMap::add_model(const Eigen::Ref<const Vector>& c, const Eigen::R
   grid_insert(static_cast<std::int32_t>(n_));
   ++n_;
   transpose_append(n_ - 1);
+  hash_centre(n_ - 1);
   cache_valid_ = false;
 }
 
@@ -165,6 +189,8 @@ void LocalLinearMap::grid_insert(std::int32_t k) {
 
 void LocalLinearMap::rebuild_grid() {
   cache_valid_ = false;
+  hash_reset();
+  for (Index k = 0; k < n_; ++k) hash_centre(k);
   centres_t_.clear();
   cap_t_ = 0;
   for (Index k = 0; k < n_; ++k) transpose_append(k);
@@ -426,15 +452,24 @@ void LocalLinearMap::local_outputs_impl(const double* x) const {
   double* yacc = O > 0 ? y : y_.data();
   for (Index a = 0; a < dout; ++a) yacc[a] = 0.0;
   double dx[D > 0 ? D : 1];
-  double* d = D > 0 ? dx : dx_.data();
+  double* __restrict d = D > 0 ? dx : dx_.data();
+  // x in a local array (fixed D: registers), so the stores below cannot alias it.
+  double xl[D > 0 ? D : 1];
+  if (D > 0) {
+    for (Index i = 0; i < din; ++i) xl[i] = x[i];
+    x = xl;
+  }
+  const std::int32_t* __restrict cand = cand_.data();
+  const double* __restrict phi = phi_.data();
+  double* __restrict ykall = yk_.data();
   for (std::size_t j = 0; j < m; ++j) {
-    const Index k = cand_[j];
-    const double* c = c_ptr(k);
-    const double* o = o_ptr(k);
-    const double* M = m_ptr(k);
+    const Index k = cand[j];
+    const double* __restrict c = c_ptr(k);
+    const double* __restrict o = o_ptr(k);
+    const double* __restrict M = m_ptr(k);
     for (Index i = 0; i < din; ++i) d[i] = x[i] - c[i];
-    double* yk = yk_.data() + j * dout;
-    const double p = phi_[j];
+    double* __restrict yk = ykall + j * dout;
+    const double p = phi[j];
     for (Index a = 0; a < dout; ++a) {
       double v = o[a];
       const double* Ma = M + a * din;
@@ -461,17 +496,34 @@ template <int D, int O>
 void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
   const Index din = D > 0 ? D : din_;
   const Index dout = O > 0 ? O : dout_;
-  for (std::size_t j = 0; j < cand_.size(); ++j) {
-    const Index k = cand_[j];
-    const double* c = c_ptr(k);
-    double* o = o_ptr(k);
-    double* M = m_ptr(k);
-    const double s = eta * phi_[j];
+  // x and u in local arrays (fixed shapes: registers) and x - c_k computed before the stores, so
+  // nothing written can alias what is read and the row updates vectorise; every element gets the
+  // same operations as written out in the formula (bit for bit the same results).
+  double xl[D > 0 ? D : 1], ul[O > 0 ? O : 1], dl[D > 0 ? D : 1];
+  if (D > 0) {
+    for (Index i = 0; i < din; ++i) xl[i] = x[i];
+    x = xl;
+  }
+  if (O > 0) {
+    for (Index a = 0; a < dout; ++a) ul[a] = u[a];
+    u = ul;
+  }
+  double* __restrict d = D > 0 ? dl : dx_.data();
+  const std::int32_t* __restrict cand = cand_.data();
+  const double* __restrict phi = phi_.data();
+  const std::size_t m = cand_.size();
+  for (std::size_t j = 0; j < m; ++j) {
+    const Index k = cand[j];
+    const double* __restrict c = c_ptr(k);
+    double* __restrict o = o_ptr(k);
+    double* __restrict M = m_ptr(k);
+    for (Index i = 0; i < din; ++i) d[i] = x[i] - c[i];
+    const double s = eta * phi[j];
     for (Index a = 0; a < dout; ++a) {
       const double sa = s * u[a];
       o[a] += sa;  // o_k += eta phi_k u
-      double* Ma = M + a * din;
-      for (Index i = 0; i < din; ++i) Ma[i] += sa * (x[i] - c[i]);  // M_k += eta phi_k u (x - c_k)^T
+      double* __restrict Ma = M + a * din;
+      for (Index i = 0; i < din; ++i) Ma[i] += sa * d[i];  // M_k += eta phi_k u (x - c_k)^T
     }
   }
 }
@@ -668,6 +720,87 @@ Vector LocalLinearMap::parameter_gradient(const Eigen::Ref<const Vector>& x, con
       for (Index i = 0; i < din_; ++i) g[p++] = phi_[j] * u[a] * (x[i] - c[i]);  // dy_a/d(M_k)_ai = phi_k (x-c_k)_i
   }
   return g;
+}
+
+// ---- neighbour memo (replay) -----------------------------------------------------------------------
+
+void LocalLinearMap::NeighbourMemo::reset(Index slots) {
+  require(slots >= 0, "NeighbourMemo: slots must be >= 0, got ", slots);
+  begin_.assign(static_cast<std::size_t>(slots), -1);
+  count_.assign(static_cast<std::size_t>(slots), 0);
+  d2min_.assign(static_cast<std::size_t>(slots), 0.0);
+  x_.clear();
+  cand_.clear();
+  phi_.clear();
+  hash_ = 0;
+  n_models_ = -1;
+  din_ = 0;
+  mode_ = -1;
+  filled_ = 0;
+}
+
+bool LocalLinearMap::NeighbourMemo::belongs_to(const LocalLinearMap& map) const noexcept {
+  return hash_ == map.centres_hash_ && n_models_ == map.n_ && din_ == map.din_ &&
+         mode_ == static_cast<int>(map.search_);
+}
+
+void LocalLinearMap::NeighbourMemo::clear_entries(const LocalLinearMap& map) {
+  std::fill(begin_.begin(), begin_.end(), -1);
+  x_.assign(begin_.size() * static_cast<std::size_t>(map.din_), 0.0);
+  cand_.clear();
+  phi_.clear();
+  hash_ = map.centres_hash_;
+  n_models_ = map.n_;
+  din_ = map.din_;
+  mode_ = static_cast<int>(map.search_);
+  filled_ = 0;
+}
+
+void LocalLinearMap::NeighbourMemo::prefetch(Index slot) const noexcept {
+  if (slot < 0 || slot >= slots() || begin_[slot] < 0) return;
+  constexpr std::size_t kLine = 64;
+  const auto touch = [](const void* p, std::size_t bytes) {
+    const char* c = static_cast<const char*>(p);
+    for (std::size_t o = 0; o < bytes; o += kLine) __builtin_prefetch(c + o);
+    if (bytes > 0) __builtin_prefetch(c + bytes - 1);
+  };
+  const std::size_t b = static_cast<std::size_t>(begin_[slot]), m = static_cast<std::size_t>(count_[slot]);
+  touch(x_.data() + static_cast<std::size_t>(slot) * din_, sizeof(double) * din_);
+  touch(cand_.data() + b, sizeof(std::int32_t) * m);
+  touch(phi_.data() + b, sizeof(double) * m);
+}
+
+void LocalLinearMap::prime(const Eigen::Ref<const Vector>& x, NeighbourMemo& memo, Index slot) const {
+  check_x(x, "x");
+  if (slot < 0 || slot >= memo.slots())
+    throw std::out_of_range(msg("LocalLinearMap::prime: slot ", slot, " out of range [0, ", memo.slots(), ")"));
+  if (!memo.belongs_to(*this)) memo.clear_entries(*this);
+  const double* xp = x.data();
+  const std::size_t bytes_x = sizeof(double) * static_cast<std::size_t>(din_);
+  double* xs = memo.x_.data() + static_cast<std::size_t>(slot) * din_;
+  const std::int64_t b = memo.begin_[slot];
+  if (b >= 0 && std::memcmp(xs, xp, bytes_x) == 0) {
+    // The stored gather result: the same candidates in the same order, the same phi.
+    const std::size_t m = static_cast<std::size_t>(memo.count_[slot]);
+    cand_.resize(m);
+    phi_.resize(m);
+    if (m > 0) {
+      std::memcpy(cand_.data(), memo.cand_.data() + b, sizeof(std::int32_t) * m);
+      std::memcpy(phi_.data(), memo.phi_.data() + b, sizeof(double) * m);
+    }
+    cand_d2min_ = memo.d2min_[slot];
+    std::memcpy(cache_x_.data(), xp, bytes_x);
+    cache_valid_ = true;
+    return;
+  }
+  gather(xp);
+  if (b < 0) ++memo.filled_;
+  memo.begin_[slot] = static_cast<std::int64_t>(memo.cand_.size());
+  memo.count_[slot] = static_cast<std::int32_t>(cand_.size());
+  memo.d2min_[slot] = cand_d2min_;
+  std::memcpy(xs, xp, bytes_x);
+  memo.cand_.insert(memo.cand_.end(), cand_.begin(), cand_.end());
+  memo.phi_.insert(memo.phi_.end(), phi_.begin(), phi_.end());
 }
 
 // ---- serialisation ------------------------------------------------------------------------------------

@@ -146,6 +146,17 @@ double OnlineLGA::update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<con
   return e;
 }
 
+double OnlineLGA::update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r,
+                         ReplayMemo& memo, Index slot) {
+  check_c(c);
+  check_a(a);
+  h_.prime(c, memo.h, slot);
+  f_.prime(a, memo.f, slot);
+  ec_.prime(c, memo.ec, slot);
+  ea_.prime(a, memo.ea, slot);
+  return update(c, a, r);
+}
+
 Vector OnlineLGA::update_many(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
                               const Eigen::Ref<const Vector>& R) {
   require(C.cols() == p_.context_dim, "OnlineLGA: C must have context_dim = ", p_.context_dim, " columns, got ",

@@ -243,13 +243,17 @@ void ReachingExperiment::consolidate(EpochRecord& rec) {
   const Index m = stored_;
   if (m == 0 || p_.replay_passes == 0) return;
   order_.resize(m);
+  // Neighbour sets per buffer slot, computed on the first visit and reused on the other passes
+  // (bit-identical; no model is inserted during the replay, every sample was trained on before).
+  memo_.reset(m);
   double sse = 0.0;
   for (Index pass = 0; pass < p_.replay_passes; ++pass) {
     for (Index k = 0; k < m; ++k) order_[k] = k;
     for (Index k = m - 1; k > 0; --k) std::swap(order_[k], order_[replay_rng_.below(static_cast<std::uint64_t>(k + 1))]);
     for (Index k = 0; k < m; ++k) {
       const Index s = order_[k];
-      const double e = lga_.update(buf_c_.row(s).transpose(), buf_a_.row(s).transpose(), buf_r_(s));
+      if (k + 1 < m) memo_.prefetch(order_[k + 1]);
+      const double e = lga_.update(buf_c_.row(s).transpose(), buf_a_.row(s).transpose(), buf_r_(s), memo_, s);
       sse += e * e;
     }
   }

@@ -240,3 +240,81 @@ TEST(OnlineLGA, BadParametersRaise) {
   m3.update(Vector::Zero(6), Vector::Zero(3), 0.5);
   EXPECT_EQ(m3.goal(Vector::Zero(6)).size(), 3);
 }
+
+// The replay memo (consolidation's neighbour-set reuse) changes no bit: the same updates with and
+// without it, over passes that insert models (memo cleared), reuse slots, prime a slot with
+// another input, and reuse one memo for a different model.
+TEST(OnlineLGA, ReplayMemoGivesBitIdenticalUpdates) {
+  OnlineLGA plain = trained(0.05), memod = plain;
+  lga::RandomStream rng(11);
+  const Index n = 150;
+  std::vector<Vector> C, A;
+  std::vector<double> R;
+  for (Index i = 0; i < n; ++i) {
+    // Wider than the training data: the first pass inserts models in every map.
+    C.push_back(randn(rng, 3, 1.2));
+    A.push_back(randn(rng, 2, 1.2));
+    R.push_back(-(C.back().head(2) - A.back()).squaredNorm() + 0.3);
+  }
+  const Index models_before = plain.ec().size();
+  OnlineLGA::ReplayMemo memo;
+  memo.reset(n);
+  std::vector<Index> order(n);
+  for (int pass = 0; pass < 4; ++pass) {
+    for (Index k = 0; k < n; ++k) order[k] = k;
+    for (Index k = n - 1; k > 0; --k) std::swap(order[k], order[rng.below(static_cast<std::uint64_t>(k + 1))]);
+    for (Index k = 0; k < n; ++k) {
+      const Index s = order[k];
+      if (k + 1 < n) memo.prefetch(order[k + 1]);
+      const double e0 = plain.update(C[s], A[s], R[s]);
+      const double e1 = memod.update(C[s], A[s], R[s], memo, s);
+      ASSERT_EQ(e0, e1) << "pass " << pass << " sample " << s;
+    }
+    EXPECT_EQ(plain.to_bytes(), memod.to_bytes()) << "after pass " << pass;
+  }
+  EXPECT_GT(plain.ec().size(), models_before);  // the insertion path was exercised
+  EXPECT_EQ(memo.ec.filled(), n);                // every slot holds an entry after the last pass
+  EXPECT_EQ(memo.h.filled(), n);
+  // A slot primed with another input is refilled, not misused.
+  const Vector c2 = randn(rng, 3, 0.5), a2 = randn(rng, 2, 0.5);
+  EXPECT_EQ(plain.update(c2, a2, 0.1), memod.update(c2, a2, 0.1, memo, 0));
+  EXPECT_EQ(plain.update(C[0], A[0], R[0]), memod.update(C[0], A[0], R[0], memo, 0));
+  EXPECT_EQ(plain.to_bytes(), memod.to_bytes());
+  // The same memo with a model of other centres: emptied, then correct.
+  OnlineLGA other(small_params(0.0)), other_memod = other;
+  for (Index k = 0; k < n; ++k) {
+    ASSERT_EQ(other.update(C[k], A[k], R[k]), other_memod.update(C[k], A[k], R[k], memo, k));
+  }
+  EXPECT_EQ(other.to_bytes(), other_memod.to_bytes());
+  // Bad slots are refused with the range in the message.
+  try {
+    memod.update(C[0], A[0], R[0], memo, n);
+    FAIL();
+  } catch (const std::out_of_range& e) {
+    EXPECT_NE(std::string(e.what()).find("slot 150 out of range [0, 150)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(memo.reset(-1), std::invalid_argument);
+}
+
+// A memo entry is tied to the map's centres: a map replaced by one with other centres of the same
+// count (a load) does not see the first map's entries.
+TEST(OnlineLGA, ReplayMemoDetectsReplacedCentres) {
+  lga::LocalLinearMap m1(2, 1, 0.5), m2(2, 1, 0.5);
+  const lga::RowMatrix M = lga::RowMatrix::Constant(1, 2, 0.5);
+  for (int k = 0; k < 3; ++k) {
+    m1.add_model(Vector::Constant(2, 0.2 * k), Vector::Constant(1, 1.0 * k), M);
+    m2.add_model(Vector::Constant(2, 0.2 * k + 0.05), Vector::Constant(1, 1.0 * k), M);
+  }
+  lga::LocalLinearMap::NeighbourMemo memo(1);
+  const Vector x = Vector::Constant(2, 0.15);
+  lga::LocalLinearMap replaced = m1;
+  replaced.prime(x, memo, 0);
+  const Vector y1 = replaced.predict(x);
+  EXPECT_EQ(y1, m1.predict(x));
+  replaced = lga::LocalLinearMap::from_bytes(m2.to_bytes());
+  replaced.prime(x, memo, 0);
+  const Vector y2 = replaced.predict(x);
+  EXPECT_EQ(y2, m2.predict(x));
+  EXPECT_NE(y1, y2);
+  EXPECT_EQ(memo.filled(), 1);
+}

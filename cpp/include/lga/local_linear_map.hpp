@@ -51,6 +51,8 @@ class ByteWriter;
 
 class LocalLinearMap {
  public:
+  class NeighbourMemo;
+
   static constexpr int kMaxGridDim = 8;  // above this the grid is not used (all models scanned)
   static constexpr Index kAutoBruteBelow = 512;  // Auto scans all models below this count
 
@@ -128,6 +130,12 @@ class LocalLinearMap {
   // (when no model is inserted).
   Vector parameter_gradient(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& u) const;
 
+  // Make the next evaluation or update at x reuse slot `slot` of memo (see NeighbourMemo): when the
+  // slot holds x's neighbour set for this map with its current models, that set is loaded (no
+  // distances, no kernels computed); otherwise x is gathered as usual and the slot filled. Either
+  // way the following predict/update at x gives bit for bit what it gives without priming.
+  void prime(const Eigen::Ref<const Vector>& x, NeighbourMemo& memo, Index slot) const;
+
   // Checkpointing: save appends the full state (models, init, RNG); load replaces *this with it.
   void save(ByteWriter& w) const;
   void load(ByteReader& r);
@@ -174,6 +182,11 @@ class LocalLinearMap {
   double r_, cutoff_, inv_r2_, R2_;
   Index n_ = 0;
   std::vector<double> centres_, offsets_, mats_;
+  // Fingerprint of everything the neighbour sets and weights depend on (input_dim, r, cutoff, the
+  // centres in order), kept up to date by add_model/load; NeighbourMemo entries carry it.
+  std::uint64_t centres_hash_ = 0;
+  void hash_reset();
+  void hash_centre(Index k);
   std::vector<double> centres_t_;  // dimension-major copy of the centres (capacity cap_t_ per dim)
   Index cap_t_ = 0;
 
@@ -201,6 +214,44 @@ class LocalLinearMap {
   mutable std::vector<double> cache_x_;
   mutable bool cache_valid_ = false;
   Vector u_;
+};
+
+// Memo of neighbour sets for inputs that recur while the centres stay fixed: the replay of
+// consolidation visits the same 10,000 samples 10 times, and at a training input no model is ever
+// inserted again (a centre within r exists), so the contributing models and their weights phi_k,
+// which depend only on x and the centres, are the same on every pass. A slot stores exactly what
+// the map's gather computed (candidate indices, phi, nearest squared distance) and its input x.
+// The memo empties itself when it is used with a map of other centres (a fingerprint of radius,
+// cutoff and all centres in order, so also after an insertion or a load: a new centre can change
+// every weight) or another search mode, and a slot is refilled when primed with a different x, so
+// a stale entry is never used. Scratch only: not part of any saved state. Memory: slots x (mean
+// neighbour count x 12 bytes + input_dim x 8 bytes).
+class LocalLinearMap::NeighbourMemo {
+ public:
+  explicit NeighbourMemo(Index slots = 0) { reset(slots); }
+  // slots >= 0; all slots empty (capacity kept, so a reused memo does not reallocate).
+  void reset(Index slots);
+  Index slots() const noexcept { return static_cast<Index>(begin_.size()); }
+  Index filled() const noexcept { return filled_; }  // slots holding an entry
+  std::size_t entries() const noexcept { return cand_.size(); }  // stored neighbours, all slots
+  // Hint the CPU to fetch slot's entry into cache (the replay knows its next sample; an entry is a
+  // few KB somewhere in a memo of tens of MB, so without this every visit waits for memory).
+  void prefetch(Index slot) const noexcept;
+
+ private:
+  friend class LocalLinearMap;
+  void clear_entries(const LocalLinearMap& map);
+  bool belongs_to(const LocalLinearMap& map) const noexcept;
+
+  // The map state the entries belong to: the centres' fingerprint, count, dimension and search mode.
+  std::uint64_t hash_ = 0;
+  Index n_models_ = -1, din_ = 0, filled_ = 0;
+  int mode_ = -1;
+  std::vector<std::int64_t> begin_;  // offset of the slot's entry in cand_/phi_, -1: empty
+  std::vector<std::int32_t> count_;
+  std::vector<double> d2min_, x_;    // x_: slots x din_
+  std::vector<std::int32_t> cand_;
+  std::vector<double> phi_;
 };
 
 }  // namespace lga

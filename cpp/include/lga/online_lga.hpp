@@ -69,6 +69,27 @@ class OnlineLGA {
 
   // One online step with sample (c, a, r); returns the error e_t = r - r^(c, a) before the step.
   double update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r);
+  // The same step for a sample that recurs (consolidation's replay): the four maps' neighbour sets
+  // at (c, a) are taken from / stored in slot `slot` of memo (LocalLinearMap::NeighbourMemo), which
+  // skips the distance scans and kernels on every visit after the first. Bit for bit the same as
+  // update(c, a, r).
+  struct ReplayMemo {
+    LocalLinearMap::NeighbourMemo h, f, ec, ea;
+    void reset(Index slots) {
+      h.reset(slots);
+      f.reset(slots);
+      ec.reset(slots);
+      ea.reset(slots);
+    }
+    void prefetch(Index slot) const noexcept {
+      h.prefetch(slot);
+      f.prefetch(slot);
+      ec.prefetch(slot);
+      ea.prefetch(slot);
+    }
+  };
+  double update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r, ReplayMemo& memo,
+                Index slot);
   // Rows of C (N x context_dim), A (N x action_dim), R (N) in order; returns the errors (N).
   Vector update_many(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
                      const Eigen::Ref<const Vector>& R);

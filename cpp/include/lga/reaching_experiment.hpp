@@ -164,6 +164,7 @@ class ReachingExperiment {
   Vector buf_r_;
   Index head_ = 0, stored_ = 0;
   std::vector<Index> order_;  // scratch of consolidation
+  OnlineLGA::ReplayMemo memo_;  // scratch of consolidation: the replayed samples' neighbour sets
 };
 
 // Derived seed of stream `stream` for experiment seed `seed` (splitmix64 of both).
