@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#endif
 #include <cstring>
 #include <limits>
 
@@ -512,6 +515,27 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
   const std::int32_t* __restrict cand = cand_.data();
   const double* __restrict phi = phi_.data();
   const std::size_t m = cand_.size();
+#if defined(__AVX2__) && defined(__FMA__)
+  if constexpr (D == 6 && O == 1) {
+    // e^_c, the largest map: its 6-wide rows as one 4-lane and one 2-lane FMA (the compiler does not
+    // vectorise 6). Lane by lane the same operations as the loop below: d = x - c, M = fma(sa, d, M).
+    const __m256d x4 = _mm256_loadu_pd(x);
+    const __m128d x2 = _mm_loadu_pd(x + 4);
+    const double u0 = u[0];
+    for (std::size_t j = 0; j < m; ++j) {
+      const Index k = cand[j];
+      const double* __restrict c = c_ptr(k);
+      double* __restrict M = m_ptr(k);
+      const __m256d d4 = _mm256_sub_pd(x4, _mm256_loadu_pd(c));
+      const __m128d d2 = _mm_sub_pd(x2, _mm_loadu_pd(c + 4));
+      const double sa = (eta * phi[j]) * u0;
+      o_ptr(k)[0] += sa;  // o_k += eta phi_k u
+      _mm256_storeu_pd(M, _mm256_fmadd_pd(_mm256_set1_pd(sa), d4, _mm256_loadu_pd(M)));
+      _mm_storeu_pd(M + 4, _mm_fmadd_pd(_mm_set1_pd(sa), d2, _mm_loadu_pd(M + 4)));
+    }
+    return;
+  }
+#endif
   for (std::size_t j = 0; j < m; ++j) {
     const Index k = cand[j];
     const double* __restrict c = c_ptr(k);
