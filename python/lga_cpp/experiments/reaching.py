@@ -251,8 +251,13 @@ def run_trial(config: ReachingConfig, seed: int, checkpoint_dir: str | None = No
 
 def _trial_job(args):
     # Top-level (picklable) entry of a worker process.
+    # One BLAS thread: trials already run one per process, and the per-epoch fits are 1000 x 2, so
+    # OpenBLAS's helper threads would only spin on cores the other trials need.
+    from threadpoolctl import threadpool_limits
+
     config_dict, seed, ckdir, every, resume, quiet, position = args
-    return run_trial(ReachingConfig(**config_dict), seed, ckdir, every, resume, quiet, position)
+    with threadpool_limits(limits=1, user_api="blas"):
+        return run_trial(ReachingConfig(**config_dict), seed, ckdir, every, resume, quiet, position)
 
 
 def run_reaching(config: ReachingConfig | None = None, seed: int = 0, *, trials: int | None = None,
