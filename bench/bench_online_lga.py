@@ -10,7 +10,8 @@ Peers measured in the same run, on copies of the same grown model:
   * the same C++ update with brute-force neighbour search (what the spec's prototype did, ~33 us
     per replay update in numba with ~1,700 e^_c models);
   * each grid variant ('occupied_cells', 'neighbour_cells') separately;
-  * a NumPy implementation of the same update (vectorised over all models; a Python prototype).
+  * a NumPy implementation of the same update (vectorised over all models; a Python prototype);
+  * OnlineLGA.replay, the consolidation loop with the replay memo (the experiment's path).
 Times are CPU time of this process (time.process_time: the machine is shared), single-threaded.
 Prints us/update and ratios. Usage: python3 bench/bench_online_lga.py [--grow 100000] [--seed 0]
 """
@@ -127,6 +128,12 @@ def main() -> None:
         mm.set_neighbour_search(mode)
         n = len(order) if mode != "brute" else 20_000
         results[mode] = time_replay(mm, Cs, As, Rs, order[:n])
+    # The consolidation as the experiment runs it: OnlineLGA.replay (same kind of updates, each
+    # sample's neighbour sets reused from its second visit on).
+    mm = copy.deepcopy(m)
+    t0 = time.process_time()
+    mm.replay(Cs, As, Rs, passes=10, seed=args.seed)
+    results["replay() with memo"] = (time.process_time() - t0) / (10 * len(Cs)) * 1e6
     npl = NumpyLGA(m)
     n_np = 300
     t0 = time.process_time()
@@ -137,7 +144,9 @@ def main() -> None:
     print(f"replay update cost (us/update), {len(order)} updates for the grid modes:")
     for k, v in results.items():
         print(f"  {k:22s} {v:9.2f} us   ratio to auto {v / base:7.2f}")
-    print(f"full trial estimate (1e6 online + 1e8 replay updates): {(1e6 * grow_us + 1e8 * base) / 1e6 / 60:.1f} min")
+    memo = results["replay() with memo"]
+    print(f"full trial estimate (1e6 online + 1e8 replay updates): {(1e6 * grow_us + 1e8 * memo) / 1e6 / 60:.1f} min "
+          f"with replay(), {(1e6 * grow_us + 1e8 * base) / 1e6 / 60:.1f} min with plain updates")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,7 @@
 // lga_cpp.OnlineLGA: online Latent Goal Analysis (see online_lga.hpp).
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "common.hpp"
 #include "learner_gil.hpp"
@@ -122,6 +124,25 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
                                              [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
           },
           py::arg("C"), py::arg("A"), py::arg("r"), "update with every row in order; returns the errors")
+      .def(
+          "replay",
+          [](OnlineLGA& m, const DoubleArray& C, const DoubleArray& A, const DoubleArray& R, lga::Index passes,
+             std::uint64_t seed) {
+            auto Cm = as_matrix(C, "C");
+            auto Am = as_matrix(A, "A");
+            auto Rv = as_vector(R, "r");
+            return mutating_call_without_gil(m, Cm.rows() * std::max<lga::Index>(passes, 0), [&](OnlineLGA& mm) {
+              lga::RandomStream rng(seed);
+              OnlineLGA::ReplayMemo memo;
+              std::vector<lga::Index> order;
+              return mm.replay(Cm, Am, Rv, passes, rng, memo, order);
+            });
+          },
+          py::arg("C"), py::arg("A"), py::arg("r"), py::arg("passes") = 10, py::arg("seed") = 0,
+          R"doc(Consolidation: ``passes`` passes over the rows of (C, A, r), each in a fresh random order
+(seeded by ``seed``), every row through ``update``. Each row's neighbour sets are computed on its
+first visit and reused on the others (bit for bit what the same updates give one by one). Returns the
+mean squared error of the ``len(r) * passes`` updates.)doc")
       .def(
           "partial_fit",
           [](OnlineLGA& m, const DoubleArray& C, const DoubleArray& A, const DoubleArray& R) -> OnlineLGA& {

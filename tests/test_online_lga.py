@@ -76,6 +76,35 @@ def test_partial_fit_returns_self_and_equals_update_many(rng):
     assert a == b
 
 
+def test_replay_is_seeded_consolidation_of_plain_updates(rng):
+    C, A, r = toy_samples(rng, 300)
+    base = OnlineLGA(**SMALL, seed=4)
+    base.update_many(C, A, r)
+    # One pass over two rows is one of the two orders of plain updates, bit for bit, and returns
+    # the mean e^2 of those updates.
+    outcomes = []
+    for order in ([0, 1], [1, 0]):
+        m = pickle.loads(pickle.dumps(base))
+        e = [m.update(C[i], A[i], r[i]) for i in order]
+        outcomes.append((m, np.mean(np.square(e))))
+    m = pickle.loads(pickle.dumps(base))
+    mse = m.replay(C[:2], A[:2], r[:2], passes=1, seed=3)
+    match = [mse == o_mse and m == o for o, o_mse in outcomes]
+    assert sum(match) == 1
+    # Seeded and deterministic; another seed gives other orders.
+    a, b, c = (pickle.loads(pickle.dumps(base)) for _ in range(3))
+    assert a.replay(C, A, r, passes=3, seed=7) == b.replay(C, A, r, passes=3, seed=7) and a == b
+    c.replay(C, A, r, passes=3, seed=8)
+    assert c != a
+    assert base.replay(C[:0], A[:0], r[:0]) == 0.0
+    with pytest.raises(ValueError, match="passes must be >= 0, got -1"):
+        base.replay(C, A, r, passes=-1)
+    with pytest.raises(ValueError, match="A must have action_dim = 2 columns, got 3"):
+        base.replay(C, C, r)
+    with pytest.raises(ValueError, match="r must be finite|non-finite|finite"):
+        base.replay(C, A, np.full(len(r), np.nan))
+
+
 def test_pickle_continues_bit_identically(rng):
     m = OnlineLGA(seed=5)  # the reaching experiment's defaults
     C, A = rng.normal(0, 0.5, (500, 6)), rng.normal(0, 0.8, (500, 3))

@@ -1,6 +1,7 @@
 #include "lga/online_lga.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "lga/byte_stream.hpp"
 #include "lga/errors.hpp"
@@ -155,6 +156,38 @@ double OnlineLGA::update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<con
   ec_.prime(c, memo.ec, slot);
   ea_.prime(a, memo.ea, slot);
   return update(c, a, r);
+}
+
+double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
+                         const Eigen::Ref<const Vector>& R, Index passes, RandomStream& rng, ReplayMemo& memo,
+                         std::vector<Index>& order) {
+  require(C.cols() == p_.context_dim, "OnlineLGA.replay: C must have context_dim = ", p_.context_dim,
+          " columns, got ", C.cols());
+  require(A.cols() == p_.action_dim, "OnlineLGA.replay: A must have action_dim = ", p_.action_dim,
+          " columns, got ", A.cols());
+  require(A.rows() == C.rows() && R.size() == C.rows(),
+          "OnlineLGA.replay: C, A, r must have the same number of rows, got ", C.rows(), ", ", A.rows(), ", ",
+          R.size());
+  require(passes >= 0, "OnlineLGA.replay: passes must be >= 0, got ", passes);
+  require_finite(C, "C");
+  require_finite(A, "A");
+  require_finite(R, "r");
+  const Index m = C.rows();
+  if (m == 0 || passes == 0) return 0.0;
+  order.resize(m);
+  memo.reset(m);
+  double sse = 0.0;
+  for (Index pass = 0; pass < passes; ++pass) {
+    for (Index k = 0; k < m; ++k) order[k] = k;
+    for (Index k = m - 1; k > 0; --k) std::swap(order[k], order[rng.below(static_cast<std::uint64_t>(k + 1))]);
+    for (Index k = 0; k < m; ++k) {
+      const Index s = order[k];
+      if (k + 1 < m) memo.prefetch(order[k + 1]);  // the next sample's memo entry, while this one runs
+      const double e = update(C.row(s).transpose(), A.row(s).transpose(), R(s), memo, s);
+      sse += e * e;
+    }
+  }
+  return sse / static_cast<double>(m * passes);
 }
 
 Vector OnlineLGA::update_many(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,

@@ -239,25 +239,13 @@ EpochRecord ReachingExperiment::run_epoch() {
 
 void ReachingExperiment::consolidate(EpochRecord& rec) {
   // Replay the last min(stored, replay_size) samples replay_passes times, each pass in a fresh
-  // random order (Fisher–Yates with the replay stream), through the LGA update only.
+  // random order (Fisher–Yates with the replay stream), through the LGA update only. The replay
+  // memo reuses every sample's neighbour sets from its second visit on (bit-identical: no model is
+  // inserted during the replay, every sample was trained on before).
   const Index m = stored_;
   if (m == 0 || p_.replay_passes == 0) return;
-  order_.resize(m);
-  // Neighbour sets per buffer slot, computed on the first visit and reused on the other passes
-  // (bit-identical; no model is inserted during the replay, every sample was trained on before).
-  memo_.reset(m);
-  double sse = 0.0;
-  for (Index pass = 0; pass < p_.replay_passes; ++pass) {
-    for (Index k = 0; k < m; ++k) order_[k] = k;
-    for (Index k = m - 1; k > 0; --k) std::swap(order_[k], order_[replay_rng_.below(static_cast<std::uint64_t>(k + 1))]);
-    for (Index k = 0; k < m; ++k) {
-      const Index s = order_[k];
-      if (k + 1 < m) memo_.prefetch(order_[k + 1]);
-      const double e = lga_.update(buf_c_.row(s).transpose(), buf_a_.row(s).transpose(), buf_r_(s), memo_, s);
-      sse += e * e;
-    }
-  }
-  rec.replay_mse = sse / static_cast<double>(m * p_.replay_passes);
+  rec.replay_mse = lga_.replay(buf_c_.topRows(m), buf_a_.topRows(m), buf_r_.head(m), p_.replay_passes, replay_rng_,
+                               memo_, order_);
 }
 
 // ---- state ----

@@ -318,3 +318,38 @@ TEST(OnlineLGA, ReplayMemoDetectsReplacedCentres) {
   EXPECT_NE(y1, y2);
   EXPECT_EQ(memo.filled(), 1);
 }
+
+// replay() is the spec's consolidation loop: the same updates in the same shuffled orders as a
+// hand-written loop of plain updates with the same random stream, bit for bit, and the mean e^2.
+TEST(OnlineLGA, ReplayIsTheShuffledLoopOfPlainUpdates) {
+  OnlineLGA fast = trained(0.05), plain = fast;
+  lga::RandomStream data(21);
+  const Index n = 120, passes = 3;
+  RowMatrix C(n, 3), A(n, 2);
+  Vector R(n);
+  for (Index i = 0; i < n; ++i) {
+    C.row(i) = randn(data, 3, 0.8).transpose();
+    A.row(i) = randn(data, 2, 0.8).transpose();
+    R[i] = -(C.row(i).head(2) - A.row(i)).squaredNorm() + 0.3;
+  }
+  lga::RandomStream rng_fast(4), rng_plain(4);
+  OnlineLGA::ReplayMemo memo;
+  std::vector<Index> order;
+  const double mse = fast.replay(C, A, R, passes, rng_fast, memo, order);
+  double sse = 0.0;
+  std::vector<Index> ord(n);
+  for (Index pass = 0; pass < passes; ++pass) {
+    for (Index k = 0; k < n; ++k) ord[k] = k;
+    for (Index k = n - 1; k > 0; --k) std::swap(ord[k], ord[rng_plain.below(static_cast<std::uint64_t>(k + 1))]);
+    for (Index k = 0; k < n; ++k) {
+      const double e = plain.update(C.row(ord[k]).transpose(), A.row(ord[k]).transpose(), R[ord[k]]);
+      sse += e * e;
+    }
+  }
+  EXPECT_EQ(fast.to_bytes(), plain.to_bytes());
+  EXPECT_EQ(mse, sse / static_cast<double>(n * passes));
+  EXPECT_EQ(rng_fast, rng_plain);  // the stream advanced alike
+  EXPECT_EQ(fast.replay(C.topRows(0), A.topRows(0), R.head(0), passes, rng_fast, memo, order), 0.0);
+  EXPECT_THROW(fast.replay(C, A, R, -1, rng_fast, memo, order), std::invalid_argument);
+  EXPECT_THROW(fast.replay(C, A.topRows(3), R, 1, rng_fast, memo, order), std::invalid_argument);
+}

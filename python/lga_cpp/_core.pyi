@@ -529,6 +529,13 @@ class OnlineLGA:
         """
         r^(c, a) for one sample (1-D) or one per row (2-D)
         """
+    def replay(self, C: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], passes: typing.SupportsInt | typing.SupportsIndex = 10, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> float:
+        """
+        Consolidation: ``passes`` passes over the rows of (C, A, r), each in a fresh random order
+        (seeded by ``seed``), every row through ``update``. Each row's neighbour sets are computed on its
+        first visit and reused on the others (bit for bit what the same updates give one by one). Returns the
+        mean squared error of the ``len(r) * passes`` updates.
+        """
     def set_neighbour_search(self, mode: str) -> None:
         """
         neighbour search of all four maps (same results; for benchmarks)

@@ -17,14 +17,18 @@
 // vanishes); e^_c, e^_a and k start at 0. Insertion (spec) happens in update(), before the step, at
 // c_t in h^ and e^_c and at a_t in f^ and e^_a; it leaves r^ unchanged.
 //
-// Cost: one update = four gathers + four LLM steps; see bench/bench_online_lga.py.
+// Cost: one update = four gathers + four LLM steps; a replayed update (replay(), ReplayMemo) skips
+// the gathers from its second visit on; see bench/bench_online_lga.py.
 // Not thread-safe (the maps reuse scratch buffers); use one object per thread.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
+#include <vector>
+
 #include "lga/local_linear_map.hpp"
+#include "lga/random_stream.hpp"
 #include "lga/types.hpp"
 
 namespace lga {
@@ -90,6 +94,14 @@ class OnlineLGA {
   };
   double update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r, ReplayMemo& memo,
                 Index slot);
+  // Consolidation (spec: "replay the last 10,000 stored samples in random order 10 times"): `passes`
+  // passes over the rows of C (N x context_dim), A (N x action_dim), R (N), each pass in a fresh
+  // random order (Fisher-Yates with rng), every row through update(c, a, r, memo, row) (so from
+  // the second pass on its neighbour sets come from memo, which is reset to N slots first). Returns
+  // the mean e^2 of the N x passes updates (0 when there are none). order is scratch (resized).
+  double replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
+                const Eigen::Ref<const Vector>& R, Index passes, RandomStream& rng, ReplayMemo& memo,
+                std::vector<Index>& order);
   // Rows of C (N x context_dim), A (N x action_dim), R (N) in order; returns the errors (N).
   Vector update_many(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
                      const Eigen::Ref<const Vector>& R);
