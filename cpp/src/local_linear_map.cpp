@@ -818,6 +818,7 @@ void LocalLinearMap::prime(const Eigen::Ref<const Vector>& x, NeighbourMemo& mem
     return;
   }
   gather(xp);
+  if (memo.cand_.size() + cand_.size() > memo.max_entries_) return;  // over budget: not stored
   if (b < 0) ++memo.filled_;
   memo.begin_[slot] = static_cast<std::int64_t>(memo.cand_.size());
   memo.count_[slot] = static_cast<std::int32_t>(cand_.size());

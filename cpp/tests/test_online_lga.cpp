@@ -349,6 +349,20 @@ TEST(OnlineLGA, ReplayIsTheShuffledLoopOfPlainUpdates) {
   EXPECT_EQ(fast.to_bytes(), plain.to_bytes());
   EXPECT_EQ(mse, sse / static_cast<double>(n * passes));
   EXPECT_EQ(rng_fast, rng_plain);  // the stream advanced alike
+  // A memo over its budget stores what fits and gathers the rest: the same updates.
+  OnlineLGA small = trained(0.05), plain2 = small;
+  lga::RandomStream rs(9), rp(9);
+  OnlineLGA::ReplayMemo tight;
+  tight.set_max_entries(200);
+  std::vector<Index> order2;
+  const double mse_small = small.replay(C, A, R, passes, rs, tight, order2);
+  OnlineLGA::ReplayMemo roomy;
+  EXPECT_EQ(mse_small, plain2.replay(C, A, R, passes, rp, roomy, order2));
+  EXPECT_EQ(small.to_bytes(), plain2.to_bytes());
+  EXPECT_GT(tight.ec.filled(), 0);
+  EXPECT_LT(tight.ec.filled(), n);
+  EXPECT_LE(tight.ec.entries(), std::size_t(200));
+  EXPECT_EQ(roomy.ec.filled(), n);
   EXPECT_EQ(fast.replay(C.topRows(0), A.topRows(0), R.head(0), passes, rng_fast, memo, order), 0.0);
   EXPECT_THROW(fast.replay(C, A, R, -1, rng_fast, memo, order), std::invalid_argument);
   EXPECT_THROW(fast.replay(C, A.topRows(3), R, 1, rng_fast, memo, order), std::invalid_argument);

@@ -228,7 +228,14 @@ class LocalLinearMap {
 // neighbour count x 12 bytes + input_dim x 8 bytes).
 class LocalLinearMap::NeighbourMemo {
  public:
-  explicit NeighbourMemo(Index slots = 0) { reset(slots); }
+  // A memo stores at most max_entries neighbours over all slots (12 bytes each; the default, 2^25,
+  // is ~400 MB); inputs primed beyond that are gathered as usual and not stored (still exact).
+  static constexpr std::size_t kDefaultMaxEntries = std::size_t(1) << 25;
+  explicit NeighbourMemo(Index slots = 0, std::size_t max_entries = kDefaultMaxEntries) : max_entries_(max_entries) {
+    reset(slots);
+  }
+  void set_max_entries(std::size_t n) noexcept { max_entries_ = n; }
+  std::size_t max_entries() const noexcept { return max_entries_; }
   // slots >= 0; all slots empty (capacity kept, so a reused memo does not reallocate).
   void reset(Index slots);
   Index slots() const noexcept { return static_cast<Index>(begin_.size()); }
@@ -247,6 +254,7 @@ class LocalLinearMap::NeighbourMemo {
   std::uint64_t hash_ = 0;
   Index n_models_ = -1, din_ = 0, filled_ = 0;
   int mode_ = -1;
+  std::size_t max_entries_ = kDefaultMaxEntries;
   std::vector<std::int64_t> begin_;  // offset of the slot's entry in cand_/phi_, -1: empty
   std::vector<std::int32_t> count_;
   std::vector<double> d2min_, x_;    // x_: slots x din_

@@ -85,6 +85,12 @@ class OnlineLGA {
       ec.reset(slots);
       ea.reset(slots);
     }
+    void set_max_entries(std::size_t n) noexcept {
+      h.set_max_entries(n);
+      f.set_max_entries(n);
+      ec.set_max_entries(n);
+      ea.set_max_entries(n);
+    }
     void prefetch(Index slot) const noexcept {
       h.prefetch(slot);
       f.prefetch(slot);
