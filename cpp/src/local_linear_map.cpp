@@ -54,11 +54,6 @@ LocalLinearMap::LocalLinearMap(Index input_dim, Index output_dim, double radius,
 }
 
 namespace {
-std::uint64_t mix64(std::uint64_t z) {  // splitmix64 finaliser
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
 std::uint64_t bits_of(double v) {
   std::uint64_t b;
   std::memcpy(&b, &v, sizeof b);

@@ -23,10 +23,7 @@ LocalLinearMap make_map(Index din, Index dout, double radius, double cutoff, dou
 
 // Independent, reproducible seeds of the four maps from the one seed (splitmix64 steps).
 std::uint64_t sub_seed(std::uint64_t seed, std::uint64_t k) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (k + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return mix64(seed + 0x9E3779B97F4A7C15ULL * (k + 1));
 }
 }  // namespace
 
@@ -116,6 +113,10 @@ double OnlineLGA::update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<con
   check_c(c);
   check_a(a);
   require_finite(r, "r");
+  return step(c, a, r);
+}
+
+double OnlineLGA::step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r) {
   // Insertion before the update (leaves every output at c, a unchanged).
   h_.ensure_model(c);
   f_.ensure_model(a);
@@ -151,11 +152,17 @@ double OnlineLGA::update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<con
                          ReplayMemo& memo, Index slot) {
   check_c(c);
   check_a(a);
+  require_finite(r, "r");
+  return replay_step(c, a, r, memo, slot);
+}
+
+double OnlineLGA::replay_step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r,
+                              ReplayMemo& memo, Index slot) {
   h_.prime(c, memo.h, slot);
   f_.prime(a, memo.f, slot);
   ec_.prime(c, memo.ec, slot);
   ea_.prime(a, memo.ea, slot);
-  return update(c, a, r);
+  return step(c, a, r);
 }
 
 double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
@@ -183,7 +190,7 @@ double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<
     for (Index k = 0; k < m; ++k) {
       const Index s = order[k];
       if (k + 1 < m) memo.prefetch(order[k + 1]);  // the next sample's memo entry, while this one runs
-      const double e = update(C.row(s).transpose(), A.row(s).transpose(), R(s), memo, s);
+      const double e = replay_step(C.row(s).transpose(), A.row(s).transpose(), R(s), memo, s);  // rows checked above
       sse += e * e;
     }
   }

@@ -81,10 +81,7 @@ GoalBabblingParams gb_params(const ReachingParams& p, const PlanarArm& arm, std:
 
 std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
   // splitmix64 over (seed, stream): independent-looking streams from one user seed.
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + (stream + 1) * 0xD1B54A32D192ED03ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return mix64(seed * 0x9E3779B97F4A7C15ULL + (stream + 1) * 0xD1B54A32D192ED03ULL);
 }
 
 void ReachingParams::validate() const {

@@ -144,6 +144,10 @@ class OnlineLGA {
   bool operator==(const OnlineLGA& o) const;
 
  private:
+  // The update after its inputs were checked (update() and replay() check them once).
+  double step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r);
+  double replay_step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r,
+                     ReplayMemo& memo, Index slot);
   void check_c(const Eigen::Ref<const Vector>& c) const;
   void check_a(const Eigen::Ref<const Vector>& a) const;
 

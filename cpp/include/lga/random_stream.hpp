@@ -13,6 +13,13 @@ namespace lga {
 class ByteReader;
 class ByteWriter;
 
+// The splitmix64 finaliser: a bijective 64-bit mix (seed derivation, fingerprints).
+inline std::uint64_t mix64(std::uint64_t z) noexcept {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
 class RandomStream {
  public:
   explicit RandomStream(std::uint64_t seed = 0) : engine_(seed) {}
