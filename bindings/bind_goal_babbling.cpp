@@ -1,9 +1,12 @@
 // lga_cpp.GoalBabbling: the inverse model of the reaching experiment (see goal_babbling.hpp).
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "common.hpp"
 #include "learner_gil.hpp"
 #include "lga/goal_babbling.hpp"
+#include "lga/random_stream.hpp"
 
 namespace lga_py {
 
@@ -94,6 +97,29 @@ units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, too coarse at the lear
           },
           py::arg("x_hat"), py::arg("x_hat_prev"), py::arg("goal"), py::arg("goal_prev"), py::arg("a"),
           py::arg("a_prev"), "weighted step of g toward a at x_hat; returns w = w_dir * w_eff")
+      .def(
+          "replay",
+          [](GoalBabbling& g, const DoubleArray& x_hat, const DoubleArray& x_hat_prev, const DoubleArray& goal,
+             const DoubleArray& goal_prev, const DoubleArray& a, const DoubleArray& a_prev, lga::Index passes,
+             std::uint64_t seed) {
+            auto X = as_matrix(x_hat, "x_hat");
+            auto Xp = as_matrix(x_hat_prev, "x_hat_prev");
+            auto G = as_matrix(goal, "goal");
+            auto Gp = as_matrix(goal_prev, "goal_prev");
+            auto Am = as_matrix(a, "a");
+            auto Ap = as_matrix(a_prev, "a_prev");
+            return mutating_call_without_gil(g, X.rows() * std::max<lga::Index>(passes, 0), [&](GoalBabbling& gg) {
+              lga::RandomStream rng(seed);
+              std::vector<lga::Index> order;
+              return gg.replay(X, Xp, G, Gp, Am, Ap, passes, rng, order);
+            });
+          },
+          py::arg("x_hat"), py::arg("x_hat_prev"), py::arg("goal"), py::arg("goal_prev"), py::arg("a"),
+          py::arg("a_prev"), py::arg("passes") = 10, py::arg("seed") = 0,
+          R"doc(Consolidation of g: ``passes`` passes over the rows (one training pair each, with its
+predecessor), each pass in a fresh random order seeded by ``seed``, with the weights and the clip of
+``train`` (no home-return override). Leaves the counters, ``last_w_*`` and the noise process alone.
+Returns the mean weight w.)doc")
       .def_static(
           "weights",
           [](const DoubleArray& x_hat, const DoubleArray& x_hat_prev, const DoubleArray& goal,

@@ -43,6 +43,7 @@ py::dict record_to_dict(lga::EpochRecord&& r) {
   d["hand_contact"] = bool_array(r.hand_contact);
   d["arm_contact"] = bool_array(r.arm_contact);
   d["replay_mse"] = r.replay_mse;
+  d["gb_replay_weight"] = r.gb_replay_weight;
   py::dict models;
   models["h"] = r.models_h;
   models["f"] = r.models_f;
@@ -77,6 +78,7 @@ void bind_reaching_experiment(py::module_& m) {
   LGA_FIELD(cutoff); LGA_FIELD(gb_eta); LGA_FIELD(gb_radius); LGA_FIELD(gb_sigma); LGA_FIELD(gb_sigma_delta_ratio);
   LGA_FIELD(home_q1); LGA_FIELD(home_q2); LGA_FIELD(home_q3); LGA_FIELD(home_probability); LGA_FIELD(home_interval);
   LGA_FIELD(epoch_samples); LGA_FIELD(consolidation); LGA_FIELD(replay_size); LGA_FIELD(replay_passes);
+  LGA_FIELD(gb_replay_passes);
 #undef LGA_FIELD
   P.def("validate", &ReachingParams::validate, "Raise ValueError naming the first bad field.");
   P.def_property_readonly_static("field_names", [](py::object) {
@@ -85,7 +87,7 @@ void bind_reaching_experiment(py::module_& m) {
         "noise_std", "reward_normaliser", "saliency_sigma", "latent_dim", "eta_d", "eta_c", "epsilon", "radius_h",
         "radius_f", "radius_ec", "radius_ea", "init_sd", "cutoff", "gb_eta", "gb_radius", "gb_sigma",
         "gb_sigma_delta_ratio", "home_q1", "home_q2", "home_q3", "home_probability", "home_interval",
-        "epoch_samples", "consolidation", "replay_size", "replay_passes"};
+        "epoch_samples", "consolidation", "replay_size", "replay_passes", "gb_replay_passes"};
   });
 
   py::class_<ReachingExperiment>(m, "ReachingExperiment",

@@ -106,3 +106,34 @@ def test_bad_parameters_and_inputs_raise():
         gb.train(Z2, Z2, Z2, Z2, Z2, Z3)
     with pytest.raises(ValueError, match="goal contains a non-finite value"):
         gb.inverse(np.array([np.nan, 0.0]))
+
+
+def test_replay_is_seeded_consolidation_of_train_steps():
+    # Two stored pairs (one per row, with its predecessor), one pass: g equals one of the two
+    # orders of train() on the rows; the counters stay; seeded; errors name the argument.
+    X = np.array([[0.10, 0.00], [0.02, 0.05]])
+    Xp = np.array([[0.05, 0.00], [0.00, 0.00]])
+    G = np.array([[0.30, 0.01], [0.00, 0.20]])
+    A = np.array([[0.3, 0.9, 0.7], [-0.2, 0.8, 0.9]])
+    Ap = np.tile([0.0, 0.785, 0.785], (2, 1))
+    base = GoalBabbling(seed=3, **LIMITS)
+    outcomes = []
+    for order in ([0, 1], [1, 0]):
+        g = pickle.loads(pickle.dumps(base))
+        w = [g.train(X[i], Xp[i], G[i], Z2, A[i], Ap[i]) for i in order]
+        outcomes.append((g, np.mean(w)))
+    assert outcomes[0][0].model != outcomes[1][0].model
+    g = pickle.loads(pickle.dumps(base))
+    w = g.replay(X, Xp, G, np.zeros_like(G), A, Ap, passes=1, seed=5)
+    assert sum(w == ow and g.model == o.model for o, ow in outcomes) == 1
+    assert g.n_trained == 0 and g.n_clipped == 0
+    h = pickle.loads(pickle.dumps(base))
+    h.replay(X, Xp, G, np.zeros_like(G), A, Ap, passes=1, seed=5)
+    assert h == g and h.model == g.model
+    assert base.replay(X[:0], Xp[:0], G[:0], G[:0], A[:0], Ap[:0]) == 0.0
+    with pytest.raises(ValueError, match="a_prev must be 2 x 3"):
+        base.replay(X, Xp, G, G, A, Ap[:1])
+    with pytest.raises(ValueError, match="passes must be >= 0, got -2"):
+        base.replay(X, Xp, G, G, A, Ap, passes=-2)
+    with pytest.raises(ValueError, match="goal"):
+        base.replay(X, Xp, np.full_like(G, np.nan), G, A, Ap)

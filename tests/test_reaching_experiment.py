@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import lga_cpp
-from lga_cpp.experiments.reaching import ReachingConfig, make_params, run_reaching, summarise_trial
+from lga_cpp.experiments.reaching import ReachingConfig, make_params, run_reaching, run_trial, summarise_trial
 
 # A reduced consolidation keeps the tests fast; the shipped default stays the paper's (checked below).
 FAST = dict(epoch_samples=500, replay_size=2000, replay_passes=2)
@@ -25,6 +25,7 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     assert (cfg.eta_d, cfg.eta_c, cfg.epsilon, cfg.gb_eta, cfg.gb_sigma) == (0.015, 0.005, 0.05, 0.02, 0.15)
     assert (cfg.radius_h, cfg.radius_f, cfg.radius_ec, cfg.radius_ea) == (2.0, 0.25, 0.5, 0.5)
     assert cfg.consolidation is True and cfg.object_angle_max == pytest.approx(math.pi)
+    assert cfg.gb_replay_passes == 0  # g is not consolidated (the paper; an option, see docs/reaching.md)
 
 
 def test_short_run_is_deterministic_and_goal_detection_improves():
@@ -102,3 +103,24 @@ def test_parallel_workers_and_dask_give_the_serial_results():
     for other in (par, dsk):
         assert [t["seed"] for t in other.trials] == [1, 2]
         assert [t["epochs"] for t in other.trials] == [t["epochs"] for t in ref.trials]
+
+
+def test_resume_from_a_checkpoint_that_predates_a_config_field(tmp_path):
+    # A checkpoint written before gb_replay_passes existed (no such key in its config) belongs to a
+    # run with gb_replay_passes = 0: resuming it continues that run exactly.
+    from lga_cpp.reaching.checkpoint import latest_checkpoint, list_checkpoints, save_rotating
+
+    cfg = ReachingConfig(samples=2 * 250, trials=1, epoch_samples=250, replay_size=500, replay_passes=1)
+    ck = tmp_path / "ck"
+    run_trial(cfg, 5, str(ck), checkpoint_every=1)
+    old, _ = latest_checkpoint(ck)
+    del old.meta["config"]["gb_replay_passes"]
+    for p in list_checkpoints(ck):
+        p.unlink()
+    save_rotating(ck, old.epoch, old.meta, old.state)
+    longer = dataclasses.replace(cfg, samples=3 * 250)
+    resumed = run_trial(longer, 5, str(ck), checkpoint_every=1, resume=True)
+    assert resumed["timings"]["resumed_from_epoch"] == 2
+    assert resumed["epochs"] == run_trial(longer, 5)["epochs"]
+    with pytest.raises(ValueError, match="another configuration"):
+        run_trial(dataclasses.replace(longer, gb_replay_passes=1), 5, str(ck), checkpoint_every=1, resume=True)

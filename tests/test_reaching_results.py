@@ -41,3 +41,18 @@ def test_merge_refuses_mixed_configs_and_repeated_seeds(tmp_path):
         merge_results([a, a])
     with pytest.raises(ValueError, match="at least one"):
         merge_results([])
+
+
+def test_merge_reads_a_field_an_older_results_json_lacks_as_its_default(tmp_path):
+    # gb_replay_passes was added later; an older results.json (without it) ran with 0.
+    old = _run(tmp_path / "old.json", [0])
+    new = tmp_path / "new.json"
+    d = json.loads(_run(new, [1]).read_text())
+    d["config"]["gb_replay_passes"] = 0
+    new.write_text(json.dumps(d))
+    m = merge_results([old, new])
+    assert m["config"]["gb_replay_passes"] == 0 and [t["seed"] for t in m["trials"]] == [0, 1]
+    d["config"]["gb_replay_passes"] = 10
+    new.write_text(json.dumps(d))
+    with pytest.raises(ValueError, match=r"new.json: another configuration .*gb_replay_passes"):
+        merge_results([old, new])

@@ -166,6 +166,20 @@ std::pair<double, double> GoalBabbling::weights(const Eigen::Ref<const Vector>& 
   return {w_dir, w_eff};
 }
 
+GoalBabbling::Step GoalBabbling::train_pair(const CRef& x_hat, const CRef& x_hat_prev, const CRef& goal,
+                                            const CRef& goal_prev, const CRef& a, const CRef& a_prev, bool home_step) {
+  auto [w_dir, w_eff] = weights(x_hat, x_hat_prev, goal, goal_prev, a, a_prev);
+  if (home_step) w_dir = 1.0;  // home returns: w = w_eff
+  bool clipped = false;
+  if (w_eff > 1.0) {
+    w_eff = 1.0;
+    clipped = true;
+  }
+  const double w = w_dir * w_eff;
+  if (w > 0) g_.train(x_hat, a, p_.eta * w);  // g <- g + eta w (a - g(x^)) at x^
+  return {w, w_dir, w_eff, clipped};
+}
+
 double GoalBabbling::train(const Eigen::Ref<const Vector>& x_hat, const Eigen::Ref<const Vector>& x_hat_prev,
                            const Eigen::Ref<const Vector>& goal, const Eigen::Ref<const Vector>& goal_prev,
                            const Eigen::Ref<const Vector>& a, const Eigen::Ref<const Vector>& a_prev) {
@@ -175,20 +189,46 @@ double GoalBabbling::train(const Eigen::Ref<const Vector>& x_hat, const Eigen::R
   check(goal_prev, p_.latent_dim, "goal_prev");
   check(a, p_.action_dim, "a");
   check(a_prev, p_.action_dim, "a_prev");
-  auto [w_dir, w_eff] = weights(x_hat, x_hat_prev, goal, goal_prev, a, a_prev);
-  if (last_home_step_) w_dir = 1.0;  // home returns: w = w_eff
-  if (w_eff > 1.0) {
-    w_eff = 1.0;
-    ++n_clipped_;
+  const Step s = train_pair(x_hat, x_hat_prev, goal, goal_prev, a, a_prev, last_home_step_);
+  if (s.clipped) ++n_clipped_;
+  last_w_dir_ = s.w_dir;
+  last_w_eff_ = s.w_eff;
+  if (s.w > 0) ++n_trained_;
+  return s.w;
+}
+
+double GoalBabbling::replay(const Eigen::Ref<const RowMatrix>& x_hat, const Eigen::Ref<const RowMatrix>& x_hat_prev,
+                            const Eigen::Ref<const RowMatrix>& goal, const Eigen::Ref<const RowMatrix>& goal_prev,
+                            const Eigen::Ref<const RowMatrix>& a, const Eigen::Ref<const RowMatrix>& a_prev,
+                            Index passes, RandomStream& rng, std::vector<Index>& order) {
+  const Index m = x_hat.rows();
+  auto shape = [&](const Eigen::Ref<const RowMatrix>& X, Index cols, const char* name) {
+    require(X.rows() == m && X.cols() == cols, "GoalBabbling.replay: ", name, " must be ", m, " x ", cols,
+            " (rows of x_hat x ", cols == p_.latent_dim ? "latent_dim" : "action_dim", "), got ", X.rows(), " x ",
+            X.cols());
+    require_finite(X, name);
+  };
+  shape(x_hat, p_.latent_dim, "x_hat");
+  shape(x_hat_prev, p_.latent_dim, "x_hat_prev");
+  shape(goal, p_.latent_dim, "goal");
+  shape(goal_prev, p_.latent_dim, "goal_prev");
+  shape(a, p_.action_dim, "a");
+  shape(a_prev, p_.action_dim, "a_prev");
+  require(passes >= 0, "GoalBabbling.replay: passes must be >= 0, got ", passes);
+  if (m == 0 || passes == 0) return 0.0;
+  order.resize(m);
+  double wsum = 0.0;
+  for (Index pass = 0; pass < passes; ++pass) {
+    for (Index k = 0; k < m; ++k) order[k] = k;
+    for (Index k = m - 1; k > 0; --k) std::swap(order[k], order[rng.below(static_cast<std::uint64_t>(k + 1))]);
+    for (Index k = 0; k < m; ++k) {
+      const Index s = order[k];
+      wsum += train_pair(x_hat.row(s).transpose(), x_hat_prev.row(s).transpose(), goal.row(s).transpose(),
+                         goal_prev.row(s).transpose(), a.row(s).transpose(), a_prev.row(s).transpose(), false)
+                  .w;
+    }
   }
-  last_w_dir_ = w_dir;
-  last_w_eff_ = w_eff;
-  const double w = w_dir * w_eff;
-  if (w > 0) {
-    g_.train(x_hat, a, p_.eta * w);  // g <- g + eta w (a - g(x^)) at x^
-    ++n_trained_;
-  }
-  return w;
+  return wsum / static_cast<double>(m * passes);
 }
 
 void GoalBabbling::save(ByteWriter& w) const {

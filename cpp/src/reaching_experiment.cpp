@@ -13,7 +13,9 @@ namespace {
 // Stream ids of derive_seed (fixed: changing them changes every result).
 enum : std::uint64_t { kStreamObject = 1, kStreamNoise = 2, kStreamBabbling = 3, kStreamReplay = 4, kStreamLGA = 5 };
 
-constexpr const char* kTag = "ReachingExperiment/1";
+// Format 2 added gb_replay_passes to the params; format 1 states (without it) load with 0.
+constexpr const char* kTag = "ReachingExperiment/2";
+constexpr const char* kTagV1 = "ReachingExperiment/1";
 
 void positive(double v, const char* name) {
   require(std::isfinite(v) && v > 0.0, "ReachingParams: ", name, " must be finite and > 0, got ", v);
@@ -122,6 +124,7 @@ void ReachingParams::validate() const {
   require(epoch_samples >= 1, "ReachingParams: epoch_samples must be >= 1, got ", epoch_samples);
   require(replay_size >= 1, "ReachingParams: replay_size must be >= 1, got ", replay_size);
   require(replay_passes >= 0, "ReachingParams: replay_passes must be >= 0, got ", replay_passes);
+  require(gb_replay_passes >= 0, "ReachingParams: gb_replay_passes must be >= 0, got ", gb_replay_passes);
 }
 
 ReachingExperiment::ReachingExperiment(const ReachingParams& params, std::uint64_t seed)
@@ -243,6 +246,39 @@ void ReachingExperiment::consolidate(EpochRecord& rec) {
   if (m == 0 || p_.replay_passes == 0) return;
   rec.replay_mse = lga_.replay(buf_c_.topRows(m), buf_a_.topRows(m), buf_r_.head(m), p_.replay_passes, replay_rng_,
                                memo_, order_);
+  if (p_.gb_replay_passes > 0) consolidate_babbling(rec);
+}
+
+void ReachingExperiment::consolidate_babbling(EpochRecord& rec) {
+  // Every stored sample but the oldest has its time predecessor in the buffer: the ring's oldest
+  // row is head_ once full, row 0 before. Pairs in time order, recomputed with the current ĥ, f̂.
+  const Index m = stored_, size = p_.replay_size, n = p_.latent_dim;
+  if (m < 2) return;
+  const Index oldest = (m == size) ? head_ : 0;
+  const Index pairs = m - 1;
+  for (RowMatrix* X : {&gb_x_, &gb_xp_, &gb_g_, &gb_gp_}) X->resize(pairs, n);
+  gb_a_.resize(pairs, 3);
+  gb_ap_.resize(pairs, 3);
+  Vector x(n), xp(n), g(n), gp(n);
+  Index prev = oldest;
+  lga_.outcome_into(buf_a_.row(prev).transpose(), xp);  // x̂_{t−1} = f̂(a_{t−1})
+  lga_.goal_into(buf_c_.row(prev).transpose(), gp);     // x̂*_{t−1} = ĥ(c_{t−1})
+  for (Index k = 0; k < pairs; ++k) {
+    const Index j = (oldest + 1 + k) % size;
+    lga_.outcome_into(buf_a_.row(j).transpose(), x);
+    lga_.goal_into(buf_c_.row(j).transpose(), g);
+    gb_x_.row(k) = x.transpose();
+    gb_xp_.row(k) = xp.transpose();
+    gb_g_.row(k) = g.transpose();
+    gb_gp_.row(k) = gp.transpose();
+    gb_a_.row(k) = buf_a_.row(j);
+    gb_ap_.row(k) = buf_a_.row(prev);
+    xp = x;
+    gp = g;
+    prev = j;
+  }
+  rec.gb_replay_weight = gb_.replay(gb_x_, gb_xp_, gb_g_, gb_gp_, gb_a_, gb_ap_, p_.gb_replay_passes, replay_rng_,
+                                    order_);
 }
 
 // ---- state ----
@@ -258,13 +294,14 @@ void put_params(ByteWriter& w, const ReachingParams& p) {
   w.put(p.home_q2); w.put(p.home_q3); w.put(p.home_probability); w.put<std::int64_t>(p.home_interval);
   w.put<std::int64_t>(p.epoch_samples); w.put<std::uint8_t>(p.consolidation ? 1 : 0);
   w.put<std::int64_t>(p.replay_size); w.put<std::int64_t>(p.replay_passes);
+  w.put<std::int64_t>(p.gb_replay_passes);
 }
 std::string params_bytes(const ReachingParams& p) {
   ByteWriter w;
   put_params(w, p);
   return w.take();
 }
-ReachingParams get_params(ByteReader& r) {
+ReachingParams get_params(ByteReader& r, int format) {
   ReachingParams p;
   p.object_r_min = r.get<double>("object_r_min"); p.object_r_max = r.get<double>("object_r_max");
   p.object_angle_min = r.get<double>("object_angle_min"); p.object_angle_max = r.get<double>("object_angle_max");
@@ -281,7 +318,15 @@ ReachingParams get_params(ByteReader& r) {
   p.home_probability = r.get<double>("home_probability"); p.home_interval = r.get<std::int64_t>("home_interval");
   p.epoch_samples = r.get<std::int64_t>("epoch_samples"); p.consolidation = r.get<std::uint8_t>("consolidation") != 0;
   p.replay_size = r.get<std::int64_t>("replay_size"); p.replay_passes = r.get<std::int64_t>("replay_passes");
+  p.gb_replay_passes = format >= 2 ? r.get<std::int64_t>("gb_replay_passes") : 0;
   return p;
+}
+// The format of a state: 2 (current) or 1 (before gb_replay_passes).
+int read_tag(ByteReader& r) {
+  const std::string got = r.get_string("tag");
+  if (got == kTag) return 2;
+  if (got == kTagV1) return 1;
+  r.fail("tag", msg("expected '", kTag, "', got '", got.substr(0, 40), "'"));
 }
 }  // namespace
 
@@ -311,8 +356,7 @@ void ReachingExperiment::write(ByteWriter& w) const {
 }
 
 void ReachingExperiment::read(ByteReader& r) {
-  r.expect_tag(kTag);
-  const ReachingParams p = get_params(r);
+  const ReachingParams p = get_params(r, read_tag(r));
   if (params_bytes(p) != params_bytes(p_)) r.fail("params", "the saved experiment has different ReachingParams");
   const auto seed = r.get<std::uint64_t>("seed");
   if (seed != seed_) r.fail("seed", msg("saved seed ", seed, " differs from this experiment's seed ", seed_));
@@ -383,8 +427,7 @@ void ReachingExperiment::load(const std::string& data) {
 ReachingExperiment ReachingExperiment::from_bytes(const std::string& data) {
   // Read the params and seed first to construct a matching experiment, then load the full state.
   ByteReader r(data, "ReachingExperiment");
-  r.expect_tag(kTag);
-  const ReachingParams p = get_params(r);
+  const ReachingParams p = get_params(r, read_tag(r));
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {

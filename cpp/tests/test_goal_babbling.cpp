@@ -211,3 +211,74 @@ TEST(GoalBabbling, BadParametersRaise) {
   }
   EXPECT_THROW(gb.train(v2(0, 0), v2(0, 0), v2(0, 0), v2(0, 0), v2(0, 0), v3(0, 0, 0)), std::invalid_argument);
 }
+
+TEST(GoalBabbling, ReplayIsTheShuffledLoopOfTrainSteps) {
+  // Two stored pairs (rows), one pass: g equals one of the two orders of train() on the rows; the
+  // counters, last weights and the noise process are left alone; the result is seeded.
+  GoalBabblingParams p;
+  p.seed = 3;
+  const GoalBabbling start(p);
+  RowMatrix X(2, 2), Xp(2, 2), G(2, 2), Gp(2, 2), A(2, 3), Ap(2, 3);
+  X << 0.10, 0.00, 0.02, 0.05;
+  Xp << 0.05, 0.00, 0.00, 0.00;
+  G << 0.30, 0.01, 0.00, 0.20;
+  Gp << 0.00, 0.00, 0.00, 0.00;
+  A << 0.3, 0.9, 0.7, -0.2, 0.8, 0.9;
+  Ap << 0.0, 0.785, 0.785, 0.0, 0.785, 0.785;
+  auto by_train = [&](std::initializer_list<Index> rows) {
+    GoalBabbling g = start;
+    double wsum = 0;
+    for (Index i : rows)
+      wsum += g.train(X.row(i).transpose(), Xp.row(i).transpose(), G.row(i).transpose(), Gp.row(i).transpose(),
+                      A.row(i).transpose(), Ap.row(i).transpose());
+    return std::make_pair(g, wsum / 2);
+  };
+  const auto [g01, w01] = by_train({0, 1});
+  const auto [g10, w10] = by_train({1, 0});
+  ASSERT_FALSE(g01.model() == g10.model());  // the order matters, so the test can tell them apart
+  GoalBabbling g = start;
+  lga::RandomStream rng(7);
+  std::vector<Index> order;
+  const double w = g.replay(X, Xp, G, Gp, A, Ap, 1, rng, order);
+  EXPECT_TRUE(g.model() == g01.model() || g.model() == g10.model());
+  EXPECT_DOUBLE_EQ(w, g.model() == g01.model() ? w01 : w10);
+  EXPECT_GT(w, 0.0);
+  EXPECT_EQ(g.n_trained(), 0);
+  EXPECT_EQ(g.n_clipped(), 0);
+  EXPECT_EQ(g.noise_matrix(), start.noise_matrix());
+  // Seeded: the same seed gives the same g; several passes move g further toward the actions.
+  GoalBabbling h = start;
+  lga::RandomStream rng2(7);
+  h.replay(X, Xp, G, Gp, A, Ap, 1, rng2, order);
+  EXPECT_TRUE(h.model() == g.model());
+  GoalBabbling many = start;
+  many.replay(X, Xp, G, Gp, A, Ap, 50, rng2, order);
+  const Vector x0 = X.row(0).transpose(), a0 = A.row(0).transpose();
+  EXPECT_LT((many.inverse(x0) - a0).norm(), (g.inverse(x0) - a0).norm());
+  // Zero passes or rows: nothing changes.
+  GoalBabbling same = start;
+  EXPECT_EQ(same.replay(X, Xp, G, Gp, A, Ap, 0, rng2, order), 0.0);
+  EXPECT_EQ(same.model().size(), 0);
+}
+
+TEST(GoalBabbling, ReplayRejectsBadShapesNamingTheArgument) {
+  GoalBabbling g;
+  lga::RandomStream rng(1);
+  std::vector<Index> order;
+  RowMatrix X = RowMatrix::Zero(3, 2), A = RowMatrix::Zero(3, 3);
+  auto expect_bad = [&](auto call, const char* name) {
+    try {
+      call();
+      ADD_FAILURE() << "no exception for " << name;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  RowMatrix short_goal = RowMatrix::Zero(2, 2), wide_a = RowMatrix::Zero(3, 4), nan_x = X;
+  nan_x(1, 1) = NAN;
+  expect_bad([&] { g.replay(X, X, short_goal, X, A, A, 1, rng, order); }, "goal");
+  expect_bad([&] { g.replay(X, X, X, X, wide_a, A, 1, rng, order); }, "a must be");
+  expect_bad([&] { g.replay(X, nan_x, X, X, A, A, 1, rng, order); }, "x_hat_prev");
+  expect_bad([&] { g.replay(X, X, X, X, A, A, -1, rng, order); }, "passes");
+  EXPECT_EQ(g.model().size(), 0);
+}

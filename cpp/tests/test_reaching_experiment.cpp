@@ -139,3 +139,52 @@ TEST(ReachingExperiment, WithoutConsolidationNoReplay) {
   EXPECT_EQ(r.replay_mse, 0.0);
   EXPECT_EQ(e.lga().n_updates(), 200);
 }
+
+TEST(ReachingExperiment, ConsolidationOfGoalBabblingTrainsOnlyG) {
+  // gb_replay_passes > 0 replays the buffer through goal babbling after the LGA replay: after the
+  // first epoch the LGA learners are exactly those of the run without it, g is not; deterministic.
+  ReachingParams p = small();
+  p.gb_replay_passes = 3;
+  ReachingExperiment off(small(), 9), on(p, 9), again(p, 9);
+  const EpochRecord r_off = off.run_epoch();
+  const EpochRecord r_on = on.run_epoch();
+  again.run_epoch();
+  EXPECT_EQ(on.lga().to_bytes(), off.lga().to_bytes());
+  EXPECT_EQ(r_on.replay_mse, r_off.replay_mse);
+  EXPECT_FALSE(on.babbling().model() == off.babbling().model());
+  EXPECT_EQ(on.babbling().n_trained(), off.babbling().n_trained());  // the replay is not counted as online
+  EXPECT_GT(r_on.gb_replay_weight, 0.0);
+  EXPECT_EQ(r_off.gb_replay_weight, 0.0);
+  EXPECT_TRUE(on == again);
+  // Save/load continues it bit-identically, through a wrap of the ring buffer (600 > 500).
+  on.run_epoch();
+  ReachingExperiment d = ReachingExperiment::from_bytes(on.save());
+  const EpochRecord ra = on.run_epoch(), rd = d.run_epoch();
+  EXPECT_EQ(ra.gb_replay_weight, rd.gb_replay_weight);
+  EXPECT_TRUE(on == d);
+  p.gb_replay_passes = -1;
+  EXPECT_THROW(ReachingExperiment(p, 0), std::invalid_argument);
+}
+
+TEST(ReachingExperiment, LoadsStatesOfFormat1WithoutGoalBabblingConsolidation) {
+  // Format 1 (before gb_replay_passes) = format 2 with tag ".../1" and without that int64 field.
+  // Mark the field with a distinctive value to find it, cut it out: the result loads as passes = 0.
+  ReachingParams marked = small();
+  marked.gb_replay_passes = 0x5A17C0DE42LL;
+  ReachingExperiment m(marked, 4);
+  std::string v1 = m.save();
+  const std::int64_t mark = marked.gb_replay_passes;
+  const std::string needle(reinterpret_cast<const char*>(&mark), sizeof mark);
+  const auto at = v1.find(needle);
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_EQ(v1.find(needle, at + 1), std::string::npos);
+  v1.erase(at, sizeof mark);
+  const auto tag = v1.find("ReachingExperiment/2");
+  ASSERT_NE(tag, std::string::npos);
+  v1[tag + 19] = '1';
+  ReachingExperiment loaded = ReachingExperiment::from_bytes(v1);
+  EXPECT_EQ(loaded.params().gb_replay_passes, 0);
+  EXPECT_TRUE(loaded == ReachingExperiment(small(), 4));
+  v1[tag + 19] = '3';
+  EXPECT_THROW(ReachingExperiment::from_bytes(v1), std::invalid_argument);
+}

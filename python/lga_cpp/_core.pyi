@@ -58,6 +58,13 @@ class GoalBabbling:
         """
         E_t(goal) = A_t goal + b_t
         """
+    def replay(self, x_hat: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x_hat_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], goal_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], passes: typing.SupportsInt | typing.SupportsIndex = 10, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> float:
+        """
+        Consolidation of g: ``passes`` passes over the rows (one training pair each, with its
+        predecessor), each pass in a fresh random order seeded by ``seed``, with the weights and the clip of
+        ``train`` (no home-return override). Leaves the counters, ``last_w_*`` and the noise process alone.
+        Returns the mean weight w.
+        """
     def to_bytes(self) -> bytes:
         ...
     def train(self, x_hat: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], x_hat_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], goal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], goal_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_prev: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
@@ -721,7 +728,7 @@ class ReachingParams:
     """
     Every parameter of the reaching experiment; defaults = paper/spec values.
     """
-    field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes']
+    field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes', 'gb_replay_passes']
     consolidation: bool
     def __init__(self) -> None:
         ...
@@ -770,6 +777,12 @@ class ReachingParams:
         ...
     @gb_radius.setter
     def gb_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def gb_replay_passes(self) -> int:
+        ...
+    @gb_replay_passes.setter
+    def gb_replay_passes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def gb_sigma(self) -> float:

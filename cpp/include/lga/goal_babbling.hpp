@@ -19,6 +19,11 @@
 // ~ 0.37 world was far too coarse (1-3 models for 50 epochs) and 0.06 latent (~0.15 world) improved
 // every metric. Default radius = 0.06 (kDefaultRadius); the paper's value is kPaperRadius = 0.15.
 //
+// Consolidation of g (off in the reaching experiment by default; spec "consolidating g as well"):
+// replay() trains g on stored pairs again, each row one training pair with its predecessor
+// (x^_t, x^_{t-1}, x^*_t, x^*_{t-1}, a_t, a_{t-1}), passes times, each pass in a fresh random order,
+// with the same weights and clip as train() (w_dir as computed: no home-return override).
+//
 // Home returns (off by default, home_probability = 0): every home_interval actions, with probability
 // home_probability, the next home_steps actions follow a noise-free straight path in joint space
 // from the last action to a_home; during it train() uses w = w_eff (w_dir = 1).
@@ -27,6 +32,7 @@
 #include <cstdint>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "lga/local_linear_map.hpp"
 #include "lga/random_stream.hpp"
@@ -83,6 +89,13 @@ class GoalBabbling {
   double train(const Eigen::Ref<const Vector>& x_hat, const Eigen::Ref<const Vector>& x_hat_prev,
                const Eigen::Ref<const Vector>& goal, const Eigen::Ref<const Vector>& goal_prev,
                const Eigen::Ref<const Vector>& a, const Eigen::Ref<const Vector>& a_prev);
+  // Replays rows of stored training pairs (N x latent_dim resp. N x action_dim each) `passes` times,
+  // each pass a Fisher-Yates order drawn from rng (`order` is scratch); returns the mean weight w.
+  // Leaves last_w_*, the counters, the noise process and the home-return state unchanged.
+  double replay(const Eigen::Ref<const RowMatrix>& x_hat, const Eigen::Ref<const RowMatrix>& x_hat_prev,
+                const Eigen::Ref<const RowMatrix>& goal, const Eigen::Ref<const RowMatrix>& goal_prev,
+                const Eigen::Ref<const RowMatrix>& a, const Eigen::Ref<const RowMatrix>& a_prev, Index passes,
+                RandomStream& rng, std::vector<Index>& order);
   // The weights alone (no state change): returns (w_dir, w_eff before clipping).
   static std::pair<double, double> weights(const Eigen::Ref<const Vector>& x_hat,
                                            const Eigen::Ref<const Vector>& x_hat_prev,
@@ -110,6 +123,15 @@ class GoalBabbling {
  private:
   void check(const Eigen::Ref<const Vector>& v, Index n, const char* name) const;
   void clip(Vector& a) const;
+  // w = w_dir * w_eff (w_dir = 1 on a home step), w_eff clipped to <= 1; the LLM step when w > 0.
+  // Returns (w, w_dir, w_eff after the clip, clipped?).
+  struct Step {
+    double w, w_dir, w_eff;
+    bool clipped;
+  };
+  using CRef = Eigen::Ref<const Vector>;
+  Step train_pair(const CRef& x_hat, const CRef& x_hat_prev, const CRef& goal, const CRef& goal_prev, const CRef& a,
+                  const CRef& a_prev, bool home_step);
 
   GoalBabblingParams p_;
   Vector home_, lower_, upper_;

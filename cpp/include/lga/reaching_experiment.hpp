@@ -16,7 +16,11 @@
 //   replay     (c_t, a_t, r_t) appended to a ring buffer of replay_size samples
 // After every epoch (epoch_samples samples), consolidation: the last min(stored, replay_size)
 // samples are replayed replay_passes times, each pass in a fresh random order (own RandomStream
-// "replay"), through the LGA update only (not goal babbling).
+// "replay"), through the LGA update only (not goal babbling). Optionally (gb_replay_passes > 0, off
+// by default: the spec's prototype found it destabilises f̂) g is consolidated as well: every stored
+// sample with its stored predecessor becomes a goal-babbling pair (f̂(a_t), f̂(a_{t−1}), ĥ(c_t),
+// ĥ(c_{t−1}), a_t, a_{t−1}) recomputed with the consolidated learners, replayed gb_replay_passes
+// times in random order through GoalBabbling::replay (same weights and clip as online).
 //
 // Every value of the spec is a named field of ReachingParams with the paper's (or the spec's)
 // default. The RNG streams (object, noise dims, babbling noise, replay, h^/f^ initialisation) are
@@ -81,6 +85,7 @@ struct ReachingParams {
   bool consolidation = true;
   Index replay_size = 10000;
   Index replay_passes = 10;
+  Index gb_replay_passes = 0;                       // consolidation of g as well (0 = off, the paper's)
 
   // Throws std::invalid_argument naming the offending field.
   void validate() const;
@@ -104,6 +109,7 @@ struct EpochRecord {
   std::vector<std::uint8_t> hand_contact;  // of a⁰_t with o_t
   std::vector<std::uint8_t> arm_contact;
   double replay_mse = 0.0;   // mean e² of the consolidation updates (0 without consolidation)
+  double gb_replay_weight = 0.0;  // mean w of the consolidation of g (0 when gb_replay_passes = 0)
   // model counts after the epoch
   Index models_h = 0, models_f = 0, models_ec = 0, models_ea = 0, models_g = 0;
   std::int64_t gb_clipped = 0;  // cumulative count of w_eff clips
@@ -143,6 +149,7 @@ class ReachingExperiment {
   void write(ByteWriter& w) const;
   void read(ByteReader& r);
   void consolidate(EpochRecord& rec);
+  void consolidate_babbling(EpochRecord& rec);
 
   ReachingParams p_;
   std::uint64_t seed_;
@@ -165,6 +172,7 @@ class ReachingExperiment {
   Index head_ = 0, stored_ = 0;
   std::vector<Index> order_;  // scratch of consolidation
   OnlineLGA::ReplayMemo memo_;  // scratch of consolidation: the replayed samples' neighbour sets
+  RowMatrix gb_x_, gb_xp_, gb_g_, gb_gp_, gb_a_, gb_ap_;  // scratch of the consolidation of g
 };
 
 // Derived seed of stream `stream` for experiment seed `seed` (splitmix64 of both).

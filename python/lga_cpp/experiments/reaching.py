@@ -80,6 +80,7 @@ class ReachingConfig:
     consolidation: bool = True
     replay_size: int = 10_000
     replay_passes: int = 10
+    gb_replay_passes: int = 0          # consolidate g as well (spec's alternative; 0 = off, the paper's)
 
     @property
     def n_epochs(self) -> int:
@@ -177,6 +178,17 @@ def _snapshot(exp, rec: dict) -> dict:
             "objects": rec["object"][::50].tolist(), "inverse_hands": rec["inverse_hand"][::50].tolist()}
 
 
+# Fields added to ReachingConfig after the first results.json / checkpoint format, with the value
+# every run of an older version used (a field is only ever added with the old behaviour as its
+# default): a results.json or checkpoint that lacks one is read with it.
+ADDED_FIELDS = {"gb_replay_passes": 0}
+
+
+def with_added_fields(config_dict: dict) -> dict:
+    """``config_dict`` of a results.json or checkpoint, with the fields it predates filled in."""
+    return {**ADDED_FIELDS, **config_dict}
+
+
 def _config_key(config: ReachingConfig) -> dict:
     d = asdict(config)
     d.pop("trials", None)  # a trial does not depend on how many others run
@@ -207,7 +219,7 @@ def run_trial(config: ReachingConfig, seed: int, checkpoint_dir: str | None = No
     if resume and checkpoint_dir:
         ck, rejected = latest_checkpoint(checkpoint_dir)
         if ck is not None:
-            if ck.meta.get("config") != _config_key(config) or ck.meta.get("seed") != seed:
+            if with_added_fields(ck.meta.get("config") or {}) != _config_key(config) or ck.meta.get("seed") != seed:
                 raise ValueError(f"checkpoint {ck.path} belongs to another configuration or seed; "
                                  "use another --out directory or drop --resume")
             exp = _core.ReachingExperiment.from_bytes(ck.state)

@@ -3,8 +3,10 @@ invocations, e.g. seeds 0-1 and 2-4) and the per-trial markdown table of a resul
 
 A trial is a function of its seed and config (and --resume continues bit-identically), so how the
 trials were split over invocations does not change them; the configs must be equal and the seeds
-distinct, else merge() raises ValueError naming the file. The timings of every input are kept
-under "runs".
+distinct, else merge() raises ValueError naming the file. A field that a results.json of an older
+version lacks (added later, such as gb_replay_passes) counts with the value that version ran with,
+the field's default (a field is only ever added with the old behaviour as its default). The timings
+of every input are kept under "runs".
 """
 
 from __future__ import annotations
@@ -16,11 +18,13 @@ __all__ = ["merge_results", "trial_table"]
 
 
 def merge_results(paths: list) -> dict:
-    from ..experiments.reaching import summarise_trial
+    from ..experiments.reaching import summarise_trial, with_added_fields
 
     if not paths:
         raise ValueError("merge_results needs at least one results.json")
     runs = [json.loads(Path(p).read_text()) for p in paths]
+    for r in runs:
+        r["config"] = with_added_fields(r["config"])
     config = dict(runs[0]["config"])
     config.pop("trials", None)
     trials, seeds, meta = [], set(), []
