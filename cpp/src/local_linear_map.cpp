@@ -556,6 +556,10 @@ void LocalLinearMap::step(const double* x, const double* u, double eta) {
 void LocalLinearMap::predict_into(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const {
   check_x(x, "x");
   require(y.size() == dout_, "LocalLinearMap: output must have length output_dim = ", dout_, ", got ", y.size());
+  predict_unchecked(x, y);
+}
+
+void LocalLinearMap::predict_unchecked(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const {
   gather(x.data());
   local_outputs(x.data());
   for (Index a = 0; a < dout_; ++a) y[a] = y_[a];
@@ -652,6 +656,10 @@ double LocalLinearMap::nearest_distance(const Eigen::Ref<const Vector>& x) const
 
 bool LocalLinearMap::ensure_model(const Eigen::Ref<const Vector>& x) {
   check_x(x, "x");
+  return ensure_model_unchecked(x);
+}
+
+bool LocalLinearMap::ensure_model_unchecked(const Eigen::Ref<const Vector>& x) {
   if (n_ > 0) {
     gather(x.data());
     // The nearest centre is among the candidates whenever it lies within r.
@@ -683,7 +691,12 @@ void LocalLinearMap::update(const Eigen::Ref<const Vector>& x, const Eigen::Ref<
           u.size());
   require_finite(u, "u");
   require_finite(eta, "eta");
-  ensure_model(x);
+  update_unchecked(x, u, eta);
+}
+
+void LocalLinearMap::update_unchecked(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& u,
+                                      double eta) {
+  ensure_model_unchecked(x);
   gather(x.data());
   step(x.data(), u.data(), eta);
 }

@@ -152,6 +152,13 @@ class LocalLinearMap {
   };
 
   void check_x(const Eigen::Ref<const Vector>& x, const char* name) const;
+  // The bodies of ensure_model, predict_into and update without their input checks. OnlineLGA
+  // checks (c, a, r) once per sample and then calls these on its own, already checked vectors
+  // (a replay step makes 12 such calls; the checks were ~4% of a consolidation).
+  friend class OnlineLGA;
+  bool ensure_model_unchecked(const Eigen::Ref<const Vector>& x);
+  void predict_unchecked(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const;
+  void update_unchecked(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& u, double eta);
   // Fill cand_/phi_ with the contributing models at x and their normalised weights.
   void gather(const double* x) const;
   void gather_all(const double* x, bool exact) const;
