@@ -216,11 +216,9 @@ double GoalBabbling::replay(const Eigen::Ref<const RowMatrix>& x_hat, const Eige
   shape(a_prev, p_.action_dim, "a_prev");
   require(passes >= 0, "GoalBabbling.replay: passes must be >= 0, got ", passes);
   if (m == 0 || passes == 0) return 0.0;
-  order.resize(m);
   double wsum = 0.0;
   for (Index pass = 0; pass < passes; ++pass) {
-    for (Index k = 0; k < m; ++k) order[k] = k;
-    for (Index k = m - 1; k > 0; --k) std::swap(order[k], order[rng.below(static_cast<std::uint64_t>(k + 1))]);
+    rng.permutation(order, m);
     for (Index k = 0; k < m; ++k) {
       const Index s = order[k];
       wsum += train_pair(x_hat.row(s).transpose(), x_hat_prev.row(s).transpose(), goal.row(s).transpose(),

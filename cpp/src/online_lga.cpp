@@ -182,12 +182,10 @@ double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<
   require_finite(R, "r");
   const Index m = C.rows();
   if (m == 0 || passes == 0) return 0.0;
-  order.resize(m);
   memo.reset(m);
   double sse = 0.0;
   for (Index pass = 0; pass < passes; ++pass) {
-    for (Index k = 0; k < m; ++k) order[k] = k;
-    for (Index k = m - 1; k > 0; --k) std::swap(order[k], order[rng.below(static_cast<std::uint64_t>(k + 1))]);
+    rng.permutation(order, m);
     for (Index k = 0; k < m; ++k) {
       const Index s = order[k];
       if (k + 1 < m) memo.prefetch(order[k + 1]);  // the next sample's memo entry, while this one runs

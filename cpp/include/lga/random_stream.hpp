@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace lga {
 
@@ -33,6 +35,14 @@ class RandomStream {
   // Uniform integer in [0, n) (n >= 1), unbiased (rejection).
   std::uint64_t below(std::uint64_t n);
   std::uint64_t raw() { return engine_(); }
+  // order = a uniformly random permutation of 0 .. m-1 (Fisher-Yates from the back, m - 1 draws of
+  // below()): the pass order of the consolidations (OnlineLGA::replay, GoalBabbling::replay).
+  template <class IndexT>
+  void permutation(std::vector<IndexT>& order, IndexT m) {
+    order.resize(static_cast<std::size_t>(m));
+    for (IndexT k = 0; k < m; ++k) order[k] = k;
+    for (IndexT k = m - 1; k > 0; --k) std::swap(order[k], order[below(static_cast<std::uint64_t>(k + 1))]);
+  }
 
   void save(ByteWriter& w) const;
   void load(ByteReader& r);
