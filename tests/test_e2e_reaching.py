@@ -52,11 +52,19 @@ def test_cli_writes_results_and_figures(tmp_path):
         assert b[:8] == b"\x89PNG\r\n\x1a\n" and len(b) > 5000, name
 
 
-def test_cli_rejects_bad_arguments(tmp_path):
+def test_cli_rejects_bad_arguments(tmp_path, capsys, monkeypatch):
+    # Bad input: one line "lga reach: error: ..." naming the argument, exit status 2, no traceback.
+    monkeypatch.delenv("LGA_TRACEBACK", raising=False)
+    assert main(["reach", "--samples", "0", "--out", str(tmp_path), "--quiet"]) == 2
+    assert "lga reach: error: samples must be a positive integer, got 0" in capsys.readouterr().err
+    assert main(["reach", "--set", "bogus=1", "--out", str(tmp_path), "--quiet"]) == 2
+    assert "lga reach: error: --set: unknown parameter 'bogus'" in capsys.readouterr().err
+    assert main(["reach", "--set", "gb_replay_passes=-1", "--out", str(tmp_path), "--quiet"]) == 2
+    assert "gb_replay_passes must be >= 0, got -1" in capsys.readouterr().err
+    # LGA_TRACEBACK=1 gives the exception itself (for debugging).
+    monkeypatch.setenv("LGA_TRACEBACK", "1")
     with pytest.raises(ValueError, match="samples must be a positive"):
         main(["reach", "--samples", "0", "--out", str(tmp_path), "--quiet"])
-    with pytest.raises(ValueError, match="unknown parameter 'bogus'"):
-        main(["reach", "--set", "bogus=1", "--out", str(tmp_path), "--quiet"])
 
 
 def test_sigkill_and_resume_is_identical_to_uninterrupted(tmp_path):

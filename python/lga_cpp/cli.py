@@ -40,9 +40,23 @@ def _driver_modules() -> list:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``lga ...``. Bad input (a ValueError, e.g. a parameter out of range or a malformed line of
+    a data file, or a missing/unreadable file) is reported as ``lga COMMAND: error: MESSAGE`` with
+    exit status 2, like argparse's own errors, instead of a traceback; ``LGA_TRACEBACK=1`` in the
+    environment re-raises it with the traceback. Other exceptions (bugs) keep their traceback."""
+    import os
+
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2
-    return int(args.func(args) or 0)
+    try:
+        return int(args.func(args) or 0)
+    except (ValueError, OSError) as exc:
+        if os.environ.get("LGA_TRACEBACK"):
+            raise
+        where = f"{exc.filename}: " if isinstance(exc, OSError) and exc.filename else ""
+        msg = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+        print(f"lga {args.command}: error: {where}{msg}", file=sys.stderr)
+        return 2

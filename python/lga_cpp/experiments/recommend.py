@@ -313,9 +313,5 @@ def _main(args) -> int:
         solvers=both(args.solver, ("exact", "paper")), gauges=both(args.gauge, ("ranking", "minimum-norm")),
         ridge=args.ridge, seed=args.seed, out=args.out, scheduler=args.scheduler, workers=args.workers,
         n_shards=args.shards, skip_malformed=args.skip_malformed, plot=not args.no_plot, quiet=args.quiet)
-    try:
-        run_recommend(config)
-    except (ValueError, OSError) as e:
-        print(f"lga recommend: error: {e}", file=sys.stderr)
-        return 2
+    run_recommend(config)  # bad input -> "lga recommend: error: ..." and exit 2 (lga_cpp.cli.main)
     return 0
