@@ -243,9 +243,9 @@ void ReachingExperiment::consolidate(EpochRecord& rec) {
   // memo reuses every sample's neighbour sets from its second visit on (bit-identical: no model is
   // inserted during the replay, every sample was trained on before).
   const Index m = stored_;
-  if (m == 0 || p_.replay_passes == 0) return;
-  rec.replay_mse = lga_.replay(buf_c_.topRows(m), buf_a_.topRows(m), buf_r_.head(m), p_.replay_passes, replay_rng_,
-                               memo_, order_);
+  if (m > 0 && p_.replay_passes > 0)
+    rec.replay_mse = lga_.replay(buf_c_.topRows(m), buf_a_.topRows(m), buf_r_.head(m), p_.replay_passes,
+                                 replay_rng_, memo_, order_);
   if (p_.gb_replay_passes > 0) consolidate_babbling(rec);
 }
 

@@ -162,6 +162,18 @@ TEST(ReachingExperiment, ConsolidationOfGoalBabblingTrainsOnlyG) {
   const EpochRecord ra = on.run_epoch(), rd = d.run_epoch();
   EXPECT_EQ(ra.gb_replay_weight, rd.gb_replay_weight);
   EXPECT_TRUE(on == d);
+  // Without the LGA's replay passes g is still consolidated (the two counts are independent).
+  ReachingParams only_g = p;
+  only_g.replay_passes = 0;
+  ReachingParams none = only_g;
+  none.gb_replay_passes = 0;
+  ReachingExperiment g_only(only_g, 9), neither(none, 9);
+  const EpochRecord r_g = g_only.run_epoch();
+  neither.run_epoch();
+  EXPECT_EQ(r_g.replay_mse, 0.0);
+  EXPECT_GT(r_g.gb_replay_weight, 0.0);
+  EXPECT_EQ(g_only.lga().to_bytes(), neither.lga().to_bytes());
+  EXPECT_FALSE(g_only.babbling().model() == neither.babbling().model());
   p.gb_replay_passes = -1;
   EXPECT_THROW(ReachingExperiment(p, 0), std::invalid_argument);
 }

@@ -85,7 +85,7 @@ struct ReachingParams {
   bool consolidation = true;
   Index replay_size = 10000;
   Index replay_passes = 10;
-  Index gb_replay_passes = 0;                       // consolidation of g as well (0 = off, the paper's)
+  Index gb_replay_passes = 0;  // consolidation of g as well (0 = off, the paper's); with consolidation on, independent of replay_passes
 
   // Throws std::invalid_argument naming the offending field.
   void validate() const;
