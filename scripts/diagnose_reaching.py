@@ -22,19 +22,17 @@ from pathlib import Path
 
 import numpy as np
 
-from lga_cpp import _core
-from lga_cpp.reaching.checkpoint import latest_checkpoint
+from lga_cpp.reaching.diagnostics import continue_trial
 from lga_cpp.reaching.metrics import contact_by_sector, linear_fit_nrmse, linear_fit_residuals, object_sectors
 
 
 def diagnose(trial_dir: Path, epochs: int):
     """Print the tables of one trial; returns its sector rows with the residuals (or None)."""
-    ck, rejected = latest_checkpoint(trial_dir)
-    if ck is None:
-        print(f"{trial_dir}: no valid checkpoint ({rejected})")
+    try:
+        exp, recs, ck = continue_trial(trial_dir, epochs)
+    except ValueError as exc:  # no valid checkpoint: say so, go on with the other trials
+        print(exc)
         return None
-    exp = _core.ReachingExperiment.from_bytes(ck.state)
-    recs = [exp.run_epoch() for _ in range(epochs)]
     cat = lambda k: np.concatenate([r[k] for r in recs])  # noqa: E731
     o, hc, ih, c, goal = cat("object"), cat("hand_contact"), cat("inverse_hand"), cat("context"), cat("goal")
     outcome, hand = cat("outcome"), cat("hand")

@@ -21,19 +21,14 @@ from pathlib import Path
 
 import numpy as np
 
-from lga_cpp import PlanarArm, _core
-from lga_cpp.reaching.checkpoint import latest_checkpoint
+from lga_cpp.reaching.diagnostics import continue_trial, evenly_spaced, random_postures
 from lga_cpp.reaching.metrics import object_sectors
 
 N_SECTORS = 6
 
 
 def consistency(trial_dir: Path, pool_q: np.ndarray, pool_hand: np.ndarray, per_sector: int) -> tuple:
-    ck, rejected = latest_checkpoint(trial_dir)
-    if ck is None:
-        raise SystemExit(f"{trial_dir}: no valid checkpoint ({rejected})")
-    exp = _core.ReachingExperiment.from_bytes(ck.state)
-    rec = exp.run_epoch()
+    exp, (rec,), ck = continue_trial(trial_dir)
     goal, o = rec["goal"], rec["object"]
     x_inv = exp.lga.outcomes(rec["inverse_action"])  # f̂(g(ĥ(c)))
     x_pool = exp.lga.outcomes(pool_q)                 # f̂(a) over the pool
@@ -44,7 +39,7 @@ def consistency(trial_dir: Path, pool_q: np.ndarray, pool_hand: np.ndarray, per_
         members = np.flatnonzero(sector == k)
         if len(members) == 0:
             continue
-        idx = members[np.linspace(0, len(members) - 1, min(per_sector, len(members))).astype(int)]
+        idx = evenly_spaced(members, per_sector)
         d_true, d_any = [], []
         for i in idx:
             dist = np.linalg.norm(x_pool - goal[i], axis=1)
@@ -65,17 +60,17 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.per_sector < 1 or args.pool < 1:
         ap.error("--per-sector and --pool must be >= 1")
-    arm = PlanarArm()
-    rng = np.random.default_rng(0)
-    pool_q = rng.uniform(arm.lower, arm.upper, (args.pool, 3))
-    pool_hand = np.asarray(arm.hand(pool_q))
+    pool_q, pool_hand = random_postures(args.pool)
     width = 180 // N_SECTORS
     for out in args.out:
         trials = sorted((out / "checkpoints").glob("seed-*"))
         if not trials:
             raise SystemExit(f"{out}: no checkpoints/seed-*/ (run lga reach with --checkpoint-every)")
         for trial in trials:
-            epoch, spread, rows = consistency(trial, pool_q, pool_hand, args.per_sector)
+            try:
+                epoch, spread, rows = consistency(trial, pool_q, pool_hand, args.per_sector)
+            except ValueError as exc:  # no valid checkpoint
+                raise SystemExit(str(exc)) from None
             print(f"{trial.name}: epoch {epoch + 1}, latent spread {spread:.3f}")
             print("   object angle  contexts  hand contact   d_inv  d_true   d_any")
             for r in rows:

@@ -15,9 +15,8 @@ import json
 import sys
 from pathlib import Path
 
-from lga_cpp import _core
 from lga_cpp.reaching.checkpoint import latest_checkpoint
-from lga_cpp.reaching.diagnostics import plot_goal_map, plot_model_counts, plot_reward_landscape
+from lga_cpp.reaching.diagnostics import continue_trial, plot_goal_map, plot_model_counts, plot_reward_landscape
 
 
 def main(argv=None) -> int:
@@ -29,11 +28,10 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     fig_dir = args.fig_dir or args.out
     fig_dir.mkdir(parents=True, exist_ok=True)
-    ck, rejected = latest_checkpoint(args.out / "checkpoints" / f"seed-{args.seed}")
-    if ck is None:
-        raise SystemExit(f"{args.out}: no valid checkpoint of seed {args.seed} ({rejected or 'none written'})")
-    exp = _core.ReachingExperiment.from_bytes(ck.state)
-    rec = exp.run_epoch()
+    try:
+        exp, (rec,), _ = continue_trial(args.out / "checkpoints" / f"seed-{args.seed}")
+    except ValueError as exc:  # no valid checkpoint
+        raise SystemExit(str(exc)) from None
     tag = f"seed {args.seed}, epoch {rec['epoch']}"
     paths = [plot_reward_landscape(rec, fig_dir / f"fig_reward_landscape_seed-{args.seed}.png",
                                    exp.params.reward_normaliser, exp.params.saliency_sigma,

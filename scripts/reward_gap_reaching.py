@@ -17,19 +17,15 @@ from pathlib import Path
 
 import numpy as np
 
-from lga_cpp import PlanarArm, SaliencyReward, _core
-from lga_cpp.reaching.checkpoint import latest_checkpoint
+from lga_cpp import SaliencyReward
+from lga_cpp.reaching.diagnostics import continue_trial, evenly_spaced, random_postures
 from lga_cpp.reaching.metrics import object_sectors
 
 N_SECTORS = 6
 
 
 def reward_gap(trial_dir: Path, pool_q: np.ndarray, pool_hand: np.ndarray, per_sector: int) -> list[dict]:
-    ck, rejected = latest_checkpoint(trial_dir)
-    if ck is None:
-        raise SystemExit(f"{trial_dir}: no valid checkpoint ({rejected})")
-    exp = _core.ReachingExperiment.from_bytes(ck.state)
-    rec = exp.run_epoch()
+    exp, (rec,), _ = continue_trial(trial_dir)
     sal = SaliencyReward(normaliser=exp.params.reward_normaliser, sigma=exp.params.saliency_sigma)
     o, q0 = rec["object"], rec["inverse_action"]
     hc, ac = rec["hand_contact"] > 0, rec["arm_contact"] > 0
@@ -39,7 +35,7 @@ def reward_gap(trial_dir: Path, pool_q: np.ndarray, pool_hand: np.ndarray, per_s
         members = np.flatnonzero(sector == k)
         if len(members) == 0:
             continue
-        idx = members[np.linspace(0, len(members) - 1, min(per_sector, len(members))).astype(int)]
+        idx = evenly_spaced(members, per_sector)
         r_reach = sal.rewards(q0[idx], o[idx])
         best = np.full(len(idx), np.nan)
         for j, i in enumerate(idx):
@@ -57,14 +53,14 @@ def main(argv=None) -> int:
     ap.add_argument("--per-sector", type=int, default=40, help="reaches per sector (evenly spaced in the epoch)")
     ap.add_argument("--pool", type=int, default=200_000, help="random postures to search for hand-on-object")
     args = ap.parse_args(argv)
-    arm = PlanarArm()
-    rng = np.random.default_rng(0)
-    pool_q = rng.uniform(arm.lower, arm.upper, (args.pool, 3))
-    pool_hand = np.asarray(arm.hand(pool_q))
+    pool_q, pool_hand = random_postures(args.pool)
     width = 180 // N_SECTORS
     for out in args.out:
         for trial in sorted((out / "checkpoints").glob("seed-*")):
-            rows = reward_gap(trial, pool_q, pool_hand, args.per_sector)
+            try:
+                rows = reward_gap(trial, pool_q, pool_hand, args.per_sector)
+            except ValueError as exc:  # no valid checkpoint
+                raise SystemExit(str(exc)) from None
             print(f"{trial.name}: reward of the noise-free reach and the best hand-on-object reward minus it")
             print("   object angle   reaches  hand contact  arm only  reward(reach)  best - reward(reach)")
             for r in rows:

@@ -12,7 +12,9 @@ reward landscape, of ĥ against o, of the model counts").
   mean and min–max band over trials.
 
 The functions take a ``ReachingExperiment`` and an epoch record (``run_epoch()``'s dict), or a
-results dict; ``scripts/plot_reaching_diagnostics.py`` draws them from a run's checkpoints.
+results dict; ``scripts/plot_reaching_diagnostics.py`` draws them from a run's checkpoints. The
+probes of ``scripts/`` share :func:`continue_trial` (one more epoch from a trial's newest
+checkpoint), :func:`random_postures` (the posture pool) and :func:`evenly_spaced`.
 """
 
 from __future__ import annotations
@@ -21,12 +23,43 @@ from pathlib import Path
 
 import numpy as np
 
-from .figures import _pyplot
+from .figures import _pyplot, _save
 from .metrics import _affine_fit, object_sectors
 
-__all__ = ["reward_landscape", "pick_contexts", "plot_reward_landscape", "plot_goal_map", "plot_model_counts"]
+__all__ = ["continue_trial", "random_postures", "evenly_spaced", "reward_landscape", "pick_contexts",
+           "plot_reward_landscape", "plot_goal_map", "plot_model_counts"]
 
 LEARNERS = ("h", "f", "ec", "ea", "g")
+
+
+def continue_trial(trial_dir, epochs: int = 1) -> tuple:
+    """The experiment of a trial directory (``OUT/checkpoints/seed-S`` of ``lga reach
+    --checkpoint-every K``) continued from its newest valid checkpoint for ``epochs`` epochs, nothing
+    written back: returns (experiment, [epoch records], checkpoint). Raises ValueError naming the
+    directory if it holds no valid checkpoint."""
+    from .. import _core
+    from .checkpoint import latest_checkpoint
+
+    ck, rejected = latest_checkpoint(trial_dir)
+    if ck is None:
+        raise ValueError(f"{trial_dir}: no valid checkpoint ({rejected or 'none written'})")
+    exp = _core.ReachingExperiment.from_bytes(ck.state)
+    return exp, [exp.run_epoch() for _ in range(epochs)], ck
+
+
+def random_postures(n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` postures uniform in the arm's joint limits (seeded) and their hand positions: (Q, H)."""
+    from .. import PlanarArm
+
+    arm = PlanarArm()
+    Q = np.random.default_rng(seed).uniform(arm.lower, arm.upper, (n, 3))
+    return Q, np.asarray(arm.hand(Q))
+
+
+def evenly_spaced(indices, k: int) -> np.ndarray:
+    """At most ``k`` of ``indices``, evenly spaced from the first to the last."""
+    indices = np.asarray(indices)
+    return indices[np.linspace(0, len(indices) - 1, min(k, len(indices))).astype(int)]
 
 
 def reward_landscape(objects, reward_normaliser: float, saliency_sigma: float = 10.0, n_postures: int = 100_000,
@@ -35,16 +68,13 @@ def reward_landscape(objects, reward_normaliser: float, saliency_sigma: float = 
     the joint limits, seeded) whose hand lies in each cell of a ``grid``×``grid`` partition of
     [−1, 1]²: returns (L, edges) with L of shape (K, grid, grid) — row i = y cell from the top, as in
     the image; NaN where no posture put its hand — and the cell edges."""
-    from .. import PlanarArm, SaliencyReward
+    from .. import SaliencyReward
 
     objects = np.asarray(objects, dtype=float).reshape(-1, 2)
     if n_postures < 1 or grid < 2:
         raise ValueError(f"n_postures must be >= 1 and grid >= 2, got {n_postures} and {grid}")
-    arm = PlanarArm()
     sal = SaliencyReward(normaliser=reward_normaliser, sigma=saliency_sigma)
-    rng = np.random.default_rng(seed)
-    Q = rng.uniform(arm.lower, arm.upper, (n_postures, 3))
-    H = np.asarray(arm.hand(Q))
+    Q, H = random_postures(n_postures, seed)
     edges = np.linspace(-1.0, 1.0, grid + 1)
     col = np.clip(np.searchsorted(edges, H[:, 0], side="right") - 1, 0, grid - 1)
     row = np.clip(grid - np.searchsorted(edges, H[:, 1], side="right"), 0, grid - 1)
@@ -98,12 +128,7 @@ def plot_reward_landscape(record: dict, path, reward_normaliser: float, saliency
         ax.set_ylabel("hand y")
         ax.legend(loc="lower left", fontsize=7, facecolor="0.35", labelcolor="w", framealpha=0.85)
         fig.colorbar(im, ax=ax, shrink=0.8, label="best reward with the hand in the cell")
-    if title:
-        fig.suptitle(title)
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path, title)
 
 
 def plot_goal_map(record: dict, path, every: int = 5, title: str = "") -> Path:
@@ -136,12 +161,7 @@ def plot_goal_map(record: dict, path, every: int = 5, title: str = "") -> Path:
         ax.set_ylim(-0.15, 1.0)
         ax.grid(alpha=0.3)
         ax.legend(loc="lower left", fontsize=7)
-    if title:
-        fig.suptitle(title)
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path, title)
 
 
 def plot_model_counts(data: dict, path) -> Path:
@@ -163,7 +183,4 @@ def plot_model_counts(data: dict, path) -> Path:
     ax.grid(alpha=0.3, which="both")
     ax.legend(loc="best", fontsize=8)
     ax.set_title(f"model counts, {len(trials)} trial(s): mean and min–max band")
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)

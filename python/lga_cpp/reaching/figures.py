@@ -27,6 +27,16 @@ def _pyplot():
     return plt
 
 
+def _save(fig, path, title: str = "", dpi: int = 110) -> Path:
+    """Give ``fig`` its title (if any), write it to ``path`` and close it."""
+    if title:
+        fig.suptitle(title)
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    _pyplot().close(fig)
+    return path
+
+
 def _series(trials: list, key: str) -> tuple[np.ndarray, np.ndarray]:
     n = min(len(t["epochs"]) for t in trials)
     x = np.array([e["epoch"] for e in trials[0]["epochs"][:n]])
@@ -57,11 +67,7 @@ def plot_curves(data: dict, path) -> Path:
         ax.legend(loc="best", fontsize=8)
     axes[0].set_ylabel("NRMSE")
     axes[2].set_ylabel("rate")
-    fig.suptitle(f"LGA reaching: {len(trials)} trial(s), mean and min–max band")
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path, f"LGA reaching: {len(trials)} trial(s), mean and min–max band")
 
 
 def plot_arm_snapshots(data: dict, out, config=None) -> dict:
