@@ -1,6 +1,17 @@
 # lga_cpp: C++17 core (Eigen 3.4, OpenCV 4.6 from Debian), pybind11 module, C++ tests.
 cmake_minimum_required(VERSION 3.18)
-project(lga_cpp VERSION 0.1.0 LANGUAGES CXX)
+# One version source: the package metadata (pyproject.toml). scikit-build-core passes it as
+# SKBUILD_PROJECT_VERSION; a plain CMake build (the C++ tests) reads it from the file.
+if(DEFINED SKBUILD_PROJECT_VERSION)
+  set(LGA_PROJECT_VERSION ${SKBUILD_PROJECT_VERSION})
+else()
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml _lga_version_line REGEX "^version = \"[0-9.]+\"")
+  string(REGEX REPLACE "^version = \"([0-9.]+)\"" "\\1" LGA_PROJECT_VERSION "${_lga_version_line}")
+  if(NOT LGA_PROJECT_VERSION)
+    message(FATAL_ERROR "no 'version = \"X.Y.Z\"' line in pyproject.toml")
+  endif()
+endif()
+project(lga_cpp VERSION ${LGA_PROJECT_VERSION} LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -44,7 +44,7 @@ def make_r6b_like(n_events=R6B_EVENTS, n_user_features=116, n_articles=49, activ
         top.sort(axis=1)
         rows = np.concatenate([np.zeros((e - s, 1), np.int64), top], axis=1)
         mask = np.concatenate([np.ones((e - s, 1), bool), keep], axis=1)
-        indices[indptr[s]:indptr[e]] = rows[mask]
+        indices[indptr[s] : indptr[e]] = rows[mask]
     contexts = sp.csr_matrix((np.ones(len(indices)), indices, indptr), shape=(n_events, p))
     actions = rng.integers(0, n_articles, n_events)
     # clicks: a hidden bilinear preference plus noise
@@ -64,8 +64,8 @@ def numpy_design(contexts, actions, n_actions):
     col_of[iu, ju] = np.arange(len(iu))
     rows, cols, vals = [], [], []
     for e in range(N):
-        nz = phi.indices[phi.indptr[e]:phi.indptr[e + 1]]
-        v = phi.data[phi.indptr[e]:phi.indptr[e + 1]]
+        nz = phi.indices[phi.indptr[e] : phi.indptr[e + 1]]
+        v = phi.data[phi.indptr[e] : phi.indptr[e + 1]]
         a, b = np.triu_indices(len(nz))
         rows.append(np.full(len(a), e))
         cols.append(col_of[nz[a], nz[b]])
@@ -73,8 +73,15 @@ def numpy_design(contexts, actions, n_actions):
     return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(N, len(iu)))
 
 
-def run(n_events=R6B_EVENTS, numpy_events=20_000, numpy_solve_size=3000, full_numpy_solve=False, n_threads=0,
-        seed=0, paper_probe_epochs=5):
+def run(
+    n_events=R6B_EVENTS,
+    numpy_events=20_000,
+    numpy_solve_size=3000,
+    full_numpy_solve=False,
+    n_threads=0,
+    seed=0,
+    paper_probe_epochs=5,
+):
     """Times lga_cpp and the plain NumPy/SciPy pipeline; returns a dict of figures (seconds, MB, ratios)."""
     import scipy.linalg as sla
 
@@ -136,7 +143,8 @@ def run(n_events=R6B_EVENTS, numpy_events=20_000, numpy_solve_size=3000, full_nu
     out["ratio_solve"] = out["numpy_solve_s"] / out["lga_solve_s"]
     out["ratio_total"] = out["numpy_total_s"] / out["lga_total_s"]
     out["ratio_total_cpu"] = (out["numpy_accumulate_cpu_s"] + out["numpy_solve_cpu_s"]) / (
-        out["lga_accumulate_cpu_s"] + out["lga_solve_cpu_s"])
+        out["lga_accumulate_cpu_s"] + out["lga_solve_cpu_s"]
+    )
     out["load_average_1min"] = os.getloadavg()[0]
     del q
     return out
@@ -147,5 +155,7 @@ if __name__ == "__main__":
     res = run(n)
     for k, v in res.items():
         print(f"{k:>22}: {v:.4g}" if isinstance(v, float) else f"{k:>22}: {v}")
-    print(f"statistics + exact solve: {res['lga_total_s']:.1f} s (target < 60 s); "
-          f"NumPy/SciPy pipeline scaled: {res['numpy_total_s']:.1f} s; ratio {res['ratio_total']:.1f}x (target >= 20x)")
+    print(
+        f"statistics + exact solve: {res['lga_total_s']:.1f} s (target < 60 s); "
+        f"NumPy/SciPy pipeline scaled: {res['numpy_total_s']:.1f} s; ratio {res['ratio_total']:.1f}x (target >= 20x)"
+    )

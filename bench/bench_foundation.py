@@ -18,7 +18,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import bench_batch  # noqa: E402
+import bench_batch
 
 
 def run(n_events: int = bench_batch.R6B_EVENTS, max_components: int = 20, seed: int = 0) -> dict:
@@ -54,16 +54,26 @@ def run(n_events: int = bench_batch.R6B_EVENTS, max_components: int = 20, seed: 
 def main() -> None:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else bench_batch.R6B_EVENTS
     res = run(n)
-    print(f"events {res['n_events']:,}, {res['nnz_per_event']:.1f} active features/event, "
-          f"{res['n_parameters']:,} parameters (load average {res['load_average_1min']:.1f})")
-    print(f"  statistics    {res['lga_accumulate_s']:8.2f} s   NumPy/SciPy (scaled) {res['numpy_accumulate_s']:9.1f} s"
-          f"   ratio {res['ratio_accumulate']:7.1f}x")
-    print(f"  exact solve   {res['lga_solve_s']:8.2f} s   NumPy/SciPy (scaled) {res['numpy_solve_s']:9.1f} s"
-          f"   ratio {res['ratio_solve']:7.1f}x")
-    print(f"  LGA n=0..20   {res['lga_all_n_s']:8.2f} s   (per n: max {max(res['lga_per_n_s']):.3f} s; "
-          f"not converged: {res['lga_not_converged']})")
-    print(f"  total         {res['pipeline_total_s']:8.2f} s   (target <= 60 s on 2 cores)   "
-          f"ratio vs NumPy/SciPy {res['pipeline_ratio_vs_numpy']:.1f}x (target >= 20x)")
+    print(
+        f"events {res['n_events']:,}, {res['nnz_per_event']:.1f} active features/event, "
+        f"{res['n_parameters']:,} parameters (load average {res['load_average_1min']:.1f})"
+    )
+    print(
+        f"  statistics    {res['lga_accumulate_s']:8.2f} s   NumPy/SciPy (scaled) {res['numpy_accumulate_s']:9.1f} s"
+        f"   ratio {res['ratio_accumulate']:7.1f}x"
+    )
+    print(
+        f"  exact solve   {res['lga_solve_s']:8.2f} s   NumPy/SciPy (scaled) {res['numpy_solve_s']:9.1f} s"
+        f"   ratio {res['ratio_solve']:7.1f}x"
+    )
+    print(
+        f"  LGA n=0..20   {res['lga_all_n_s']:8.2f} s   (per n: max {max(res['lga_per_n_s']):.3f} s; "
+        f"not converged: {res['lga_not_converged']})"
+    )
+    print(
+        f"  total         {res['pipeline_total_s']:8.2f} s   (target <= 60 s on 2 cores)   "
+        f"ratio vs NumPy/SciPy {res['pipeline_ratio_vs_numpy']:.1f}x (target >= 20x)"
+    )
     print(f"  peak memory   {res['peak_rss_mb']:8.0f} MB")
 
 

@@ -11,7 +11,6 @@ the times and the ratios. Target: all n ≤ 20 together in a few seconds.
 from __future__ import annotations
 
 import time
-
 import warnings
 
 import numpy as np
@@ -135,19 +134,27 @@ def run(seed: int = 0, n_max: int = N_MAX, paper_n_max: int = 3, verbose: bool =
     }
     if verbose:
         print(f"LGA on K of R6B size (p'={p}, m'={M_ACTION}); times are the best of 3 fits")
-        print(f"{'n':>3} {'wall [ms]':>10} {'cpu [ms]':>9} {'iters':>6} {'starts':>6} {'E':>12} "
-              f"{'scipy wall':>11} {'scipy cpu':>10} {'E scipy':>12}")
+        print(
+            f"{'n':>3} {'wall [ms]':>10} {'cpu [ms]':>9} {'iters':>6} {'starts':>6} {'E':>12} "
+            f"{'scipy wall':>11} {'scipy cpu':>10} {'E scipy':>12}"
+        )
         for n in range(n_max + 1):
-            print(f"{n:>3} {1e3 * per_n[n]:>10.2f} {1e3 * cpu_n[n]:>9.2f} {iters[n]:>6} {starts[n]:>6} "
-                  f"{objective[n]:>12.6g} {1e3 * per_n_peer[n]:>11.2f} {1e3 * cpu_peer[n]:>10.2f} "
-                  f"{peer_objective[n]:>12.6g}")
-        print(f"all n <= {n_max}: lga_cpp wall {total:.3f} s (cpu {cpu_total:.3f} s), scipy peer wall "
-              f"{total_peer:.3f} s (cpu {cpu_total_peer:.3f} s); ratio scipy/lga_cpp wall "
-              f"{total_peer / total:.1f}, cpu {cpu_total_peer / cpu_total:.1f}")
+            print(
+                f"{n:>3} {1e3 * per_n[n]:>10.2f} {1e3 * cpu_n[n]:>9.2f} {iters[n]:>6} {starts[n]:>6} "
+                f"{objective[n]:>12.6g} {1e3 * per_n_peer[n]:>11.2f} {1e3 * cpu_peer[n]:>10.2f} "
+                f"{peer_objective[n]:>12.6g}"
+            )
+        print(
+            f"all n <= {n_max}: lga_cpp wall {total:.3f} s (cpu {cpu_total:.3f} s), scipy peer wall "
+            f"{total_peer:.3f} s (cpu {cpu_total_peer:.3f} s); ratio scipy/lga_cpp wall "
+            f"{total_peer / total:.1f}, cpu {cpu_total_peer / cpu_total:.1f}"
+        )
         for n, r in paper.items():
-            print(f"paper solver n={n}: {r['seconds']:.3f} s, {r['n_iter']} iterations, converged={r['converged']}, "
-                  f"E={r['objective']:.8g} vs lbfgs E={r['lbfgs_objective']:.8g} in {1e3 * r['lbfgs_seconds']:.2f} ms "
-                  f"(ratio {r['seconds'] / r['lbfgs_seconds']:.0f})")
+            print(
+                f"paper solver n={n}: {r['seconds']:.3f} s, {r['n_iter']} iterations, converged={r['converged']}, "
+                f"E={r['objective']:.8g} vs lbfgs E={r['lbfgs_objective']:.8g} in {1e3 * r['lbfgs_seconds']:.2f} ms "
+                f"(ratio {r['seconds'] / r['lbfgs_seconds']:.0f})"
+            )
     return out
 
 

@@ -17,9 +17,9 @@ import time
 import numpy as np
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from bench_online_lga import stream  # noqa: E402
+from bench_online_lga import stream
 
-from lga_cpp import OnlineLGA  # noqa: E402
+from lga_cpp import OnlineLGA
 
 MODES = ["auto", "occupied_cells", "neighbour_cells", "brute"]
 
@@ -33,7 +33,9 @@ def main() -> None:
     C, A, R = stream(args.grow, rng)
     m = OnlineLGA(seed=args.seed)
     m.update_many(C, A, R)
-    print(f"{'map':4s} {'dim':>5s} {'models':>7s} {'cells':>6s} {'contrib':>8s} " + " ".join(f"{k:>16s}" for k in MODES))
+    print(
+        f"{'map':4s} {'dim':>5s} {'models':>7s} {'cells':>6s} {'contrib':>8s} " + " ".join(f"{k:>16s}" for k in MODES)
+    )
     for name, lm in (("h", m.h), ("f", m.f), ("ec", m.ec), ("ea", m.ea)):
         X = np.ascontiguousarray((C if lm.input_dim == 6 else A)[-5000:])
         us = {}
@@ -44,7 +46,9 @@ def main() -> None:
             us[mode] = (time.process_time() - t) / len(X) * 1e6
         contrib = np.mean([len(lm.neighbours(x)) for x in X[:300]])
         cells = " ".join(f"{us[k]:7.2f}us ({us[k] / us['brute']:5.2f})" for k in MODES)
-        print(f"{name:4s} {lm.input_dim:>2d}->{lm.output_dim:<2d} {lm.n_models:7d} {lm.n_cells:6d} {contrib:8.1f} {cells}")
+        print(
+            f"{name:4s} {lm.input_dim:>2d}->{lm.output_dim:<2d} {lm.n_models:7d} {lm.n_cells:6d} {contrib:8.1f} {cells}"
+        )
 
 
 if __name__ == "__main__":

@@ -145,8 +145,10 @@ def main() -> None:
     for k, v in results.items():
         print(f"  {k:22s} {v:9.2f} us   ratio to auto {v / base:7.2f}")
     memo = results["replay() with memo"]
-    print(f"full trial estimate (1e6 online + 1e8 replay updates): {(1e6 * grow_us + 1e8 * memo) / 1e6 / 60:.1f} min "
-          f"with replay(), {(1e6 * grow_us + 1e8 * base) / 1e6 / 60:.1f} min with plain updates")
+    print(
+        f"full trial estimate (1e6 online + 1e8 replay updates): {(1e6 * grow_us + 1e8 * memo) / 1e6 / 60:.1f} min "
+        f"with replay(), {(1e6 * grow_us + 1e8 * base) / 1e6 / 60:.1f} min with plain updates"
+    )
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ import time
 import numpy as np
 
 from lga_cpp import R6BReader
-from lga_cpp.simulator import simulate_r6b
+from lga_cpp.recommend.simulator import simulate_r6b
 
 
 def python_parse(path: str, max_lines: int) -> int:
@@ -70,15 +70,19 @@ def main() -> None:
         t0 = time.perf_counter()
         simulate_r6b(gz, n_events=args.events, seed=args.seed)
         t_sim_gz = time.perf_counter() - t0
-        print(f"simulate_r6b {args.events} events: plain {t_sim:.1f} s ({os.path.getsize(plain) / 1e6:.0f} MB), "
-              f"gz {t_sim_gz:.1f} s ({os.path.getsize(gz) / 1e6:.0f} MB)")
+        print(
+            f"simulate_r6b {args.events} events: plain {t_sim:.1f} s ({os.path.getsize(plain) / 1e6:.0f} MB), "
+            f"gz {t_sim_gz:.1f} s ({os.path.getsize(gz) / 1e6:.0f} MB)"
+        )
         rate_p, n, tp = cpp_rate(plain)
         rate_g, _, tg = cpp_rate(gz)
         t0 = time.perf_counter()
         m = python_parse(plain, args.py_lines)
         rate_py = m / (time.perf_counter() - t0)
-        print(f"C++ reader, plain : {rate_p / 1e6:6.2f} M lines/s ({n} lines in {tp:.2f} s)  target >= 1.00: "
-              f"{'met' if rate_p >= 1e6 else 'MISSED'}")
+        print(
+            f"C++ reader, plain : {rate_p / 1e6:6.2f} M lines/s ({n} lines in {tp:.2f} s)  target >= 1.00: "
+            f"{'met' if rate_p >= 1e6 else 'MISSED'}"
+        )
         print(f"C++ reader, gzip  : {rate_g / 1e6:6.2f} M lines/s ({n} lines in {tg:.2f} s)")
         print(f"Python str.split  : {rate_py / 1e6:6.2f} M lines/s ({m} lines)")
         print(f"ratio C++/Python  : plain {rate_p / rate_py:.1f}x, gzip {rate_g / rate_py:.1f}x")

@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 import lga_cpp
-from lga_cpp.experiments.reaching import ReachingConfig, make_params
+from lga_cpp.reaching.config import ReachingConfig, make_params
 
 
 def python_online(exp_like, lga, gb, n, seed):
@@ -70,7 +70,7 @@ def main() -> None:
     # C++ epoch (online + consolidation)
     lga0, gb0 = exp.lga, exp.babbling
     t = time.process_time()
-    rec = exp.run_epoch()
+    exp.run_epoch()
     t_epoch = time.process_time() - t
     # Peer 1: the online samples from Python on copies of the learners.
     lga, gb = copy.copy(lga0), copy.copy(gb0)
@@ -98,16 +98,17 @@ def main() -> None:
     us_replay = t_py_replay / n_replay * 1e6
     t_cpp_online = max(t_epoch - us_replay * 1e-6 * n_replay, 1e-9)
     print(f"after {args.warmup} epochs: models {counts}")
-    print(f"C++ epoch (1,000 samples + {n_replay:,} replay updates): {t_epoch:.3f} s CPU "
-          f"(first epoch {t_first:.3f} s)")
+    print(f"C++ epoch (1,000 samples + {n_replay:,} replay updates): {t_epoch:.3f} s CPU (first epoch {t_first:.3f} s)")
     print(f"  replay update (OnlineLGA.update_many peer):  {us_replay:8.2f} us/update")
     print(f"  C++ online sample (epoch minus replay):       {t_cpp_online / n * 1e6:8.2f} us/sample")
     print(f"  Python-driven online sample (peer):           {t_py_online / n * 1e6:8.2f} us/sample")
     print(f"  ratio Python-driven / C++ loop per sample:    {t_py_online / t_cpp_online:8.2f}x")
     print(f"  ratio C++ epoch / (Python online + update_many replay): {t_epoch / (t_py_online + t_py_replay):.2f}")
     proj = 1000 * t_epoch * 5 / 2
-    print(f"projection, 5 x 10^6 samples on 2 cores at this s/epoch: {proj / 60:.1f} min "
-          f"(target <= 15 min; grows with the model counts)")
+    print(
+        f"projection, 5 x 10^6 samples on 2 cores at this s/epoch: {proj / 60:.1f} min "
+        f"(target <= 15 min; grows with the model counts)"
+    )
 
 
 if __name__ == "__main__":

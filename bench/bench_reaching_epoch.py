@@ -34,8 +34,10 @@ def main() -> None:
         exp.run_epoch()
     cpu = (time.process_time() - t0) / args.epochs
     digest = hashlib.sha256(exp.save()).hexdigest()[:16]
-    print(f"lga_cpp {lga_cpp.__file__}: from epoch {ck.epoch} models {counts}: "
-          f"{cpu:.3f} s CPU per epoch over {args.epochs} epochs; state digest {digest}")
+    print(
+        f"lga_cpp {lga_cpp.__file__}: from epoch {ck.epoch} models {counts}: "
+        f"{cpu:.3f} s CPU per epoch over {args.epochs} epochs; state digest {digest}"
+    )
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 
-from lga_cpp import _core  # noqa: E402
+from lga_cpp import _core
 
 
 def numpy_policy(X, W, b, pools):

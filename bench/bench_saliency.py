@@ -18,7 +18,7 @@ import cv2
 import numpy as np
 
 from lga_cpp import PlanarArm, SaliencyReward, sample_objects
-from lga_cpp.saliency import SALIENCY_NORMALISER
+from lga_cpp.reaching.perception import SALIENCY_NORMALISER
 
 SHIFT = 4
 SCALE = 1 << SHIFT
@@ -98,7 +98,11 @@ def main() -> None:
     r_peer = np.array([peer.reward(q, o) for q, o in zip(Q[:200], O[:200])])
     print(f"agreement on 200 scenes: max |r_lga_cpp - r_opencv_python| = {np.abs(r_ours - r_peer).max():.2e}")
 
-    best = {"lga_cpp batched": (np.inf, np.inf), "lga_cpp reward() loop": (np.inf, np.inf), "opencv-python": (np.inf, np.inf)}
+    best = {
+        "lga_cpp batched": (np.inf, np.inf),
+        "lga_cpp reward() loop": (np.inf, np.inf),
+        "opencv-python": (np.inf, np.inf),
+    }
     for _ in range(args.repeat):
         _, w, c = timed(lambda: ours.rewards(Q, O))
         best["lga_cpp batched"] = min(best["lga_cpp batched"], (c / args.n, w / args.n))

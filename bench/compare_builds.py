@@ -26,8 +26,13 @@ LINE = re.compile(r"([0-9.]+) s CPU per epoch over \d+ epochs; state digest ([0-
 
 def run(path: str, ckdir: str, epochs: int) -> tuple[float, str]:
     env = dict(os.environ, PYTHONPATH=path)
-    out = subprocess.run([sys.executable, str(BENCH), ckdir, "--epochs", str(epochs)], env=env, check=True,
-                         capture_output=True, text=True).stdout
+    out = subprocess.run(
+        [sys.executable, str(BENCH), ckdir, "--epochs", str(epochs)],
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
     m = LINE.search(out)
     if m is None:
         raise SystemExit(f"unexpected output of {BENCH.name} with PYTHONPATH={path}:\n{out}")

@@ -33,9 +33,15 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 
-from lga_cpp.recommend import (RecommenderMethods, log_nctr, model_recommend, model_recommend_many,  # noqa: E402
-                               random_policy, split_log)
-from lga_cpp.recommend.log import read_log  # noqa: E402
+from lga_cpp.recommend import (
+    RecommenderMethods,
+    log_nctr,
+    model_recommend,
+    model_recommend_many,
+    random_policy,
+    split_log,
+)
+from lga_cpp.recommend.log import read_log
 
 
 def vw_lines(log, namespace_u="u", namespace_a="a"):
@@ -43,7 +49,7 @@ def vw_lines(log, namespace_u="u", namespace_a="a"):
     X = log.contexts
     names = log.article_names
     for t in range(len(log)):
-        f = " ".join(f"u{j + 1}" for j in X.indices[X.indptr[t]:X.indptr[t + 1]])
+        f = " ".join(f"u{j + 1}" for j in X.indices[X.indptr[t] : X.indptr[t + 1]])
         yield f"{int(log.clicks[t])} |{namespace_u} {f} |{namespace_a} {names[log.displayed[t]]}\n"
 
 
@@ -53,8 +59,8 @@ def vw_cb_lines(log):
     names = log.article_names
     for t in range(len(log)):
         out = []
-        out.append("shared |U " + " ".join(f"u{j + 1}" for j in X.indices[X.indptr[t]:X.indptr[t + 1]]) + "\n")
-        pool = log.pool_indices[log.pool_indptr[t]:log.pool_indptr[t + 1]]
+        out.append("shared |U " + " ".join(f"u{j + 1}" for j in X.indices[X.indptr[t] : X.indptr[t + 1]]) + "\n")
+        pool = log.pool_indices[log.pool_indptr[t] : log.pool_indptr[t + 1]]
         p = 1.0 / pool.shape[0]
         for a in pool:
             if a == log.displayed[t]:
@@ -90,7 +96,7 @@ def probe_affine(ws, log, cb=False, eps=0.01, n_candidates=500, seed=0):
 
     rng = np.random.default_rng(seed)
     cand = rng.choice(len(log), size=min(n_candidates, len(log)), replace=False)
-    ctx = [{int(j): 1.0 for j in X.indices[X.indptr[t]:X.indptr[t + 1]]} for t in cand]
+    ctx = [{int(j): 1.0 for j in X.indices[X.indptr[t] : X.indptr[t + 1]]} for t in cand]
     if cb:
         bases = [ctx[0]] * m
         clipped = 0
@@ -129,8 +135,8 @@ def direct_choices(ws, log, rows, cb=False):
     names = log.article_names
     out = []
     for t in rows:
-        u = " ".join(f"u{j + 1}" for j in X.indices[X.indptr[t]:X.indptr[t + 1]])
-        pool = log.pool_indices[log.pool_indptr[t]:log.pool_indptr[t + 1]]
+        u = " ".join(f"u{j + 1}" for j in X.indices[X.indptr[t] : X.indptr[t + 1]])
+        pool = log.pool_indices[log.pool_indptr[t] : log.pool_indptr[t + 1]]
         if cb:
             s = -np.asarray(ws.predict(["shared |U " + u] + [f"|A {names[a]}" for a in pool]), dtype=float)
         else:
@@ -157,9 +163,17 @@ def run_vw(name, args, train_file, eval_log, work, cb=False, n_check=300, seed=0
     agree = float(np.mean(direct_choices(ws, eval_log, rows, cb=cb) == chosen[rows]))
     ws.finish()
     r = log_nctr(eval_log, chosen)
-    return {"model": f"VW {name}", "args": args, "nctr": r.nctr, "ci_low": r.ci_low, "ci_high": r.ci_high,
-            "train_s": train_s, "eval_s": eval_s, "probe_agreement": agree,
-            "probe_clipped_bases": clipped}
+    return {
+        "model": f"VW {name}",
+        "args": args,
+        "nctr": r.nctr,
+        "ci_low": r.ci_low,
+        "ci_high": r.ci_high,
+        "train_s": train_s,
+        "eval_s": eval_s,
+        "probe_agreement": agree,
+        "probe_clipped_bases": clipped,
+    }
 
 
 class _Aff:
@@ -175,18 +189,18 @@ def main(argv=None) -> int:
     ap.add_argument("--fit-fraction", type=float, default=2.0 / 3.0)
     ap.add_argument("--ns", type=int, nargs="+", default=[2, 5, 10])
     ap.add_argument("--components", type=int, default=20)
-    ap.add_argument("--out", default="compare_vw_out")
+    ap.add_argument("--out", default="out/compare_vw")
     ap.add_argument("--no-cb", action="store_true", help="skip the (slow to write) cb_adf model")
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
     path = args.data
     if path is None:
-        from lga_cpp.recommend.simulation import simulate
+        from lga_cpp.recommend.simulator import simulate_r6b
 
         path = os.path.join(args.out, f"sim_seed{args.seed}_{args.events}.txt")
         if not os.path.exists(path):
             print(f"simulating {args.events} events (seed {args.seed}) -> {path}", file=sys.stderr)
-            simulate(path, args.events, args.seed)
+            simulate_r6b(path, args.events, seed=args.seed)
 
     # ---- LGA side: reading + exact fit of every method + evaluating all methods, n = 0..N ----
     t_all = time.perf_counter()
@@ -201,8 +215,12 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     keys = list(model.policies_)
     # every policy (and popularity) in one shared C++ pass: the choices of model_recommend per policy
-    chosen = model_recommend_many([model.policies_[k] for k in keys] + [model.popularity_], eval_log.pool_indptr,
-                                  eval_log.pool_indices, eval_log.contexts)
+    chosen = model_recommend_many(
+        [model.policies_[k] for k in keys] + [model.popularity_],
+        eval_log.pool_indptr,
+        eval_log.pool_indices,
+        eval_log.contexts,
+    )
     res = {key: log_nctr(eval_log, chosen[k]) for k, key in enumerate(keys)}
     pop = log_nctr(eval_log, chosen[-1])
     del chosen
@@ -220,8 +238,11 @@ def main(argv=None) -> int:
     convert_s = time.perf_counter() - t0
     vw_rows = [run_vw("-q ua", "-q ua", train_file, eval_log, args.out, seed=args.seed)]
     for n in args.ns:
-        vw_rows.append(run_vw(f"--lrq ua{n} --lrqdropout", f"--lrq ua{n} --lrqdropout", train_file, eval_log, args.out,
-                              seed=args.seed))
+        vw_rows.append(
+            run_vw(
+                f"--lrq ua{n} --lrqdropout", f"--lrq ua{n} --lrqdropout", train_file, eval_log, args.out, seed=args.seed
+            )
+        )
     cb_convert_s = None
     if not args.no_cb:
         t0 = time.perf_counter()
@@ -257,28 +278,56 @@ def main(argv=None) -> int:
 
     print(f"file {path}: {len(full)} events, held-out: fit {n_fit}, scored {len(eval_log)}")
     print(f"references: random {rnd.nctr:.3f}, popularity {pop.nctr:.3f} [{pop.ci_low:.3f}, {pop.ci_high:.3f}]")
-    print(f"lga_cpp: read {read_s:.2f} s, exact fit of all methods n=0..{args.components} {fit_s:.2f} s, "
-          f"evaluate {len(res)} policies {eval_s:.2f} s (total {lga_total:.2f} s)")
+    print(
+        f"lga_cpp: read {read_s:.2f} s, exact fit of all methods n=0..{args.components} {fit_s:.2f} s, "
+        f"evaluate {len(res)} policies {eval_s:.2f} s (total {lga_total:.2f} s)"
+    )
     print(f"{'model':<32}{'nCTR [95% CI]':>24}{'train s':>10}{'eval s':>9}{'probe ok':>10}")
     for row in vw_rows:
-        print(f"{row['model']:<32}{row['nctr']:8.3f} [{row['ci_low']:5.3f}, {row['ci_high']:5.3f}]"
-              f"{row['train_s']:10.2f}{row['eval_s']:9.2f}{row['probe_agreement']:10.3f}")
+        print(
+            f"{row['model']:<32}{row['nctr']:8.3f} [{row['ci_low']:5.3f}, {row['ci_high']:5.3f}]"
+            f"{row['train_s']:10.2f}{row['eval_s']:9.2f}{row['probe_agreement']:10.3f}"
+        )
     for n in [0] + list(args.ns) + [args.components]:
         print(f"{'LGA n=' + str(n):<16}{at('lga', n):>24}    {'BLR-SVD n=' + str(n):<14}{at('blr-svd', n):>24}")
-    print(f"VW text conversion {convert_s:.2f} s (cb_adf {cb_convert_s if cb_convert_s is None else round(cb_convert_s, 2)} s), "
-          f"not counted in the training times")
+    print(
+        f"VW text conversion {convert_s:.2f} s (cb_adf {cb_convert_s if cb_convert_s is None else round(cb_convert_s, 2)} s), "
+        f"not counted in the training times"
+    )
     ratio = lga_full_s / vw_pass_s
-    print(f"ratio: lga_cpp (read + exact fit + evaluate all methods n=0..{args.components}, {len(full)} events) "
-          f"{lga_full_s:.2f} s / VW single -q ua pass {vw_pass_s:.2f} s = {ratio:.2f}")
-    summary = {"file": path, "n_events": len(full), "n_fit": n_fit, "n_eval": len(eval_log),
-               "random": rnd.nctr, "popularity": pop.as_dict(), "vw": vw_rows,
-               "lga": {str(n): res[("lga", "ranking", "exact", n)].as_dict() for n in [0] + list(args.ns)
-                       if ("lga", "ranking", "exact", n) in res},
-               "blr_svd": {str(n): res[("blr-svd", None, "exact", n)].as_dict() for n in [0] + list(args.ns)
-                           if ("blr-svd", None, "exact", n) in res},
-               "timings": {"read_s": read_s, "fit_s": fit_s, "eval_s": eval_s, "vw_convert_s": convert_s,
-                           "vw_cb_convert_s": cb_convert_s, "vw_full_pass_s": vw_pass_s, "lga_full_s": lga_full_s,
-                           "ratio": ratio}}
+    print(
+        f"ratio: lga_cpp (read + exact fit + evaluate all methods n=0..{args.components}, {len(full)} events) "
+        f"{lga_full_s:.2f} s / VW single -q ua pass {vw_pass_s:.2f} s = {ratio:.2f}"
+    )
+    summary = {
+        "file": path,
+        "n_events": len(full),
+        "n_fit": n_fit,
+        "n_eval": len(eval_log),
+        "random": rnd.nctr,
+        "popularity": pop.as_dict(),
+        "vw": vw_rows,
+        "lga": {
+            str(n): res[("lga", "ranking", "exact", n)].as_dict()
+            for n in [0] + list(args.ns)
+            if ("lga", "ranking", "exact", n) in res
+        },
+        "blr_svd": {
+            str(n): res[("blr-svd", None, "exact", n)].as_dict()
+            for n in [0] + list(args.ns)
+            if ("blr-svd", None, "exact", n) in res
+        },
+        "timings": {
+            "read_s": read_s,
+            "fit_s": fit_s,
+            "eval_s": eval_s,
+            "vw_convert_s": convert_s,
+            "vw_cb_convert_s": cb_convert_s,
+            "vw_full_pass_s": vw_pass_s,
+            "lga_full_s": lga_full_s,
+            "ratio": ratio,
+        },
+    }
     with open(os.path.join(args.out, "compare_vw.json"), "w") as f:
         json.dump(summary, f, indent=1)
     return 0

@@ -24,5 +24,4 @@ void bind_errors(py::module_& m) {
   });
 }
 
-
 }  // namespace lga_py

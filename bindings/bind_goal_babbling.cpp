@@ -5,7 +5,7 @@
 
 #include "common.hpp"
 #include "learner_gil.hpp"
-#include "lga/goal_babbling.hpp"
+#include "lga/online/goal_babbling.hpp"
 #include "lga/random_stream.hpp"
 
 namespace lga_py {
@@ -125,8 +125,8 @@ Returns the mean weight w.)doc")
           [](const DoubleArray& x_hat, const DoubleArray& x_hat_prev, const DoubleArray& goal,
              const DoubleArray& goal_prev, const DoubleArray& a, const DoubleArray& a_prev) {
             return GoalBabbling::weights(as_vector(x_hat, "x_hat"), as_vector(x_hat_prev, "x_hat_prev"),
-                                         as_vector(goal, "goal"), as_vector(goal_prev, "goal_prev"),
-                                         as_vector(a, "a"), as_vector(a_prev, "a_prev"));
+                                         as_vector(goal, "goal"), as_vector(goal_prev, "goal_prev"), as_vector(a, "a"),
+                                         as_vector(a_prev, "a_prev"));
           },
           py::arg("x_hat"), py::arg("x_hat_prev"), py::arg("goal"), py::arg("goal_prev"), py::arg("a"),
           py::arg("a_prev"), "(w_dir, w_eff before clipping)")
@@ -137,7 +137,8 @@ Returns the mean weight w.)doc")
       .def_property_readonly("n_actions", &GoalBabbling::n_actions)
       .def_property_readonly("returning_home", &GoalBabbling::returning_home)
       .def_property_readonly("n_models", [](const GoalBabbling& g) { return g.model().size(); })
-      .def_property_readonly("model", [](const GoalBabbling& g) { return g.model(); }, "copy of g (LocalLinearMap)")
+      .def_property_readonly(
+          "model", [](const GoalBabbling& g) { return g.model(); }, "copy of g (LocalLinearMap)")
       .def("to_bytes", [](const GoalBabbling& g) { return py::bytes(g.to_bytes()); })
       .def_static(
           "from_bytes", [](const py::bytes& b) { return GoalBabbling::from_bytes(std::string(b)); }, py::arg("data"))
@@ -148,8 +149,8 @@ Returns the mean weight w.)doc")
                       [](const py::bytes& b) { return GoalBabbling::from_bytes(std::string(b)); }))
       .def("__repr__", [](const GoalBabbling& g) {
         return lga::msg("GoalBabbling(latent_dim=", g.params().latent_dim, ", action_dim=", g.params().action_dim,
-                        ", radius=", g.params().radius, ", n_models=", g.model().size(), ", n_actions=",
-                        g.n_actions(), ")");
+                        ", radius=", g.params().radius, ", n_models=", g.model().size(), ", n_actions=", g.n_actions(),
+                        ")");
       });
 }
 

@@ -1,7 +1,7 @@
 // Bindings of the constrained gradient search for v, s (goal_space_search.hpp): the n-dim problem
 // E(X) with its gradients (for finite-difference checks and experiments) and the two solvers.
 #include "common.hpp"
-#include "lga/goal_space_search.hpp"
+#include "lga/batch/goal_space_search.hpp"
 
 namespace lga_py {
 
@@ -50,28 +50,36 @@ void bind_goal_space_search(py::module_& m) {
       .def_property_readonly("B", &P::B)
       .def_property_readonly("d", &P::d)
       .def_property_readonly("norm", [](const P& p) { return lga::cost_norm_name(p.norm()); })
-      .def("objective", [](const P& p, const DoubleArray& X) { return p.objective(to_matrix(X, "X")); },
-           py::arg("X"), "E(X); +inf where X is not positive definite")
-      .def("gradient", [](const P& p, const DoubleArray& X) { return p.gradient(to_matrix(X, "X")); }, py::arg("X"),
-           "grad_X E = Ga - X^-1 D Gc D X^-1")
-      .def("objective_L", [](const P& p, const DoubleArray& L) { return p.objective_L(to_matrix(L, "L")); },
-           py::arg("L"), "E(L L^T) for lower-triangular L")
-      .def("gradient_L", [](const P& p, const DoubleArray& L) { return p.gradient_L(to_matrix(L, "L")); },
-           py::arg("L"), "grad_L E = 2 tril(grad_X E L)")
-      .def("objective_vs",
-           [](const P& p, const DoubleArray& v, const DoubleArray& s) {
-             return p.objective_vs(to_matrix(v, "v"), to_vector(s, "s"));
-           },
-           py::arg("v"), py::arg("s"), "E(v, s) = N(A + D v s^-2 v^T D) + N(B + v s^2 v^T)")
-      .def("gradient_vs",
-           [](const P& p, const DoubleArray& v, const DoubleArray& s) {
-             return p.gradient_vs(to_matrix(v, "v"), to_vector(s, "s"));
-           },
-           py::arg("v"), py::arg("s"), "(dE/dv, dE/ds) of the paper's parametrisation (v free)")
-      .def("cost_matrices", [](const P& p, const DoubleArray& X) { return p.cost_matrices(to_matrix(X, "X")); },
-           py::arg("X"), "(Rc^(n), Ra^(n)) = (A + D X^-1 D, B + X)")
-      .def("stationarity", [](const P& p, const DoubleArray& X) { return p.stationarity(to_matrix(X, "X")); },
-           py::arg("X"), "(X Ga X, D Gc D): equal at a stationary point")
+      .def(
+          "objective", [](const P& p, const DoubleArray& X) { return p.objective(to_matrix(X, "X")); }, py::arg("X"),
+          "E(X); +inf where X is not positive definite")
+      .def(
+          "gradient", [](const P& p, const DoubleArray& X) { return p.gradient(to_matrix(X, "X")); }, py::arg("X"),
+          "grad_X E = Ga - X^-1 D Gc D X^-1")
+      .def(
+          "objective_L", [](const P& p, const DoubleArray& L) { return p.objective_L(to_matrix(L, "L")); },
+          py::arg("L"), "E(L L^T) for lower-triangular L")
+      .def(
+          "gradient_L", [](const P& p, const DoubleArray& L) { return p.gradient_L(to_matrix(L, "L")); }, py::arg("L"),
+          "grad_L E = 2 tril(grad_X E L)")
+      .def(
+          "objective_vs",
+          [](const P& p, const DoubleArray& v, const DoubleArray& s) {
+            return p.objective_vs(to_matrix(v, "v"), to_vector(s, "s"));
+          },
+          py::arg("v"), py::arg("s"), "E(v, s) = N(A + D v s^-2 v^T D) + N(B + v s^2 v^T)")
+      .def(
+          "gradient_vs",
+          [](const P& p, const DoubleArray& v, const DoubleArray& s) {
+            return p.gradient_vs(to_matrix(v, "v"), to_vector(s, "s"));
+          },
+          py::arg("v"), py::arg("s"), "(dE/dv, dE/ds) of the paper's parametrisation (v free)")
+      .def(
+          "cost_matrices", [](const P& p, const DoubleArray& X) { return p.cost_matrices(to_matrix(X, "X")); },
+          py::arg("X"), "(Rc^(n), Ra^(n)) = (A + D X^-1 D, B + X)")
+      .def(
+          "stationarity", [](const P& p, const DoubleArray& X) { return p.stationarity(to_matrix(X, "X")); },
+          py::arg("X"), "(X Ga X, D Gc D): equal at a stationary point")
       .def("__repr__", [](const P& p) {
         return lga::msg("GoalSpaceProblem(n=", p.n(), ", norm='", lga::cost_norm_name(p.norm()), "')");
       });

@@ -1,7 +1,7 @@
 // Bindings of LatentGoalAnalysis (latent_goal_analysis.hpp) as lga_cpp._core._LatentGoalAnalysis; the
 // scikit-learn estimator around it is python/lga_cpp/lga.py.
 #include "common.hpp"
-#include "lga/latent_goal_analysis.hpp"
+#include "lga/batch/latent_goal_analysis.hpp"
 
 namespace lga_py {
 
@@ -87,8 +87,7 @@ void bind_latent_goal_analysis(py::module_& m) {
           "outcomes", [](const L& self, const DoubleArray& a) { return self.outcomes(as_matrix(a, "psi_a")); },
           py::arg("psi_a"))
       .def(
-          "context_cost",
-          [](const L& self, const DoubleArray& c) { return self.context_cost(as_matrix(c, "psi_c")); },
+          "context_cost", [](const L& self, const DoubleArray& c) { return self.context_cost(as_matrix(c, "psi_c")); },
           py::arg("psi_c"))
       .def(
           "context_cost_sparse", [](const L& self, const SparseRowMatrix& c) { return self.context_cost(c); },

@@ -3,7 +3,7 @@
 
 #include "common.hpp"
 #include "learner_gil.hpp"
-#include "lga/local_linear_map.hpp"
+#include "lga/online/local_linear_map.hpp"
 
 namespace lga_py {
 
@@ -16,15 +16,21 @@ NS parse_search(const std::string& s) {
   if (s == "brute") return NS::Brute;
   if (s == "occupied_cells") return NS::OccupiedCells;
   if (s == "neighbour_cells") return NS::NeighbourCells;
-  throw std::invalid_argument(lga::msg("neighbour_search must be 'auto', 'brute', 'occupied_cells' or "
-                                       "'neighbour_cells', got '", s, "'"));
+  throw std::invalid_argument(
+      lga::msg("neighbour_search must be 'auto', 'brute', 'occupied_cells' or "
+               "'neighbour_cells', got '",
+               s, "'"));
 }
 const char* search_name(NS m) {
   switch (m) {
-    case NS::Brute: return "brute";
-    case NS::OccupiedCells: return "occupied_cells";
-    case NS::NeighbourCells: return "neighbour_cells";
-    default: return "auto";
+    case NS::Brute:
+      return "brute";
+    case NS::OccupiedCells:
+      return "occupied_cells";
+    case NS::NeighbourCells:
+      return "neighbour_cells";
+    default:
+      return "auto";
   }
 }
 
@@ -49,8 +55,8 @@ first inserts a model at x if no centre lies within ``radius`` (value and slope 
 applies o_k += eta phi_k u, M_k += eta phi_k u (x - c_k)^T. An empty map is the constant
 ``init_value``; the first inserted model gets N(0, init_sd^2) random parameters around it.
 )doc")
-      .def(py::init([](lga::Index input_dim, lga::Index output_dim, double radius, double cutoff,
-                       py::object init_value, double init_sd, std::uint64_t seed) {
+      .def(py::init([](lga::Index input_dim, lga::Index output_dim, double radius, double cutoff, py::object init_value,
+                       double init_sd, std::uint64_t seed) {
              LocalLinearMap map(input_dim, output_dim, radius, cutoff);
              lga::Vector iv = lga::Vector::Zero(output_dim);
              if (!init_value.is_none()) {
@@ -77,25 +83,27 @@ applies o_k += eta phi_k u, M_k += eta phi_k u (x - c_k)^T. An empty map is the 
           "'auto' (default), 'brute', 'occupied_cells' or 'neighbour_cells': same result, different cost")
       .def("__len__", &LocalLinearMap::size)
       .def_property_readonly("centres", &LocalLinearMap::centres, "c_k, one row per model")
-      .def_property_readonly("offsets",
-                             [](const LocalLinearMap& m) {
-                               lga::RowMatrix o(m.size(), m.output_dim());
-                               for (lga::Index k = 0; k < m.size(); ++k) o.row(k) = m.offset(k).transpose();
-                               return o;
-                             },
-                             "o_k, one row per model")
-      .def_property_readonly("matrices",
-                             [](const LocalLinearMap& m) {
-                               py::array_t<double> out({m.size(), m.output_dim(), m.input_dim()});
-                               auto v = out.mutable_unchecked<3>();
-                               for (lga::Index k = 0; k < m.size(); ++k) {
-                                 const lga::RowMatrix M = m.matrix(k);
-                                 for (lga::Index i = 0; i < m.output_dim(); ++i)
-                                   for (lga::Index j = 0; j < m.input_dim(); ++j) v(k, i, j) = M(i, j);
-                               }
-                               return out;
-                             },
-                             "M_k, shape (n_models, output_dim, input_dim)")
+      .def_property_readonly(
+          "offsets",
+          [](const LocalLinearMap& m) {
+            lga::RowMatrix o(m.size(), m.output_dim());
+            for (lga::Index k = 0; k < m.size(); ++k) o.row(k) = m.offset(k).transpose();
+            return o;
+          },
+          "o_k, one row per model")
+      .def_property_readonly(
+          "matrices",
+          [](const LocalLinearMap& m) {
+            py::array_t<double> out({m.size(), m.output_dim(), m.input_dim()});
+            auto v = out.mutable_unchecked<3>();
+            for (lga::Index k = 0; k < m.size(); ++k) {
+              const lga::RowMatrix M = m.matrix(k);
+              for (lga::Index i = 0; i < m.output_dim(); ++i)
+                for (lga::Index j = 0; j < m.input_dim(); ++j) v(k, i, j) = M(i, j);
+            }
+            return out;
+          },
+          "M_k, shape (n_models, output_dim, input_dim)")
       .def(
           "add_model",
           [](LocalLinearMap& m, const DoubleArray& c, const DoubleArray& o, const DoubleArray& M) {
@@ -104,7 +112,8 @@ applies o_k += eta phi_k u, M_k += eta phi_k u (x - c_k)^T. An empty map is the 
           py::arg("centre"), py::arg("offset"), py::arg("matrix"))
       .def("predict", &predict_any, py::arg("x"), "y(x) for one input (1-D) or one per row (2-D)")
       .def(
-          "predict_exact", [](const LocalLinearMap& m, const DoubleArray& x) { return m.predict_exact(as_vector(x, "x")); },
+          "predict_exact",
+          [](const LocalLinearMap& m, const DoubleArray& x) { return m.predict_exact(as_vector(x, "x")); },
           py::arg("x"), "y(x) summed over all models (no cutoff)")
       .def(
           "jacobian", [](const LocalLinearMap& m, const DoubleArray& x) { return m.jacobian(as_vector(x, "x")); },
@@ -127,7 +136,8 @@ applies o_k += eta phi_k u, M_k += eta phi_k u (x - c_k)^T. An empty map is the 
           [](LocalLinearMap& m, const DoubleArray& x, const DoubleArray& u, double eta) {
             m.update(as_vector(x, "x"), as_vector(u, "u"), eta);
           },
-          py::arg("x"), py::arg("u"), py::arg("eta"), "insertion, then o_k += eta phi_k u, M_k += eta phi_k u (x-c_k)^T")
+          py::arg("x"), py::arg("u"), py::arg("eta"),
+          "insertion, then o_k += eta phi_k u, M_k += eta phi_k u (x-c_k)^T")
       .def(
           "train",
           [](LocalLinearMap& m, const DoubleArray& x, const DoubleArray& t, double eta) {
@@ -136,8 +146,8 @@ applies o_k += eta phi_k u, M_k += eta phi_k u (x - c_k)^T. An empty map is the 
           py::arg("x"), py::arg("target"), py::arg("eta"), "update(x, target - y(x), eta)")
       .def("parameters", &LocalLinearMap::parameters, "flat theta: per model o_k then M_k row-major")
       .def(
-          "set_parameters",
-          [](LocalLinearMap& m, const DoubleArray& t) { m.set_parameters(as_vector(t, "theta")); }, py::arg("theta"))
+          "set_parameters", [](LocalLinearMap& m, const DoubleArray& t) { m.set_parameters(as_vector(t, "theta")); },
+          py::arg("theta"))
       .def(
           "parameter_gradient",
           [](const LocalLinearMap& m, const DoubleArray& x, const DoubleArray& u) {

@@ -5,7 +5,7 @@
 
 #include "common.hpp"
 #include "learner_gil.hpp"
-#include "lga/online_lga.hpp"
+#include "lga/online/online_lga.hpp"
 
 namespace lga_py {
 
@@ -42,8 +42,8 @@ local linear maps (radii 2.0, 0.25, 0.5, 0.5); ``update(c, a, r)`` applies the p
 The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_dim 2).
 )doc")
       .def(py::init([](lga::Index context_dim, lga::Index action_dim, lga::Index latent_dim, double radius_h,
-                       double radius_f, double radius_ec, double radius_ea, double eta_d, double eta_c,
-                       double epsilon, double init_sd, double cutoff, std::uint64_t seed) {
+                       double radius_f, double radius_ec, double radius_ea, double eta_d, double eta_c, double epsilon,
+                       double init_sd, double cutoff, std::uint64_t seed) {
              OnlineLGAParams p;
              p.context_dim = context_dim;
              p.action_dim = action_dim;
@@ -102,8 +102,9 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
           },
           py::arg("A"), "f^ of every row of A")
       .def(
-          "effort_context", [](const OnlineLGA& m, const DoubleArray& c) { return m.effort_context(as_vector(c, "c")); },
-          py::arg("c"), "e^_c(c)")
+          "effort_context",
+          [](const OnlineLGA& m, const DoubleArray& c) { return m.effort_context(as_vector(c, "c")); }, py::arg("c"),
+          "e^_c(c)")
       .def(
           "effort_action", [](const OnlineLGA& m, const DoubleArray& a) { return m.effort_action(as_vector(a, "a")); },
           py::arg("a"), "e^_a(a)")
@@ -120,8 +121,7 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
             auto Cm = as_matrix(C, "C");
             auto Am = as_matrix(A, "A");
             auto Rv = as_vector(R, "r");
-            return mutating_call_without_gil(m, Cm.rows(),
-                                             [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
+            return mutating_call_without_gil(m, Cm.rows(), [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
           },
           py::arg("C"), py::arg("A"), py::arg("r"), "update with every row in order; returns the errors")
       .def(
@@ -159,31 +159,42 @@ mean squared error of the ``len(r) * passes`` updates.)doc")
           [](OnlineLGA& m, const std::string& mode) {
             using NS = lga::LocalLinearMap::NeighbourSearch;
             NS ns;
-            if (mode == "auto") ns = NS::Auto;
-            else if (mode == "brute") ns = NS::Brute;
-            else if (mode == "occupied_cells") ns = NS::OccupiedCells;
-            else if (mode == "neighbour_cells") ns = NS::NeighbourCells;
+            if (mode == "auto")
+              ns = NS::Auto;
+            else if (mode == "brute")
+              ns = NS::Brute;
+            else if (mode == "occupied_cells")
+              ns = NS::OccupiedCells;
+            else if (mode == "neighbour_cells")
+              ns = NS::NeighbourCells;
             else
-              throw std::invalid_argument(lga::msg("neighbour_search must be 'auto', 'brute', 'occupied_cells' or "
-                                                   "'neighbour_cells', got '", mode, "'"));
+              throw std::invalid_argument(
+                  lga::msg("neighbour_search must be 'auto', 'brute', 'occupied_cells' or "
+                           "'neighbour_cells', got '",
+                           mode, "'"));
             m.set_neighbour_search(ns);
           },
           py::arg("mode"), "neighbour search of all four maps (same results; for benchmarks)")
       .def_property_readonly("n_updates", &OnlineLGA::n_updates)
-      .def_property_readonly("model_counts",
-                             [](const OnlineLGA& m) {
-                               py::dict d;
-                               d["h"] = m.h().size();
-                               d["f"] = m.f().size();
-                               d["ec"] = m.ec().size();
-                               d["ea"] = m.ea().size();
-                               return d;
-                             },
-                             "number of local models of h^, f^, e^_c, e^_a")
-      .def_property_readonly("h", [](const OnlineLGA& m) { return m.h(); }, "copy of h^ (LocalLinearMap)")
-      .def_property_readonly("f", [](const OnlineLGA& m) { return m.f(); }, "copy of f^")
-      .def_property_readonly("ec", [](const OnlineLGA& m) { return m.ec(); }, "copy of e^_c")
-      .def_property_readonly("ea", [](const OnlineLGA& m) { return m.ea(); }, "copy of e^_a")
+      .def_property_readonly(
+          "model_counts",
+          [](const OnlineLGA& m) {
+            py::dict d;
+            d["h"] = m.h().size();
+            d["f"] = m.f().size();
+            d["ec"] = m.ec().size();
+            d["ea"] = m.ea().size();
+            return d;
+          },
+          "number of local models of h^, f^, e^_c, e^_a")
+      .def_property_readonly(
+          "h", [](const OnlineLGA& m) { return m.h(); }, "copy of h^ (LocalLinearMap)")
+      .def_property_readonly(
+          "f", [](const OnlineLGA& m) { return m.f(); }, "copy of f^")
+      .def_property_readonly(
+          "ec", [](const OnlineLGA& m) { return m.ec(); }, "copy of e^_c")
+      .def_property_readonly(
+          "ea", [](const OnlineLGA& m) { return m.ea(); }, "copy of e^_a")
       .def("to_bytes", [](const OnlineLGA& m) { return py::bytes(m.to_bytes()); })
       .def_static(
           "from_bytes", [](const py::bytes& b) { return OnlineLGA::from_bytes(std::string(b)); }, py::arg("data"))
@@ -194,8 +205,9 @@ mean squared error of the ``len(r) * passes`` updates.)doc")
                       [](const py::bytes& b) { return OnlineLGA::from_bytes(std::string(b)); }))
       .def("__repr__", [](const OnlineLGA& m) {
         return lga::msg("OnlineLGA(context_dim=", m.params().context_dim, ", action_dim=", m.params().action_dim,
-                        ", latent_dim=", m.params().latent_dim, ", n_updates=", m.n_updates(), ", models h/f/ec/ea=",
-                        m.h().size(), "/", m.f().size(), "/", m.ec().size(), "/", m.ea().size(), ")");
+                        ", latent_dim=", m.params().latent_dim, ", n_updates=", m.n_updates(),
+                        ", models h/f/ec/ea=", m.h().size(), "/", m.f().size(), "/", m.ec().size(), "/", m.ea().size(),
+                        ")");
       });
 }
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "lga/planar_arm.hpp"
+#include "lga/reaching/planar_arm.hpp"
 #include "percept_arrays.hpp"
 
 namespace lga_py {
@@ -40,8 +40,7 @@ py::object contact_batch(const lga::PlanarArm& arm, const DoubleArray& q, const 
   const Eigen::Index n = broadcast_rows(Q.rows(), O.rows(), "q", "o");
   py::array_t<bool> out(n);
   auto* d = out.mutable_data();
-  for (Eigen::Index i = 0; i < n; ++i)
-    d[i] = f(arm, Q.row(Q.rows() == 1 ? 0 : i).transpose(), row_or_single(O, i));
+  for (Eigen::Index i = 0; i < n; ++i) d[i] = f(arm, Q.row(Q.rows() == 1 ? 0 : i).transpose(), row_or_single(O, i));
   if (sq && so) return py::bool_(d[0]);
   return std::move(out);
 }
@@ -62,8 +61,7 @@ Posture arguments are (3,) arrays or (N, 3) batches; object positions (2,) or (N
       .def(py::init([](const py::object& lengths, const DoubleArray& lower, const DoubleArray& upper) {
              return PlanarArm(make_arm_params(lengths, lower, upper));
            }),
-           py::arg("lengths") = 1.0 / 3.0,
-           py::arg("lower") = std::vector<double>{-pi, -pi / 2, -pi / 2},
+           py::arg("lengths") = 1.0 / 3.0, py::arg("lower") = std::vector<double>{-pi, -pi / 2, -pi / 2},
            py::arg("upper") = std::vector<double>{pi, pi / 2, pi / 2},
            "lengths: a number (all three segments) or 3 numbers, each finite and > 0; lower/upper: joint limits.")
       .def_property_readonly("lengths", [](const PlanarArm& a) { return vec_array(a.params().lengths); })
@@ -139,7 +137,8 @@ Posture arguments are (3,) arrays or (N, 3) batches; object positions (2,) or (N
             const Eigen::Index n = broadcast_rows(Q.rows(), O.rows(), "q", "o");
             lga::RowMatrix out(n, 3);
             for (Eigen::Index i = 0; i < n; ++i)
-              out.row(i) = a.segment_distances(Q.row(Q.rows() == 1 ? 0 : i).transpose(), row_or_single(O, i)).transpose();
+              out.row(i) =
+                  a.segment_distances(Q.row(Q.rows() == 1 ? 0 : i).transpose(), row_or_single(O, i)).transpose();
             if (sq && so) return py::array_t<double>(3, out.data());
             return py::array_t<double>({n, Eigen::Index(3)}, out.data());
           },
@@ -147,9 +146,10 @@ Posture arguments are (3,) arrays or (N, 3) batches; object positions (2,) or (N
       .def(
           "hand_contact",
           [](const PlanarArm& a, const DoubleArray& q, const DoubleArray& o, double object_radius, double hand_radius) {
-            return contact_batch(a, q, o, [&](const PlanarArm& arm, const Eigen::Vector3d& qi, const Eigen::Vector2d& oi) {
-              return arm.hand_contact(qi, oi, object_radius, hand_radius);
-            });
+            return contact_batch(a, q, o,
+                                 [&](const PlanarArm& arm, const Eigen::Vector3d& qi, const Eigen::Vector2d& oi) {
+                                   return arm.hand_contact(qi, oi, object_radius, hand_radius);
+                                 });
           },
           py::arg("q"), py::arg("o"), py::arg("object_radius") = lga::kObjectRadius,
           py::arg("hand_radius") = lga::kHandRadius,
@@ -158,9 +158,10 @@ Posture arguments are (3,) arrays or (N, 3) batches; object positions (2,) or (N
           "arm_contact",
           [](const PlanarArm& a, const DoubleArray& q, const DoubleArray& o, double object_radius, double margin,
              double hand_radius) {
-            return contact_batch(a, q, o, [&](const PlanarArm& arm, const Eigen::Vector3d& qi, const Eigen::Vector2d& oi) {
-              return arm.arm_contact(qi, oi, object_radius, margin, hand_radius);
-            });
+            return contact_batch(a, q, o,
+                                 [&](const PlanarArm& arm, const Eigen::Vector3d& qi, const Eigen::Vector2d& oi) {
+                                   return arm.arm_contact(qi, oi, object_radius, margin, hand_radius);
+                                 });
           },
           py::arg("q"), py::arg("o"), py::arg("object_radius") = lga::kObjectRadius,
           py::arg("margin") = lga::kSegmentHalfwidth, py::arg("hand_radius") = lga::kHandRadius,
@@ -175,10 +176,11 @@ Posture arguments are (3,) arrays or (N, 3) batches; object positions (2,) or (N
             return py::array_t<double>({n, Eigen::Index(3)}, out.data());
           },
           py::arg("n"), py::arg("seed"), "n postures uniform within the joint limits (seeded std::mt19937_64).")
-      .def("__repr__", [](const PlanarArm& a) {
-        const auto& l = a.params().lengths;
-        return lga::msg("PlanarArm(lengths=(", l[0], ", ", l[1], ", ", l[2], "))");
-      })
+      .def("__repr__",
+           [](const PlanarArm& a) {
+             const auto& l = a.params().lengths;
+             return lga::msg("PlanarArm(lengths=(", l[0], ", ", l[1], ", ", l[2], "))");
+           })
       .def(py::pickle(
           [](const PlanarArm& a) {
             const auto& p = a.params();

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "common.hpp"
-#include "lga/r6b_reader.hpp"
+#include "lga/recommend/r6b_reader.hpp"
 
 namespace lga_py {
 
@@ -34,8 +34,8 @@ py::object batch_to_dict(std::unique_ptr<lga::R6BBatch> b) {
 
 void bind_r6b_reader(py::module_& m) {
   m.attr("R6B_N_FEATURES") = lga::kR6BFeatureCount;
-  py::class_<lga::R6BReader>(m, "R6BReader",
-                             "Streaming reader of Yahoo! R6B click logs (plain or gzip); see lga_cpp.r6b.R6BReader.")
+  py::class_<lga::R6BReader>(
+      m, "R6BReader", "Streaming reader of Yahoo! R6B click logs (plain or gzip); see lga_cpp.recommend.r6b.R6BReader.")
       .def(py::init([](std::vector<std::string> paths, std::size_t batch_size, bool skip_malformed,
                        std::size_t max_reported, std::vector<std::string> articles, bool extend_articles,
                        std::size_t buffer_bytes, std::size_t max_line_bytes) {
@@ -80,7 +80,8 @@ void bind_r6b_reader(py::module_& m) {
       .def_property_readonly("malformed_lines",
                              [](const lga::R6BReader& r) {
                                py::list out;
-                               for (const auto& e : r.malformed_lines()) out.append(py::make_tuple(e.file, e.line, e.what));
+                               for (const auto& e : r.malformed_lines())
+                                 out.append(py::make_tuple(e.file, e.line, e.what));
                                return out;
                              })
       .def_property_readonly("current_file", &lga::R6BReader::current_file);

@@ -1,6 +1,6 @@
 // lga_cpp._core.R6BWriter: writes events in the R6B format (plain or gzip); GIL released while writing.
 #include "common.hpp"
-#include "lga/r6b_writer.hpp"
+#include "lga/recommend/r6b_writer.hpp"
 
 namespace lga_py {
 
@@ -10,7 +10,8 @@ using U8 = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
 
 template <class A>
 std::size_t len1(const A& a, const char* name) {
-  if (a.ndim() != 1) throw std::invalid_argument(lga::msg(name, " must be a 1-D array, got ", a.ndim(), " dimension(s)"));
+  if (a.ndim() != 1)
+    throw std::invalid_argument(lga::msg(name, " must be a 1-D array, got ", a.ndim(), " dimension(s)"));
   return static_cast<std::size_t>(a.shape(0));
 }
 }  // namespace
@@ -24,10 +25,13 @@ void bind_r6b_writer(py::module_& m) {
           [](lga::R6BWriter& w, const Int64Array& timestamps, const I32& displayed, const U8& clicks,
              const I32& feature_indptr, const I32& feature_indices, const I32& pool_indptr, const I32& pool_indices) {
             const std::size_t n = len1(timestamps, "timestamps");
-            lga::require(len1(displayed, "displayed") == n, "displayed must have ", n, " entries, got ", displayed.shape(0));
+            lga::require(len1(displayed, "displayed") == n, "displayed must have ", n, " entries, got ",
+                         displayed.shape(0));
             lga::require(len1(clicks, "clicks") == n, "clicks must have ", n, " entries, got ", clicks.shape(0));
-            lga::require(len1(feature_indptr, "feature_indptr") == n + 1, "feature_indptr must have ", n + 1, " entries, got ", feature_indptr.shape(0));
-            lga::require(len1(pool_indptr, "pool_indptr") == n + 1, "pool_indptr must have ", n + 1, " entries, got ", pool_indptr.shape(0));
+            lga::require(len1(feature_indptr, "feature_indptr") == n + 1, "feature_indptr must have ", n + 1,
+                         " entries, got ", feature_indptr.shape(0));
+            lga::require(len1(pool_indptr, "pool_indptr") == n + 1, "pool_indptr must have ", n + 1, " entries, got ",
+                         pool_indptr.shape(0));
             lga::R6BEventsView v;
             v.n = n;
             v.timestamp = timestamps.data();

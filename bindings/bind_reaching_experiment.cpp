@@ -3,7 +3,7 @@
 #include <opencv2/core.hpp>
 
 #include "common.hpp"
-#include "lga/reaching_experiment.hpp"
+#include "lga/reaching/reaching_experiment.hpp"
 
 namespace lga_py {
 
@@ -71,29 +71,80 @@ void bind_reaching_experiment(py::module_& m) {
                                       "Every parameter of the reaching experiment; defaults = paper/spec values.");
   P.def(py::init<>());
 #define LGA_FIELD(name) P.def_readwrite(#name, &ReachingParams::name)
-  LGA_FIELD(object_r_min); LGA_FIELD(object_r_max); LGA_FIELD(object_angle_min); LGA_FIELD(object_angle_max);
-  LGA_FIELD(object_speed); LGA_FIELD(noise_dims); LGA_FIELD(noise_std); LGA_FIELD(reward_normaliser);
-  LGA_FIELD(saliency_sigma); LGA_FIELD(latent_dim); LGA_FIELD(eta_d); LGA_FIELD(eta_c); LGA_FIELD(epsilon);
-  LGA_FIELD(radius_h); LGA_FIELD(radius_f); LGA_FIELD(radius_ec); LGA_FIELD(radius_ea); LGA_FIELD(init_sd);
-  LGA_FIELD(cutoff); LGA_FIELD(gb_eta); LGA_FIELD(gb_radius); LGA_FIELD(gb_sigma); LGA_FIELD(gb_sigma_delta_ratio);
-  LGA_FIELD(home_q1); LGA_FIELD(home_q2); LGA_FIELD(home_q3); LGA_FIELD(home_probability); LGA_FIELD(home_interval);
-  LGA_FIELD(epoch_samples); LGA_FIELD(consolidation); LGA_FIELD(replay_size); LGA_FIELD(replay_passes);
+  LGA_FIELD(object_r_min);
+  LGA_FIELD(object_r_max);
+  LGA_FIELD(object_angle_min);
+  LGA_FIELD(object_angle_max);
+  LGA_FIELD(object_speed);
+  LGA_FIELD(noise_dims);
+  LGA_FIELD(noise_std);
+  LGA_FIELD(reward_normaliser);
+  LGA_FIELD(saliency_sigma);
+  LGA_FIELD(latent_dim);
+  LGA_FIELD(eta_d);
+  LGA_FIELD(eta_c);
+  LGA_FIELD(epsilon);
+  LGA_FIELD(radius_h);
+  LGA_FIELD(radius_f);
+  LGA_FIELD(radius_ec);
+  LGA_FIELD(radius_ea);
+  LGA_FIELD(init_sd);
+  LGA_FIELD(cutoff);
+  LGA_FIELD(gb_eta);
+  LGA_FIELD(gb_radius);
+  LGA_FIELD(gb_sigma);
+  LGA_FIELD(gb_sigma_delta_ratio);
+  LGA_FIELD(home_q1);
+  LGA_FIELD(home_q2);
+  LGA_FIELD(home_q3);
+  LGA_FIELD(home_probability);
+  LGA_FIELD(home_interval);
+  LGA_FIELD(epoch_samples);
+  LGA_FIELD(consolidation);
+  LGA_FIELD(replay_size);
+  LGA_FIELD(replay_passes);
   LGA_FIELD(gb_replay_passes);
 #undef LGA_FIELD
   P.def("validate", &ReachingParams::validate, "Raise ValueError naming the first bad field.");
   P.def_property_readonly_static("field_names", [](py::object) {
-    return std::vector<std::string>{
-        "object_r_min", "object_r_max", "object_angle_min", "object_angle_max", "object_speed", "noise_dims",
-        "noise_std", "reward_normaliser", "saliency_sigma", "latent_dim", "eta_d", "eta_c", "epsilon", "radius_h",
-        "radius_f", "radius_ec", "radius_ea", "init_sd", "cutoff", "gb_eta", "gb_radius", "gb_sigma",
-        "gb_sigma_delta_ratio", "home_q1", "home_q2", "home_q3", "home_probability", "home_interval",
-        "epoch_samples", "consolidation", "replay_size", "replay_passes", "gb_replay_passes"};
+    return std::vector<std::string>{"object_r_min",
+                                    "object_r_max",
+                                    "object_angle_min",
+                                    "object_angle_max",
+                                    "object_speed",
+                                    "noise_dims",
+                                    "noise_std",
+                                    "reward_normaliser",
+                                    "saliency_sigma",
+                                    "latent_dim",
+                                    "eta_d",
+                                    "eta_c",
+                                    "epsilon",
+                                    "radius_h",
+                                    "radius_f",
+                                    "radius_ec",
+                                    "radius_ea",
+                                    "init_sd",
+                                    "cutoff",
+                                    "gb_eta",
+                                    "gb_radius",
+                                    "gb_sigma",
+                                    "gb_sigma_delta_ratio",
+                                    "home_q1",
+                                    "home_q2",
+                                    "home_q3",
+                                    "home_probability",
+                                    "home_interval",
+                                    "epoch_samples",
+                                    "consolidation",
+                                    "replay_size",
+                                    "replay_passes",
+                                    "gb_replay_passes"};
   });
 
   py::class_<ReachingExperiment>(m, "ReachingExperiment",
                                  "The closed loop of the reaching experiment (paper Sec. V), one epoch per call.")
-      .def(py::init<const ReachingParams&, std::uint64_t>(), py::arg("params") = ReachingParams(),
-           py::arg("seed") = 0)
+      .def(py::init<const ReachingParams&, std::uint64_t>(), py::arg("params") = ReachingParams(), py::arg("seed") = 0)
       .def_property_readonly("params", &ReachingExperiment::params)
       .def_property_readonly("seed", &ReachingExperiment::seed)
       .def_property_readonly("samples", &ReachingExperiment::samples)
@@ -110,56 +161,79 @@ void bind_reaching_experiment(py::module_& m) {
             return record_to_dict(std::move(r));
           },
           "Run epoch_samples samples and the consolidation; returns the epoch's arrays (dict).")
-      .def("goal", [](const ReachingExperiment& e, const DoubleArray& c) {
-        return e.lga().goal(check_len(c, 4 + e.params().noise_dims, "c"));
-      }, py::arg("c"), "x̂* = ĥ(c)")
-      .def("outcome", [](const ReachingExperiment& e, const DoubleArray& a) {
-        return e.lga().outcome(check_len(a, 3, "a"));
-      }, py::arg("a"), "x̂ = f̂(a)")
-      .def("inverse", [](const ReachingExperiment& e, const DoubleArray& g) {
-        return e.babbling().inverse(check_len(g, e.params().latent_dim, "goal"));
-      }, py::arg("goal"), "clip(g(goal)), the noise-free inverse model")
-      .def("context_for", [](const ReachingExperiment& e, const DoubleArray& o, const DoubleArray& noise) {
-        return e.context_for(check_len(o, 2, "o"), check_len(noise, e.params().noise_dims, "noise"));
-      }, py::arg("o"), py::arg("noise"))
-      .def_property_readonly("previous_hand", [](const ReachingExperiment& e) { return Eigen::Vector2d(e.previous_hand()); })
-      .def_property_readonly("object_position", [](const ReachingExperiment& e) { return Eigen::Vector2d(e.object().position()); })
-      .def("joints", [](const ReachingExperiment& e, const DoubleArray& q) {
-        const lga::Vector v = check_len(q, 3, "q");
-        return lga::RowMatrix(e.arm().joints(lga::PlanarArm::Joints(v(0), v(1), v(2))).transpose());
-      }, py::arg("q"), "Shoulder, elbow, wrist, hand positions (4 x 2) of posture q.")
-      .def("scene", [](ReachingExperiment& e, const DoubleArray& q, const DoubleArray& o) {
-        const lga::Vector v = check_len(q, 3, "q");
-        const lga::Vector ov = check_len(o, 2, "o");
-        auto& s = e.saliency();
-        const double r = s.reward(lga::PlanarArm::Joints(v(0), v(1), v(2)), Eigen::Vector2d(ov(0), ov(1)));
-        py::dict d;
-        d["reward"] = r;
-        d["image"] = mat_to_array(s.renderer().image());
-        d["saliency"] = mat_to_array(s.saliency());
-        d["smoothed"] = mat_to_array(s.smoothed());
-        d["argmax"] = py::make_tuple(s.argmax().x, s.argmax().y);
-        return d;
-      }, py::arg("q"), py::arg("o"), "Render posture q with the object at o: image, saliency maps, reward.")
-      .def_property_readonly("lga", [](const ReachingExperiment& e) { return e.lga(); },
-                             "copy of the online LGA learner (lga_cpp.OnlineLGA)")
-      .def_property_readonly("babbling", [](const ReachingExperiment& e) { return e.babbling(); },
-                             "copy of the goal-babbling inverse model (lga_cpp.GoalBabbling)")
-      .def("model_counts", [](const ReachingExperiment& e) {
-        py::dict d;
-        d["h"] = e.lga().h().size();
-        d["f"] = e.lga().f().size();
-        d["ec"] = e.lga().ec().size();
-        d["ea"] = e.lga().ea().size();
-        d["g"] = e.babbling().model().size();
-        return d;
-      })
-      .def("save", [](const ReachingExperiment& e) { return py::bytes(e.save()); },
-           "The complete state as bytes.")
-      .def("load", [](ReachingExperiment& e, const py::bytes& b) { e.load(std::string(b)); }, py::arg("data"),
-           "Restore a state saved by an experiment with the same params and seed.")
-      .def_static("from_bytes", [](const py::bytes& b) { return ReachingExperiment::from_bytes(std::string(b)); },
-                  py::arg("data"))
+      .def(
+          "goal",
+          [](const ReachingExperiment& e, const DoubleArray& c) {
+            return e.lga().goal(check_len(c, 4 + e.params().noise_dims, "c"));
+          },
+          py::arg("c"), "x̂* = ĥ(c)")
+      .def(
+          "outcome",
+          [](const ReachingExperiment& e, const DoubleArray& a) { return e.lga().outcome(check_len(a, 3, "a")); },
+          py::arg("a"), "x̂ = f̂(a)")
+      .def(
+          "inverse",
+          [](const ReachingExperiment& e, const DoubleArray& g) {
+            return e.babbling().inverse(check_len(g, e.params().latent_dim, "goal"));
+          },
+          py::arg("goal"), "clip(g(goal)), the noise-free inverse model")
+      .def(
+          "context_for",
+          [](const ReachingExperiment& e, const DoubleArray& o, const DoubleArray& noise) {
+            return e.context_for(check_len(o, 2, "o"), check_len(noise, e.params().noise_dims, "noise"));
+          },
+          py::arg("o"), py::arg("noise"))
+      .def_property_readonly("previous_hand",
+                             [](const ReachingExperiment& e) { return Eigen::Vector2d(e.previous_hand()); })
+      .def_property_readonly("object_position",
+                             [](const ReachingExperiment& e) { return Eigen::Vector2d(e.object().position()); })
+      .def(
+          "joints",
+          [](const ReachingExperiment& e, const DoubleArray& q) {
+            const lga::Vector v = check_len(q, 3, "q");
+            return lga::RowMatrix(e.arm().joints(lga::PlanarArm::Joints(v(0), v(1), v(2))).transpose());
+          },
+          py::arg("q"), "Shoulder, elbow, wrist, hand positions (4 x 2) of posture q.")
+      .def(
+          "scene",
+          [](ReachingExperiment& e, const DoubleArray& q, const DoubleArray& o) {
+            const lga::Vector v = check_len(q, 3, "q");
+            const lga::Vector ov = check_len(o, 2, "o");
+            auto& s = e.saliency();
+            const double r = s.reward(lga::PlanarArm::Joints(v(0), v(1), v(2)), Eigen::Vector2d(ov(0), ov(1)));
+            py::dict d;
+            d["reward"] = r;
+            d["image"] = mat_to_array(s.renderer().image());
+            d["saliency"] = mat_to_array(s.saliency());
+            d["smoothed"] = mat_to_array(s.smoothed());
+            d["argmax"] = py::make_tuple(s.argmax().x, s.argmax().y);
+            return d;
+          },
+          py::arg("q"), py::arg("o"), "Render posture q with the object at o: image, saliency maps, reward.")
+      .def_property_readonly(
+          "lga", [](const ReachingExperiment& e) { return e.lga(); },
+          "copy of the online LGA learner (lga_cpp.OnlineLGA)")
+      .def_property_readonly(
+          "babbling", [](const ReachingExperiment& e) { return e.babbling(); },
+          "copy of the goal-babbling inverse model (lga_cpp.GoalBabbling)")
+      .def("model_counts",
+           [](const ReachingExperiment& e) {
+             py::dict d;
+             d["h"] = e.lga().h().size();
+             d["f"] = e.lga().f().size();
+             d["ec"] = e.lga().ec().size();
+             d["ea"] = e.lga().ea().size();
+             d["g"] = e.babbling().model().size();
+             return d;
+           })
+      .def(
+          "save", [](const ReachingExperiment& e) { return py::bytes(e.save()); }, "The complete state as bytes.")
+      .def(
+          "load", [](ReachingExperiment& e, const py::bytes& b) { e.load(std::string(b)); }, py::arg("data"),
+          "Restore a state saved by an experiment with the same params and seed.")
+      .def_static(
+          "from_bytes", [](const py::bytes& b) { return ReachingExperiment::from_bytes(std::string(b)); },
+          py::arg("data"))
       .def("__eq__", [](const ReachingExperiment& a, const ReachingExperiment& b) { return a == b; })
       .def(py::pickle([](const ReachingExperiment& e) { return py::bytes(e.save()); },
                       [](const py::bytes& b) { return ReachingExperiment::from_bytes(std::string(b)); }))

@@ -1,8 +1,8 @@
 // Bindings of lga::QuadraticRewardModel and lga::BilinearRewardModel (fit from RewardStatistics,
 // predict, policy scores). The scikit-learn estimators live in lga_cpp/regression.py.
 #include "common.hpp"
-#include "lga/bilinear_reward_model.hpp"
-#include "lga/quadratic_reward_model.hpp"
+#include "lga/batch/bilinear_reward_model.hpp"
+#include "lga/batch/quadratic_reward_model.hpp"
 #include "reward_batch.hpp"
 
 namespace lga_py {
@@ -20,7 +20,8 @@ lga::RewardFitOptions make_options(const std::string& solver, double ridge, cons
   } else {
     o.constant_feature = constant_feature.cast<lga::Index>();
     if (o.constant_feature < -1)
-      throw std::invalid_argument(lga::msg("constant_feature must be None, -1 or a column index, got ", o.constant_feature));
+      throw std::invalid_argument(
+          lga::msg("constant_feature must be None, -1 or a column index, got ", o.constant_feature));
   }
   o.step = step;
   o.epochs = epochs;
@@ -78,10 +79,11 @@ void bind_common(py::class_<Model>& c) {
           py::arg("contexts"), "policy scores (N×m) for one-hot actions");
 }
 
-#define LGA_FIT_ARGS                                                                                           \
-  py::arg("statistics"), py::kw_only(), py::arg("solver") = "exact", py::arg("ridge") = 0.0,                 \
-      py::arg("gauge") = "minimum-norm", py::arg("constant_feature") = py::none(), py::arg("step") = 0.01,     \
-      py::arg("epochs") = 10000, py::arg("whitened_step") = 1e-4, py::arg("whitened_epochs") = 1000
+#define LGA_FIT_ARGS                                                                                                 \
+  py::arg("statistics"), py::kw_only(), py::arg("solver") = "exact", py::arg("ridge") = 0.0,                         \
+                                        py::arg("gauge") = "minimum-norm", py::arg("constant_feature") = py::none(), \
+                                        py::arg("step") = 0.01, py::arg("epochs") = 10000,                           \
+                                        py::arg("whitened_step") = 1e-4, py::arg("whitened_epochs") = 1000
 }  // namespace
 
 void bind_reward_models(py::module_& m) {
@@ -109,12 +111,16 @@ gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; s
       .def_property_readonly("Kaa", [](const Q& s) { return to_numpy(s.Kaa()); })
       .def_property_readonly("gauge", &Q::gauge)
       .def("theta", &Q::theta, py::arg("layout"), "θ in the layout of the given quadratic statistics")
-      .def_static("apply_ranking_gauge", [](const DoubleArray& K, lga::Index p, lga::Index c0) {
+      .def_static(
+          "apply_ranking_gauge",
+          [](const DoubleArray& K, lga::Index p, lga::Index c0) {
             lga::Matrix Km = as_matrix(K, "K");
-            lga::require(Km.rows() == Km.cols() && p >= 1 && p < Km.rows(), "K must be square with n_context_features < its size");
+            lga::require(Km.rows() == Km.cols() && p >= 1 && p < Km.rows(),
+                         "K must be square with n_context_features < its size");
             lga::QuadraticRewardModel::apply_ranking_gauge(Km, p, c0);
             return to_numpy(Km);
-          }, py::arg("K"), py::arg("n_context_features"), py::arg("constant_feature"))
+          },
+          py::arg("K"), py::arg("n_context_features"), py::arg("constant_feature"))
       .def("__repr__", [](const Q& s) {
         return s.fitted() ? lga::msg("QuadraticRewardModel(p'=", s.n_context_features(), ", m'=", s.n_action_features(),
                                      ", solver='", s.solver(), "', gauge='", s.gauge(), "')")

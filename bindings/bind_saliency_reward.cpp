@@ -1,9 +1,8 @@
 // Bindings of lga/saliency_reward.hpp: lga_cpp.SaliencyReward.
-#include "lga/saliency_reward.hpp"
+#include "lga/reaching/saliency_reward.hpp"
 #include "percept_arrays.hpp"
 
 namespace lga_py {
-
 
 namespace {
 
@@ -13,7 +12,8 @@ template <class T>
 double score_typed(lga::SaliencyReward& s, const py::array& image) {
   auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(image);
   if (!a) throw py::error_already_set();
-  if (a.ndim() != 2) throw std::invalid_argument(lga::msg("image must be a 2-D array, got ", a.ndim(), " dimension(s)"));
+  if (a.ndim() != 2)
+    throw std::invalid_argument(lga::msg("image must be a 2-D array, got ", a.ndim(), " dimension(s)"));
   const cv::Mat m(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)), cv::DataType<T>::type,
                   const_cast<T*>(a.data()));
   return s.score(m);
@@ -45,10 +45,10 @@ The constructor calls cv::setNumThreads(1) when single_threaded (a process-wide 
       .def_property_readonly("levels", [](const SaliencyReward& s) { return s.params().levels; })
       .def_property_readonly("sigma", [](const SaliencyReward& s) { return s.params().sigma; })
       .def_property_readonly("constant_border", [](const SaliencyReward& s) { return s.params().constant_border; })
-      .def_property_readonly("normaliser", [](const SaliencyReward& s) { return s.params().normaliser; },
-                             "C: reward = max Ŝ / C.")
-      .def_property_readonly("renderer", [](const SaliencyReward& s) { return s.renderer(); },
-                             "A copy of the renderer.")
+      .def_property_readonly(
+          "normaliser", [](const SaliencyReward& s) { return s.params().normaliser; }, "C: reward = max Ŝ / C.")
+      .def_property_readonly(
+          "renderer", [](const SaliencyReward& s) { return s.renderer(); }, "A copy of the renderer.")
       .def_property_readonly("size", &SaliencyReward::size)
       .def(
           "score",

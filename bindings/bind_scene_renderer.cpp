@@ -1,5 +1,5 @@
 // Bindings of lga/scene_renderer.hpp: lga_cpp.SceneRenderer (images out as float32 NumPy copies).
-#include "lga/scene_renderer.hpp"
+#include "lga/reaching/scene_renderer.hpp"
 #include "percept_arrays.hpp"
 
 namespace lga_py {
@@ -66,12 +66,14 @@ image = arm layer + object layer (overlap reaches 1.5). render() returns a float
           },
           py::arg("q"), py::arg("o") = py::none(),
           "Image (size, size) float32 of posture q and the object at o (None: no object).")
-      .def_property_readonly("arm_layer", [](const SceneRenderer& r) { return mat_to_array(r.arm_layer()); },
-                             "Arm layer of the last render.")
-      .def_property_readonly("object_layer", [](const SceneRenderer& r) { return mat_to_array(r.object_layer()); },
-                             "Object layer of the last render.")
-      .def_property_readonly("image", [](const SceneRenderer& r) { return mat_to_array(r.image()); },
-                             "Image of the last render.")
+      .def_property_readonly(
+          "arm_layer", [](const SceneRenderer& r) { return mat_to_array(r.arm_layer()); },
+          "Arm layer of the last render.")
+      .def_property_readonly(
+          "object_layer", [](const SceneRenderer& r) { return mat_to_array(r.object_layer()); },
+          "Object layer of the last render.")
+      .def_property_readonly(
+          "image", [](const SceneRenderer& r) { return mat_to_array(r.image()); }, "Image of the last render.")
       .def("__repr__",
            [](const SceneRenderer& r) {
              return lga::msg("SceneRenderer(size=", r.size(), ", pixels_per_unit=", r.params().pixels_per_unit, ")");

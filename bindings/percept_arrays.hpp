@@ -11,11 +11,11 @@
 namespace lga_py {
 
 // A (k,) array as one row, or an (N, k) array; `single` tells which. Names the argument on error.
-inline Eigen::Map<const lga::RowMatrix> as_rows(const DoubleArray& a, Eigen::Index k, const char* name,
-                                                bool& single) {
+inline Eigen::Map<const lga::RowMatrix> as_rows(const DoubleArray& a, Eigen::Index k, const char* name, bool& single) {
   if (a.ndim() == 1) {
     if (a.shape(0) != k)
-      throw std::invalid_argument(lga::msg(name, " must have shape (", k, ",) or (N, ", k, "), got (", a.shape(0), ",)"));
+      throw std::invalid_argument(
+          lga::msg(name, " must have shape (", k, ",) or (N, ", k, "), got (", a.shape(0), ",)"));
     single = true;
     return Eigen::Map<const lga::RowMatrix>(a.data(), 1, k);
   }
@@ -38,8 +38,8 @@ inline Eigen::Vector2d row_or_single(const Eigen::Map<const lga::RowMatrix>& O, 
 inline Eigen::Index broadcast_rows(Eigen::Index nq, Eigen::Index no, const char* qname, const char* oname) {
   if (nq == no || no == 1) return nq;
   if (nq == 1) return no;
-  throw std::invalid_argument(lga::msg(qname, " and ", oname, " must have the same number of rows (or one of them 1), got ",
-                                       nq, " and ", no));
+  throw std::invalid_argument(
+      lga::msg(qname, " and ", oname, " must have the same number of rows (or one of them 1), got ", nq, " and ", no));
 }
 
 // A copy of a single-channel CV_32F or CV_8U image as a float32 NumPy array.
@@ -51,7 +51,8 @@ inline py::array_t<float> mat_to_array(const cv::Mat& m) {
     m.convertTo(f, CV_32F);
   py::array_t<float> out({static_cast<py::ssize_t>(f.rows), static_cast<py::ssize_t>(f.cols)});
   auto* dst = out.mutable_data();
-  for (int r = 0; r < f.rows; ++r) std::memcpy(dst + static_cast<size_t>(r) * f.cols, f.ptr<float>(r), sizeof(float) * f.cols);
+  for (int r = 0; r < f.rows; ++r)
+    std::memcpy(dst + static_cast<size_t>(r) * f.cols, f.ptr<float>(r), sizeof(float) * f.cols);
   return out;
 }
 

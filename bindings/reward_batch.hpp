@@ -6,7 +6,7 @@
 #include <string>
 
 #include "common.hpp"
-#include "lga/reward_features.hpp"
+#include "lga/batch/reward_features.hpp"
 
 namespace lga_py {
 
@@ -42,8 +42,8 @@ inline void make_contexts(py::handle obj, ContextHolder& h, const char* name = "
     if (py::hasattr(obj, "data") && !obj.attr("data").is_none()) {
       h.data = DoubleArray::ensure(obj.attr("data"));
       if (!h.data || h.data.ndim() != 1 || h.data.shape(0) != nnz)
-        throw std::invalid_argument(lga::msg(name, ".data must be a 1-D numeric array with one value per index (",
-                                             nnz, ")"));
+        throw std::invalid_argument(
+            lga::msg(name, ".data must be a 1-D numeric array with one value per index (", nnz, ")"));
       data = h.data.data();
     }
     if (n_rows < 1) throw std::invalid_argument(lga::msg(name, " must contain at least one row (event), got 0"));
@@ -76,8 +76,8 @@ inline void make_actions(py::handle obj, lga::Index n_actions, ActionHolder& h, 
     return;
   }
   if (kind != 'f')
-    throw std::invalid_argument(lga::msg(name, " must be integer indices (one-hot) or a 2-D float array, got dtype kind '",
-                                         kind, "'"));
+    throw std::invalid_argument(
+        lga::msg(name, " must be integer indices (one-hot) or a 2-D float array, got dtype kind '", kind, "'"));
   if (arr.ndim() != 2)
     throw std::invalid_argument(lga::msg(name, " as features must be a 2-D float array (N x m'), got ", arr.ndim(),
                                          " dimension(s); pass integer indices for one-hot actions"));

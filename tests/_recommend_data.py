@@ -25,6 +25,14 @@ def tiny_log(n=6000, p=12, m=8, pool=5, seed=0, rank=2, scale=2.0):
     shown = pools[np.arange(n), rng.integers(0, pool, size=n)]
     clicks = (rng.random(n) < P[np.arange(n), shown]).astype(float)
     ts = 1317513291 + np.sort(rng.integers(0, 86400, size=n))
-    log = ClickLog(ts, shown, clicks, sp.csr_matrix(X), np.arange(0, n * pool + 1, pool), pools.ravel(), m,
-                   [f"id-{560000 + a}" for a in range(m)])
+    log = ClickLog(
+        ts,
+        shown,
+        clicks,
+        sp.csr_matrix(X),
+        np.arange(0, n * pool + 1, pool),
+        pools.ravel(),
+        m,
+        [f"id-{560000 + a}" for a in range(m)],
+    )
     return log, P

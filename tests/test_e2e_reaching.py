@@ -14,10 +14,10 @@ from pathlib import Path
 import pytest
 
 import lga_cpp
-
 from lga_cpp.cli import main
-from lga_cpp.experiments.reaching import ReachingConfig, run_reaching
+from lga_cpp.experiments.reaching import run_reaching
 from lga_cpp.reaching.checkpoint import list_checkpoints
+from lga_cpp.reaching.config import ReachingConfig
 from lga_cpp.reaching.metrics import EPOCH_KEYS
 
 # The directory holding the lga_cpp this test imported (the installed package in CI, python/ in a
@@ -29,8 +29,9 @@ TINY = ["--set", "epoch_samples=250", "--set", "replay_size=1000", "--set", "rep
 def _cli(args, **kw):
     env = dict(os.environ)
     env["PYTHONPATH"] = PYTHON_DIR + os.pathsep + env.get("PYTHONPATH", "")
-    return subprocess.Popen([sys.executable, "-m", "lga_cpp", "reach", *args], env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, **kw)
+    return subprocess.Popen(
+        [sys.executable, "-m", "lga_cpp", "reach", *args], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, **kw
+    )
 
 
 def test_cli_writes_results_and_figures(tmp_path):
@@ -69,8 +70,19 @@ def test_cli_rejects_bad_arguments(tmp_path, capsys, monkeypatch):
 
 def test_sigkill_and_resume_is_identical_to_uninterrupted(tmp_path):
     samples, every = 24 * 250, 2
-    args = ["--trials", "1", "--samples", str(samples), "--seed", "11", "--quiet", "--no-figures",
-            "--checkpoint-every", str(every), *TINY]
+    args = [
+        "--trials",
+        "1",
+        "--samples",
+        str(samples),
+        "--seed",
+        "11",
+        "--quiet",
+        "--no-figures",
+        "--checkpoint-every",
+        str(every),
+        *TINY,
+    ]
     out = tmp_path / "killed"
     proc = _cli([*args, "--out", str(out)])
     ckdir = out / "checkpoints" / "seed-11"

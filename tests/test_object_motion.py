@@ -40,8 +40,15 @@ def test_angle_range_parameter():
     assert P.min() >= -1e-9  # first quadrant only
 
 
-@pytest.mark.parametrize("kwargs,match", [({"r_min": -0.1}, "r_min"), ({"r_max": 0.2}, "r_max"),
-                                          ({"speed": 0.0}, "speed"), ({"angle_max": 0.0}, "angle_max")])
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"r_min": -0.1}, "r_min"),
+        ({"r_max": 0.2}, "r_max"),
+        ({"speed": 0.0}, "speed"),
+        ({"angle_max": 0.0}, "angle_max"),
+    ],
+)
 def test_bad_parameters_raise(kwargs, match):
     with pytest.raises(ValueError, match=match):
         lga_cpp.ObjectMotion(**kwargs)

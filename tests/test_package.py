@@ -4,8 +4,11 @@ import lga_cpp
 from lga_cpp import NotFittedError, ParseError
 
 
-def test_version_matches_core():
-    assert lga_cpp.__version__ == lga_cpp._core.__version__ == "0.1.0"
+def test_version_is_the_package_metadata():
+    # One version source: pyproject.toml's, passed to CMake by scikit-build-core.
+    from importlib.metadata import version
+
+    assert lga_cpp.__version__ == lga_cpp._core.__version__ == version("lga_cpp")
 
 
 def test_not_fitted_error_is_sklearn_compatible():

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lga_cpp import PlanarArm
-from lga_cpp.saliency import HAND_RADIUS, OBJECT_RADIUS, SEGMENT_MARGIN
+from lga_cpp.reaching.perception import HAND_RADIUS, OBJECT_RADIUS, SEGMENT_MARGIN
 
 PI = np.pi
 
@@ -47,7 +47,9 @@ def test_jacobian_finite_differences(rng):
 def test_clip_and_limits():
     arm = PlanarArm()
     np.testing.assert_array_equal(arm.clip([4.0, -2.0, 0.3]), [PI, -PI / 2, 0.3])
-    np.testing.assert_array_equal(arm.clip([[4.0, -2.0, 0.3], [0.1, 0.2, 2.0]]), [[PI, -PI / 2, 0.3], [0.1, 0.2, PI / 2]])
+    np.testing.assert_array_equal(
+        arm.clip([[4.0, -2.0, 0.3], [0.1, 0.2, 2.0]]), [[PI, -PI / 2, 0.3], [0.1, 0.2, PI / 2]]
+    )
     assert not arm.within_limits([4.0, 0, 0])
     assert arm.within_limits([0.1, 0.2, 0.3])
     np.testing.assert_array_equal(arm.within_limits([[4.0, 0, 0], [0, 0, 0]]), [False, True])
@@ -67,7 +69,7 @@ def test_contacts_hand_made():
     arm = PlanarArm()
     q = np.zeros(3)  # hand at (1, 0)
     reach = OBJECT_RADIUS + HAND_RADIUS
-    assert OBJECT_RADIUS == 0.1 and HAND_RADIUS == pytest.approx(2.5 / 24) and SEGMENT_MARGIN == pytest.approx(1 / 48)
+    assert OBJECT_RADIUS == 0.1 and pytest.approx(2.5 / 24) == HAND_RADIUS and pytest.approx(1 / 48) == SEGMENT_MARGIN
     assert arm.hand_contact(q, [1 + reach - 1e-9, 0])
     assert not arm.hand_contact(q, [1 + reach + 1e-9, 0])
     # Beside the middle segment: arm contact only.
@@ -79,7 +81,9 @@ def test_contacts_hand_made():
     Q = np.array([[0, 0, 0], [PI, 0, 0]], dtype=float)
     np.testing.assert_array_equal(arm.hand_contact(Q, [1.0, 0.0]), [True, False])
     np.testing.assert_array_equal(arm.hand_contact(q, [[1.0, 0.0], [-1.0, 0.0]]), [True, False])
-    np.testing.assert_allclose(arm.segment_distances(q, [0.5, 0.2]), [np.hypot(0.5 - 1 / 3, 0.2), 0.2, np.hypot(1 / 6, 0.2)])
+    np.testing.assert_allclose(
+        arm.segment_distances(q, [0.5, 0.2]), [np.hypot(0.5 - 1 / 3, 0.2), 0.2, np.hypot(1 / 6, 0.2)]
+    )
 
 
 def test_bad_parameters_raise():

@@ -13,10 +13,12 @@ from hypothesis import strategies as st
 
 import lga_cpp
 from lga_cpp import ParseError, R6BReader, n_features, read_r6b
-from lga_cpp.simulator import generate_events, simulate_r6b
+from lga_cpp.recommend.simulator import generate_events, simulate_r6b
 
-GOOD = ("1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224\n"
-        "1317513292  id-552077\t1 |user  1\t\t136 |id-552077   |id-560620\r\n")
+GOOD = (
+    "1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224\n"
+    "1317513292  id-552077\t1 |user  1\t\t136 |id-552077   |id-560620\r\n"
+)
 
 
 def write(tmp_path, name, text, gz=False):
@@ -44,12 +46,23 @@ def test_round_trip_equals_simulator_arrays(sim):
     batch, articles = read_r6b(plain, articles=truth.articles)
     assert articles == truth.articles
     ev = list(generate_events(truth, 30_000))
-    cat = lambda k: np.concatenate([e[k] for e in ev])  # noqa: E731
+
+    def cat(k):
+        return np.concatenate([e[k] for e in ev])
+
     np.testing.assert_array_equal(batch.timestamps, cat("timestamps"))
     np.testing.assert_array_equal(batch.displayed, cat("displayed"))
     np.testing.assert_array_equal(batch.clicks, cat("clicks"))
-    X = sp.vstack([sp.csr_matrix((np.ones(e["feature_indices"].size), e["feature_indices"], e["feature_indptr"]),
-                                 shape=(e["timestamps"].size, n_features)) for e in ev], format="csr")
+    X = sp.vstack(
+        [
+            sp.csr_matrix(
+                (np.ones(e["feature_indices"].size), e["feature_indices"], e["feature_indptr"]),
+                shape=(e["timestamps"].size, n_features),
+            )
+            for e in ev
+        ],
+        format="csr",
+    )
     assert batch.contexts.shape == (30_000, n_features) and batch.contexts.dtype == np.float64
     np.testing.assert_array_equal(batch.contexts.indptr, X.indptr)
     np.testing.assert_array_equal(batch.contexts.indices, X.indices)
@@ -208,16 +221,24 @@ def test_fuzz_random_bytes_only_parse_error(tmp_path, data):
 
 
 @settings(max_examples=150, deadline=2000, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.lists(st.tuples(st.integers(0, len(VALID) - 1), st.sampled_from(list(b" \t|-019xid\n\r\x00"))),
-                max_size=6), st.booleans())
+@given(
+    st.lists(st.tuples(st.integers(0, len(VALID) - 1), st.sampled_from(list(b" \t|-019xid\n\r\x00"))), max_size=6),
+    st.booleans(),
+)
 def test_fuzz_mutated_lines_only_parse_error(tmp_path, edits, as_gzip):
     b = bytearray(VALID.encode() * 3)
     for pos, ch in edits:
         b[pos] = ch
     data = gzip.compress(bytes(b)) if as_gzip else bytes(b)
     # tiny buffers: refills, lines across buffer ends and over-long lines on short inputs
-    batch = _read_bytes(tmp_path, data, "m.gz" if as_gzip else "m.txt", buffer_bytes=4096, max_line_bytes=120,
-                        skip_malformed=bool(edits) and edits[0][0] % 2 == 0)
+    batch = _read_bytes(
+        tmp_path,
+        data,
+        "m.gz" if as_gzip else "m.txt",
+        buffer_bytes=4096,
+        max_line_bytes=120,
+        skip_malformed=bool(edits) and edits[0][0] % 2 == 0,
+    )
     if batch is not None:  # nothing dropped silently
         assert len(batch) + batch.reader.n_malformed == batch.reader.n_lines
     if batch is not None:  # whatever parsed is consistent
@@ -228,7 +249,7 @@ def test_fuzz_mutated_lines_only_parse_error(tmp_path, edits, as_gzip):
 
 def test_batches_are_views_of_the_cpp_arrays(tmp_path):
     from lga_cpp import _core
-    from lga_cpp.r6b import R6BBatch as B
+    from lga_cpp.recommend.r6b import R6BBatch as B
 
     r = _core.R6BReader([write(tmp_path, "v.txt", GOOD)])
     d = r.next_batch()

@@ -4,8 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from lga_cpp.reaching.checkpoint import (CheckpointError, latest_checkpoint, list_checkpoints, read_checkpoint,
-                                         save_rotating, write_checkpoint)
+from lga_cpp.reaching.checkpoint import (
+    CheckpointError,
+    latest_checkpoint,
+    list_checkpoints,
+    read_checkpoint,
+    save_rotating,
+    write_checkpoint,
+)
 
 
 def test_round_trip(tmp_path):

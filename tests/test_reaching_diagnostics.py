@@ -7,9 +7,14 @@ import numpy as np
 import pytest
 
 import lga_cpp
-from lga_cpp.experiments.reaching import ReachingConfig, make_params
-from lga_cpp.reaching.diagnostics import (pick_contexts, plot_goal_map, plot_model_counts, plot_reward_landscape,
-                                          reward_landscape)
+from lga_cpp.reaching.config import ReachingConfig, make_params
+from lga_cpp.reaching.diagnostics import (
+    pick_contexts,
+    plot_goal_map,
+    plot_model_counts,
+    plot_reward_landscape,
+    reward_landscape,
+)
 
 
 def test_reward_landscape_peaks_at_the_object():
@@ -21,7 +26,7 @@ def test_reward_landscape_peaks_at_the_object():
         row, col = np.unravel_index(np.nanargmax(land), land.shape)
         best = np.array([centres[col], centres[::-1][row]])  # row 0 is the top (largest y)
         assert np.linalg.norm(best - o) < 0.15, (best, o)
-        assert 0.0 <= np.nanmin(land) and np.nanmax(land) <= 1.1
+        assert np.nanmin(land) >= 0.0 and np.nanmax(land) <= 1.1
     assert np.isnan(L[0, 0, 0]) and np.isnan(L[0, 10, 10])  # corner (|hand| > 1) and shoulder (< 1/3)
     with pytest.raises(ValueError, match="n_postures must be >= 1"):
         reward_landscape(objects, 0.6, n_postures=0)
@@ -37,8 +42,10 @@ def test_figures_of_a_short_run(tmp_path):
     assert miss[worst] >= miss[best]
     p1 = plot_reward_landscape(rec, tmp_path / "land.png", cfg.reward_normaliser, n_postures=5000, grid=16)
     p2 = plot_goal_map(rec, tmp_path / "goal.png")
-    data = {"config": {"epoch_samples": 250},
-            "trials": [{"seed": 3, "epochs": [{"epoch": r["epoch"], "models": dict(r["models"])} for r in recs]}]}
+    data = {
+        "config": {"epoch_samples": 250},
+        "trials": [{"seed": 3, "epochs": [{"epoch": r["epoch"], "models": dict(r["models"])} for r in recs]}],
+    }
     p3 = plot_model_counts(data, tmp_path / "models.png")
     for p in (p1, p2, p3):
         b = p.read_bytes()

@@ -10,7 +10,9 @@ import numpy as np
 import pytest
 
 import lga_cpp
-from lga_cpp.experiments.reaching import ReachingConfig, make_params, run_reaching, run_trial, summarise_trial
+from lga_cpp.experiments.reaching import run_reaching, run_trial
+from lga_cpp.reaching.config import ReachingConfig, make_params
+from lga_cpp.reaching.results import summarise_trial
 
 # A reduced consolidation keeps the tests fast; the shipped default stays the paper's (checked below).
 FAST = dict(epoch_samples=500, replay_size=2000, replay_passes=2)
@@ -21,7 +23,13 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     cpp = lga_cpp.ReachingParams()
     for name in lga_cpp.ReachingParams.field_names:
         assert getattr(cfg, name) == pytest.approx(getattr(cpp, name)), name
-    assert (cfg.samples, cfg.trials, cfg.epoch_samples, cfg.replay_size, cfg.replay_passes) == (10**6, 5, 1000, 10_000, 10)
+    assert (cfg.samples, cfg.trials, cfg.epoch_samples, cfg.replay_size, cfg.replay_passes) == (
+        10**6,
+        5,
+        1000,
+        10_000,
+        10,
+    )
     assert (cfg.eta_d, cfg.eta_c, cfg.epsilon, cfg.gb_eta, cfg.gb_sigma) == (0.015, 0.005, 0.05, 0.02, 0.15)
     assert (cfg.radius_h, cfg.radius_f, cfg.radius_ec, cfg.radius_ea) == (2.0, 0.25, 0.5, 0.5)
     assert cfg.consolidation is True and cfg.object_angle_max == pytest.approx(math.pi)
@@ -68,15 +76,18 @@ def test_epoch_arrays_and_state_round_trip():
         f.load(state[: len(state) // 3])
 
 
-@pytest.mark.parametrize("override,match", [
-    ({"object_r_min": -0.2}, "object_r_min"),
-    ({"radius_h": 0.0}, "radius_h"),
-    ({"latent_dim": 3}, "latent_dim must be 2"),
-    ({"epoch_samples": 0}, "epoch_samples"),
-    ({"samples": 0}, "samples must be a positive"),
-    ({"samples": 10, "epoch_samples": 100}, "at least one epoch"),
-    ({"trials": 0}, "trials"),
-])
+@pytest.mark.parametrize(
+    "override,match",
+    [
+        ({"object_r_min": -0.2}, "object_r_min"),
+        ({"radius_h": 0.0}, "radius_h"),
+        ({"latent_dim": 3}, "latent_dim must be 2"),
+        ({"epoch_samples": 0}, "epoch_samples"),
+        ({"samples": 0}, "samples must be a positive"),
+        ({"samples": 10, "epoch_samples": 100}, "at least one epoch"),
+        ({"trials": 0}, "trials"),
+    ],
+)
 def test_bad_parameters_raise(override, match):
     with pytest.raises(ValueError, match=match):
         run_reaching(ReachingConfig(**{"samples": 1000, "trials": 1, **override}))

@@ -49,9 +49,16 @@ def test_epoch_metrics_record(rng):
     n = 100
     hand = rng.normal(size=(n, 2))
     obj = rng.normal(size=(n, 2))
-    rec = {"hand": hand, "object": obj, "outcome": 2 * hand, "goal": rng.normal(size=(n, 2)),
-           "hand_contact": np.arange(n) < 25, "arm_contact": np.arange(n) < 60, "reward": np.full(n, 0.7),
-           "models": {"h": 1, "f": 5}}
+    rec = {
+        "hand": hand,
+        "object": obj,
+        "outcome": 2 * hand,
+        "goal": rng.normal(size=(n, 2)),
+        "hand_contact": np.arange(n) < 25,
+        "arm_contact": np.arange(n) < 60,
+        "reward": np.full(n, 0.7),
+        "models": {"h": 1, "f": 5},
+    }
     m = epoch_metrics(3, 3000, rec)
     assert m["epoch"] == 3 and m["samples"] == 3000
     assert m["self_nrmse"] == pytest.approx(0.0, abs=1e-10)
@@ -104,4 +111,4 @@ def test_linear_fit_residuals_agree_with_the_nrmse(rng):
     r = linear_fit_residuals(x, noisy)
     var = np.mean(np.sum((noisy - noisy.mean(0)) ** 2, axis=1))
     assert r.shape == (400,)
-    assert np.isclose(np.sqrt(np.mean(r ** 2) / var), linear_fit_nrmse(x, noisy), rtol=1e-12)
+    assert np.isclose(np.sqrt(np.mean(r**2) / var), linear_fit_nrmse(x, noisy), rtol=1e-12)

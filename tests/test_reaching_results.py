@@ -11,12 +11,26 @@ from lga_cpp.reaching.results import merge_results, trial_table
 
 
 def _run(path, seeds, radius=0.06):
-    ep = lambda k, h: {"epoch": k, "samples": 1000 * k, "self_nrmse": 0.2, "goal_nrmse": 0.1,  # noqa: E731
-                       "self_pc1_nrmse": 0.5, "goal_pc1_nrmse": 0.5, "hand_contact": h, "arm_contact": h,
-                       "mean_reward": 0.9, "models": {"h": 1, "f": 2, "ec": 3, "ea": 4, "g": 5}}
-    data = {"config": {"gb_radius": radius, "epoch_samples": 1000, "trials": len(seeds)},
-            "timings": {"wall_s": 1.0}, "versions": {"lga_cpp": "x"},
-            "trials": [{"seed": s, "epochs": [ep(1, 0.4), ep(2, 0.6 + 0.1 * s), ep(3, 0.95)]} for s in seeds]}
+    def ep(k, h):
+        return {
+            "epoch": k,
+            "samples": 1000 * k,
+            "self_nrmse": 0.2,
+            "goal_nrmse": 0.1,
+            "self_pc1_nrmse": 0.5,
+            "goal_pc1_nrmse": 0.5,
+            "hand_contact": h,
+            "arm_contact": h,
+            "mean_reward": 0.9,
+            "models": {"h": 1, "f": 2, "ec": 3, "ea": 4, "g": 5},
+        }
+
+    data = {
+        "config": {"gb_radius": radius, "epoch_samples": 1000, "trials": len(seeds)},
+        "timings": {"wall_s": 1.0},
+        "versions": {"lga_cpp": "x"},
+        "trials": [{"seed": s, "epochs": [ep(1, 0.4), ep(2, 0.6 + 0.1 * s), ep(3, 0.95)]} for s in seeds],
+    }
     path.write_text(json.dumps(data))
     return path
 
@@ -66,7 +80,8 @@ def test_compare_script_reads_finished_and_stopped_runs(tmp_path, capsys):
     from lga_cpp.reaching.checkpoint import save_rotating
 
     spec = importlib.util.spec_from_file_location(
-        "compare_reaching_runs", Path(__file__).parents[1] / "scripts" / "compare_reaching_runs.py")
+        "compare_reaching_runs", Path(__file__).parents[1] / "scripts" / "compare_reaching_runs.py"
+    )
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     ref = _run(tmp_path / "results.json", [0, 1])

@@ -15,8 +15,22 @@ ROW_KEYS = {"method", "protocol", "gauge", "solver", "n", "nctr", "ci_low", "ci_
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("rec")
-    code = main(["recommend", "--events", "3000", "--components", "2", "--gauge", "ranking", "--seed", "5",
-                 "--out", str(out), "--quiet"])
+    code = main(
+        [
+            "recommend",
+            "--events",
+            "3000",
+            "--components",
+            "2",
+            "--gauge",
+            "ranking",
+            "--seed",
+            "5",
+            "--out",
+            str(out),
+            "--quiet",
+        ]
+    )
     return code, out
 
 
@@ -26,7 +40,7 @@ def test_cli_writes_valid_results_and_a_png(run):
     res = json.loads((out / "results.json").read_text())
     assert res["seed"] == 5 and res["data"]["n_events"] == 3000 and res["data"]["n_articles"] >= 20
     assert set(res["references"]) == {"in-sample", "held-out"}
-    for protocol, ref in res["references"].items():
+    for ref in res["references"].values():
         assert set(ref) == {"random", "popularity", "oracle"}
         for v in ref.values():
             assert v["ci_low"] <= v["nctr"] <= v["ci_high"]

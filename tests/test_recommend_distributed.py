@@ -13,8 +13,7 @@ import pytest
 
 from lga_cpp import read_r6b, simulate_r6b
 from lga_cpp.recommend import _regression as reg
-from lga_cpp.recommend.distributed import (dask_client, split_r6b_file, statistics_from_files,
-                                           statistics_from_log)
+from lga_cpp.recommend.distributed import dask_client, split_r6b_file, statistics_from_files, statistics_from_log
 from lga_cpp.recommend.log import read_log
 
 COLUMNS = np.arange(12)  # the constant and 11 features: small statistics, same code path
@@ -43,6 +42,7 @@ def _assert_equal_stats(a, b):
 
 def test_split_keeps_every_line(shards):
     path, files, _ = shards
+
     def count(f):
         with open(f) as fh:
             return sum(1 for _ in fh)
@@ -57,8 +57,7 @@ def test_four_shards_on_a_local_cluster_equal_one_process(shards):
     with dask_client(workers=2) as client:
         dist = statistics_from_files(files, articles, "quadratic", client=client, columns=COLUMNS)
         log = read_log(path, articles=articles)
-        mem = statistics_from_log(log, "bilinear", n_shards=4, client=client,
-                                  contexts=log.contexts[:, COLUMNS].tocsr())
+        mem = statistics_from_log(log, "bilinear", n_shards=4, client=client, contexts=log.contexts[:, COLUMNS].tocsr())
     _assert_equal_stats(dist, single)
     _assert_equal_stats(mem, _single(path, articles, "bilinear"))
     K1 = np.asarray(reg.fit_quadratic(single, gauge="ranking").K_)
@@ -94,12 +93,39 @@ def dask_processes(request, tmp_path):
 
     request.addfinalizer(stop)
     exe = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
-    procs.append(subprocess.Popen(exe + ["--host", "127.0.0.1", "--port", str(port), "--dashboard-address", ":0"],
-                                  env=env, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", addr, "--nthreads", "1",
-                                   "--nworkers", "1", "--host", "127.0.0.1", "--dashboard-address", ":0",
-                                   "--local-directory", str(tmp_path)],
-                                  env=env, cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    procs.append(
+        subprocess.Popen(
+            exe + ["--host", "127.0.0.1", "--port", str(port), "--dashboard-address", ":0"],
+            env=env,
+            cwd=tmp_path,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    )
+    procs.append(
+        subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "distributed.cli.dask_worker",
+                addr,
+                "--nthreads",
+                "1",
+                "--nworkers",
+                "1",
+                "--host",
+                "127.0.0.1",
+                "--dashboard-address",
+                ":0",
+                "--local-directory",
+                str(tmp_path),
+            ],
+            env=env,
+            cwd=tmp_path,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    )
     return addr
 
 
@@ -125,8 +151,7 @@ def test_fit_through_a_real_scheduler_and_worker(shards, dask_processes):
 
 
 def test_client_arguments_are_checked():
-    with pytest.raises(ValueError, match="not both"):
-        with dask_client(scheduler="tcp://127.0.0.1:1", workers=2):
-            pass
+    with pytest.raises(ValueError, match="not both"), dask_client(scheduler="tcp://127.0.0.1:1", workers=2):
+        pass
     with pytest.raises(ValueError, match="n_shards must be >= 1"):
         statistics_from_log(None, n_shards=0)

@@ -4,11 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import scipy.sparse as sp
-
 from _recommend_data import tiny_log
-from lga_cpp.recommend import (AffinePolicy, ClickLog, RecommenderMethods, log_nctr, model_recommend,
-                               model_recommend_many, nctr, oracle_policy, random_policy, split_log)
+
+from lga_cpp.recommend import (
+    AffinePolicy,
+    ClickLog,
+    RecommenderMethods,
+    log_nctr,
+    model_recommend,
+    model_recommend_many,
+    nctr,
+    oracle_policy,
+    random_policy,
+    split_log,
+)
 from lga_cpp.recommend.methods import blr_svd_affine, popularity_affine
 
 
@@ -23,7 +32,7 @@ def test_nctr_known_value_and_interval():
     assert r.expected_random_clicks == pytest.approx(0.5 + 0.25 + 0.25)
     assert r.nctr == pytest.approx(1.0)
     # delta method: Σ (x − R y)² / (Σy)² with x = (1, 0, 0, 0), y = (.5, .25, 0, .25)
-    var = (0.5 ** 2 + 0.25 ** 2 + 0.25 ** 2) / 1.0
+    var = (0.5**2 + 0.25**2 + 0.25**2) / 1.0
     assert r.ci_high - r.nctr == pytest.approx(1.959963984540054 * np.sqrt(var))
     assert r.ci_low < r.nctr < r.ci_high
 
@@ -39,8 +48,10 @@ def test_oracle_beats_popularity_and_random():
     log, P = tiny_log(n=20000, seed=4)
     oracle = log_nctr(log, oracle_policy(log, P))
     pop = popularity_affine(log)
-    popr = log_nctr(log, model_recommend(AffinePolicy("popularity", 0, *pop), log.pool_indptr, log.pool_indices,
-                                         contexts=log.contexts))
+    popr = log_nctr(
+        log,
+        model_recommend(AffinePolicy("popularity", 0, *pop), log.pool_indptr, log.pool_indices, contexts=log.contexts),
+    )
     assert oracle.nctr > popr.nctr > 1.0
     # the callable form (chunks) gives the same choices
     rows = {"k": 0}
@@ -48,7 +59,7 @@ def test_oracle_beats_popularity_and_random():
     def fn(part):
         a = rows["k"]
         rows["k"] += len(part)
-        return P[a:a + len(part)]
+        return P[a : a + len(part)]
 
     np.testing.assert_array_equal(oracle_policy(log, fn, chunk=3000), oracle_policy(log, P))
 
@@ -59,12 +70,14 @@ def test_model_recommend_affine_equals_dense_scores(rng):
     b = rng.normal(size=log.n_articles)
     pol = AffinePolicy("x", 1, W, b)
     dense = log.contexts @ W + b
-    np.testing.assert_array_equal(model_recommend(pol, log.pool_indptr, log.pool_indices, contexts=log.contexts),
-                                  model_recommend(dense, log.pool_indptr, log.pool_indices))
+    np.testing.assert_array_equal(
+        model_recommend(pol, log.pool_indptr, log.pool_indices, contexts=log.contexts),
+        model_recommend(dense, log.pool_indptr, log.pool_indices),
+    )
     # the argmax is over the pool only
     ch = pol.recommend(log.contexts, log.pool_indptr, log.pool_indices)
     for t in range(0, 500, 37):
-        pool = log.pool_indices[log.pool_indptr[t]:log.pool_indptr[t + 1]]
+        pool = log.pool_indices[log.pool_indptr[t] : log.pool_indptr[t + 1]]
         assert ch[t] in pool
         assert dense[t, ch[t]] == pytest.approx(dense[t, pool].max())
 
@@ -79,8 +92,9 @@ def test_held_out_split_is_time_ordered():
     assert np.all(np.diff(fit.timestamps) >= 0) and np.all(np.diff(ev.timestamps) >= 0)
     # pools travel with their visits
     t = int(np.argmin(shuffled.timestamps))
-    np.testing.assert_array_equal(fit.pool_indices[:5],
-                                  shuffled.pool_indices[shuffled.pool_indptr[t]:shuffled.pool_indptr[t + 1]])
+    np.testing.assert_array_equal(
+        fit.pool_indices[:5], shuffled.pool_indices[shuffled.pool_indptr[t] : shuffled.pool_indptr[t + 1]]
+    )
     a, b = split_log(log, "in-sample")
     assert a is log and b is log
 
@@ -103,11 +117,25 @@ def test_bad_inputs_raise_clear_errors():
     with pytest.raises(ValueError, match="fit_fraction"):
         split_log(log, "held-out", 1.5)
     with pytest.raises(ValueError, match="pool of visit 1 has 0"):
-        ClickLog(log.timestamps[:2], log.displayed[:2], log.clicks[:2], log.contexts[:2], np.array([0, 3, 3]),
-                 log.pool_indices[:3], log.n_articles)
+        ClickLog(
+            log.timestamps[:2],
+            log.displayed[:2],
+            log.clicks[:2],
+            log.contexts[:2],
+            np.array([0, 3, 3]),
+            log.pool_indices[:3],
+            log.n_articles,
+        )
     with pytest.raises(ValueError, match="clicks must have length"):
-        ClickLog(log.timestamps, log.displayed, log.clicks[:-1], log.contexts, log.pool_indptr, log.pool_indices,
-                 log.n_articles)
+        ClickLog(
+            log.timestamps,
+            log.displayed,
+            log.clicks[:-1],
+            log.contexts,
+            log.pool_indptr,
+            log.pool_indices,
+            log.n_articles,
+        )
     with pytest.raises(ValueError, match="chosen must have the length"):
         nctr(np.zeros(3), np.zeros(4), np.ones(4), np.ones(4))
     with pytest.raises(ValueError, match="without clicks"):
@@ -129,15 +157,24 @@ def test_model_recommend_many_equals_per_policy_exactly():
     X = log.contexts.tolil()
     for t in range(0, len(log), 3):
         X.rows[t], X.data[t] = [0], [1.0]
-    log = ClickLog(log.timestamps, log.displayed, log.clicks, X.tocsr(), log.pool_indptr, log.pool_indices,
-                   log.n_articles, log.article_names)
+    log = ClickLog(
+        log.timestamps,
+        log.displayed,
+        log.clicks,
+        X.tocsr(),
+        log.pool_indptr,
+        log.pool_indices,
+        log.n_articles,
+        log.article_names,
+    )
     model = RecommenderMethods(n_components=3).fit(log)
     pols = list(model.policies_.values()) + [model.popularity_]
     ref = np.stack([model_recommend(p, log.pool_indptr, log.pool_indices, contexts=log.contexts) for p in pols])
     for dedup in (True, False):
         for threads in (0, 1, 2):
-            got = model_recommend_many(pols, log.pool_indptr, log.pool_indices, log.contexts, n_threads=threads,
-                                       deduplicate=dedup)
+            got = model_recommend_many(
+                pols, log.pool_indptr, log.pool_indices, log.contexts, n_threads=threads, deduplicate=dedup
+            )
             assert got.shape == ref.shape
             np.testing.assert_array_equal(got, ref)
     for k in range(0, len(pols), 7):
@@ -159,8 +196,9 @@ def test_model_recommend_many_ties_valued_contexts_and_errors(rng):
     with pytest.raises(ValueError, match=r"models\[1\] is not a fitted affine policy"):
         model_recommend_many([pols[0], object()], log.pool_indptr, log.pool_indices, C)
     with pytest.raises(ValueError, match=r"models\[1\] has \(3, 8\)"):
-        model_recommend_many([pols[0], AffinePolicy("y", 1, np.zeros((3, m)), np.zeros(m))], log.pool_indptr,
-                             log.pool_indices, C)
+        model_recommend_many(
+            [pols[0], AffinePolicy("y", 1, np.zeros((3, m)), np.zeros(m))], log.pool_indptr, log.pool_indices, C
+        )
     bad = AffinePolicy("z", 1, np.full((p, m), np.nan), np.zeros(m))
     with pytest.raises(ValueError, match="W_stacked"):
         model_recommend_many([bad], log.pool_indptr, log.pool_indices, C)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from _recommend_data import tiny_log
+
 from lga_cpp.recommend import RecommenderMethods, log_nctr, model_recommend, oracle_policy, split_log
 from lga_cpp.recommend import _regression as reg
 from lga_cpp.recommend.evaluation import expected_nctr
@@ -68,12 +68,14 @@ def test_oracle_beats_every_method_held_out(data):
     fit, ev = split_log(log, "held-out")
     model = RecommenderMethods(n_components=3).fit(fit)
     order = np.argsort(log.timestamps, kind="stable")
-    Pev = P[order][len(fit):]
+    Pev = P[order][len(fit) :]
     och = oracle_policy(ev, Pev)
     oracle = expected_nctr(Pev, och, ev.pool_indptr, ev.pool_indices)
     assert model.policies_
-    values = {key: expected_nctr(Pev, _choices(pol, ev), ev.pool_indptr, ev.pool_indices)
-              for key, pol in model.policies_.items()}
+    values = {
+        key: expected_nctr(Pev, _choices(pol, ev), ev.pool_indptr, ev.pool_indices)
+        for key, pol in model.policies_.items()
+    }
     for key, v in values.items():
         assert v <= oracle + 1e-12, key
     assert max(values.values()) > 1.5  # the methods do learn something (the random policy scores 1)
@@ -140,8 +142,9 @@ def test_bad_methods_solvers_gauges(data):
 def test_paper_solver_agrees_with_the_exact_one(data):
     log, _ = data
     small = log.subset(np.arange(4000))
-    model = RecommenderMethods(n_components=[1], methods=("lga", "blr-svd"), solvers=("exact", "paper"),
-                               gauges=("ranking",)).fit(small)
+    model = RecommenderMethods(
+        n_components=[1], methods=("lga", "blr-svd"), solvers=("exact", "paper"), gauges=("ranking",)
+    ).fit(small)
     for method, gauge in (("lga", "ranking"), ("blr-svd", None)):
         a = _choices(model.policies_[(method, gauge, "exact", 1)], small)
         b = _choices(model.policies_[(method, gauge, "paper", 1)], small)

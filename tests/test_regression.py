@@ -10,8 +10,7 @@ import pytest
 import scipy.sparse as sp
 from sklearn.base import clone
 
-from lga_cpp import BilinearRewardRegressor, NotFittedError, QuadraticRewardRegressor, RewardStatistics
-from lga_cpp import _core
+from lga_cpp import BilinearRewardRegressor, NotFittedError, QuadraticRewardRegressor, RewardStatistics, _core
 
 
 # ---- NumPy references ------------------------------------------------------------------------------
@@ -40,10 +39,10 @@ def theta_to_K(theta, p, m, one_hot=True):
     n = len(iu)
     K[iu, ju] = theta[:n]
     K[ju, iu] = theta[:n]
-    ca = theta[n:n + p * m].reshape(p, m)
+    ca = theta[n : n + p * m].reshape(p, m)
     K[:p, p:] = ca
     K[p:, :p] = ca.T
-    rest = theta[n + p * m:]
+    rest = theta[n + p * m :]
     if one_hot:
         K[p + np.arange(m), p + np.arange(m)] = rest
     else:
@@ -212,8 +211,9 @@ def test_paper_gradient_descent_on_statistics_equals_raw_events(rng):
     A = rng.integers(0, m, N)
     r = rng.normal(size=N)
     epochs, step, wepochs, wstep = 300, 0.01, 200, 0.005
-    reg = QuadraticRewardRegressor(solver="paper", epochs=epochs, step=step, whitened_epochs=wepochs,
-                                   whitened_step=wstep).fit(X, A, r)
+    reg = QuadraticRewardRegressor(
+        solver="paper", epochs=epochs, step=step, whitened_epochs=wepochs, whitened_step=wstep
+    ).fit(X, A, r)
     # the reference: gradient descent on the raw events
     Z = design(X, A, m)
     theta = np.zeros(Z.shape[1])
@@ -360,7 +360,7 @@ def test_not_fitted():
         with pytest.raises(NotFittedError):
             reg.refit()
     with pytest.raises(NotFittedError, match="not fitted"):
-        _core.QuadraticRewardModel().K
+        _ = _core.QuadraticRewardModel().K
 
 
 def test_bad_inputs_name_the_argument(rng):

@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 
 from lga_cpp import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
-from lga_cpp.saliency import SALIENCY_NORMALISER
-
+from lga_cpp.reaching.perception import SALIENCY_NORMALISER
 
 
 def cv2_reward(img: np.ndarray, C: float = SALIENCY_NORMALISER) -> tuple[float, np.ndarray]:

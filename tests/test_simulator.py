@@ -12,7 +12,7 @@ import scipy.sparse as sp
 
 from lga_cpp import SimulatorTruth, read_r6b, simulate_r6b
 from lga_cpp.cli import main
-from lga_cpp.simulator import generate_events, make_truth, sidecar_path
+from lga_cpp.recommend.simulator import generate_events, make_truth, sidecar_path
 
 N = 200_000
 START = 1317513291
@@ -22,9 +22,20 @@ START = 1317513291
 def day():
     truth = make_truth(seed=0)
     ev = list(generate_events(truth, N))
-    cat = lambda k: np.concatenate([e[k] for e in ev])  # noqa: E731
-    X = sp.vstack([sp.csr_matrix((np.ones(e["feature_indices"].size), e["feature_indices"], e["feature_indptr"]),
-                                 shape=(e["timestamps"].size, 136)) for e in ev], format="csr")
+
+    def cat(k):
+        return np.concatenate([e[k] for e in ev])
+
+    X = sp.vstack(
+        [
+            sp.csr_matrix(
+                (np.ones(e["feature_indices"].size), e["feature_indices"], e["feature_indptr"]),
+                shape=(e["timestamps"].size, 136),
+            )
+            for e in ev
+        ],
+        format="csr",
+    )
     sizes = np.concatenate([np.diff(e["pool_indptr"]) for e in ev])
     indptr = np.zeros(N + 1, np.int64)
     np.cumsum(sizes, out=indptr[1:])
@@ -42,19 +53,19 @@ def test_clock(day):
 def test_users(day):
     truth, _, X, _ = day
     cnt = X.getnnz(axis=1)
-    assert np.all(X[:, 0].toarray().ravel() == 1)         # feature 1 on every line
+    assert np.all(X[:, 0].toarray().ravel() == 1)  # feature 1 on every line
     logged = cnt > 1
-    assert 0.61 < logged.mean() < 0.63                     # ~62% logged in
-    assert 14.0 <= cnt[logged].mean() <= 17.0              # ~14-17 active features
+    assert 0.61 < logged.mean() < 0.63  # ~62% logged in
+    assert 14.0 <= cnt[logged].mean() <= 17.0  # ~14-17 active features
     D = X.toarray().astype(bool)
-    np.testing.assert_array_equal(D[:, 12], D[:, 13])      # 13 and 14 always together
-    np.testing.assert_array_equal(D[:, 20], D[:, 21])      # 21 and 22
-    assert not np.any(D[:, 10] & D[:, 11])                 # 11 xor 12
+    np.testing.assert_array_equal(D[:, 12], D[:, 13])  # 13 and 14 always together
+    np.testing.assert_array_equal(D[:, 20], D[:, 21])  # 21 and 22
+    assert not np.any(D[:, 10] & D[:, 11])  # 11 xor 12
     np.testing.assert_array_equal(D[logged, 10] ^ D[logged, 11], True)
     sup = D[logged].mean(axis=0)
     common = truth.common_ids - 1
     assert np.all((sup[common] >= 0.10) & (sup[common] <= 0.64))
-    assert 110 <= np.count_nonzero(sup) <= 120             # ~116 distinct ids in a day
+    assert 110 <= np.count_nonzero(sup) <= 120  # ~116 distinct ids in a day
     rare = truth.rare_ids - 1
     assert sup[rare].max() < 0.01
     # segments: about 10, and they matter (feature probabilities differ between segments)
@@ -66,11 +77,11 @@ def test_pool(day):
     assert len(truth.articles) == 49
     nums = [int(a[3:]) for a in truth.articles]
     assert nums == sorted(nums) and all(500_000 <= n < 600_000 for n in nums)
-    assert np.all(np.diff(truth.publish) >= 0)             # ids increase with publication
+    assert np.all(np.diff(truth.publish) >= 0)  # ids increase with publication
     assert truth.live([START]).sum() == 26
     sizes = np.diff(indptr)
     assert sizes.min() >= 20 and sizes.max() <= 30
-    assert np.unique(ev["pool_indices"]).size == 49        # every article is shown during the day
+    assert np.unique(ev["pool_indices"]).size == 49  # every article is shown during the day
     # the displayed article is uniform over the pool: its position in the pool is uniform
     rows = np.repeat(np.arange(N), sizes)
     pos = np.flatnonzero(ev["pool_indices"] == ev["displayed"][rows]) - indptr[:-1]
@@ -85,13 +96,13 @@ def test_pool(day):
 
 def test_click_rates(day):
     truth, ev, X, _ = day
-    assert 0.033 < ev["clicks"].mean() < 0.039                 # overall CTR ~ 3.6%
+    assert 0.033 < ev["clicks"].mean() < 0.039  # overall CTR ~ 3.6%
     assert abs(ev["probabilities"].mean() - 0.036) < 0.0015
     # the sidecar's model gives the same probabilities as the generator
     p = truth.click_probabilities(X[:5000], ev["displayed"][:5000], ev["timestamps"][:5000])
     np.testing.assert_allclose(p, ev["probabilities"][:5000], rtol=1e-12)
     ctr = np.bincount(ev["displayed"], weights=ev["probabilities"]) / np.bincount(ev["displayed"])
-    assert 0.011 <= ctr.min() <= 0.016 and 0.060 <= ctr.max() <= 0.078   # ~1.3% .. 6.9%
+    assert 0.011 <= ctr.min() <= 0.016 and 0.060 <= ctr.max() <= 0.078  # ~1.3% .. 6.9%
     assert truth.V.shape[1] in (3, 4, 5) and np.linalg.matrix_rank(truth.W) == truth.V.shape[1]
 
 
@@ -117,7 +128,7 @@ def test_file_sidecar_and_determinism(tmp_path):
     simulate_r6b(b, n_events=3000, seed=5)
     simulate_r6b(c, n_events=3000, seed=6)
     with gzip.open(b, "rb") as f:
-        assert f.read() == a.read_bytes()                  # same seed -> same log, plain or gz
+        assert f.read() == a.read_bytes()  # same seed -> same log, plain or gz
     assert a.read_bytes() != c.read_bytes()
     side = json.loads((tmp_path / "a.txt.json").read_text())
     assert side["seed"] == 5 and sidecar_path(a) == str(a) + ".json"

@@ -42,10 +42,14 @@ def test_stub_lists_every_public_method_of_every_class():
     for name, obj in inspect.getmembers(_core, inspect.isclass):
         if name.startswith("_") or issubclass(obj, BaseException):
             continue
-        stub_members = {
-            getattr(n, "name", None) or (n.target.id if isinstance(n, ast.AnnAssign) else None)
-            for n in classes[name].body
-        } if name in classes else set()
+        stub_members = (
+            {
+                getattr(n, "name", None) or (n.target.id if isinstance(n, ast.AnnAssign) else None)
+                for n in classes[name].body
+            }
+            if name in classes
+            else set()
+        )
         own = _public(vars(obj))
         lacking = sorted(own - stub_members)
         if lacking:

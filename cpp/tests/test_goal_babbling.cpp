@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "lga/byte_stream.hpp"
-#include "lga/goal_babbling.hpp"
+#include "lga/online/goal_babbling.hpp"
 
 using lga::GoalBabbling;
 using lga::GoalBabblingParams;
@@ -31,8 +31,7 @@ TEST(GoalBabbling, WeightsOnHandMadeCases) {
   std::tie(wd, we) = GoalBabbling::weights(v2(0, 0.1), z, v2(0.3, 0), z, v3(0.3, 0.4, 0), a0);
   EXPECT_NEAR(wd, 0.5, 1e-15);
   // 60 degrees: 1/2 (1 + 1/2) = 0.75.
-  std::tie(wd, we) =
-      GoalBabbling::weights(v2(0.5, std::sqrt(3.0) / 2), z, v2(1, 0), z, v3(0.3, 0.4, 0), a0);
+  std::tie(wd, we) = GoalBabbling::weights(v2(0.5, std::sqrt(3.0) / 2), z, v2(1, 0), z, v3(0.3, 0.4, 0), a0);
   EXPECT_NEAR(wd, 0.75, 1e-15);
   // Zero movement of the outcome or of the goal: w_dir = 1/2 (and w_eff = 0 if dx^ = 0).
   std::tie(wd, we) = GoalBabbling::weights(z, z, v2(0.3, 0), z, v3(0.3, 0.4, 0), a0);

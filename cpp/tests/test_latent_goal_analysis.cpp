@@ -8,9 +8,9 @@
 #include <cmath>
 #include <random>
 
+#include "lga/batch/goal_space_search.hpp"
+#include "lga/batch/latent_goal_analysis.hpp"
 #include "lga/errors.hpp"
-#include "lga/goal_space_search.hpp"
-#include "lga/latent_goal_analysis.hpp"
 
 using lga::Index;
 using lga::Matrix;
@@ -100,8 +100,8 @@ TEST(LatentGoalAnalysis, TruncationFormulaIndependentOfVS) {
   // φᵀK_nφ built independently from a fresh SVD.
   Eigen::JacobiSVD<Matrix> svd(K.topRightCorner(p, m), Eigen::ComputeThinU | Eigen::ComputeThinV);
   Matrix Kn = K;
-  const Matrix Kca_n = svd.matrixU().leftCols(n) * svd.singularValues().head(n).asDiagonal() *
-                       svd.matrixV().leftCols(n).transpose();
+  const Matrix Kca_n =
+      svd.matrixU().leftCols(n) * svd.singularValues().head(n).asDiagonal() * svd.matrixV().leftCols(n).transpose();
   Kn.topRightCorner(p, m) = Kca_n;
   Kn.bottomLeftCorner(m, p) = Kca_n.transpose();
   const Vector truth = phi_K_phi(Kn, pc, pa);
@@ -226,8 +226,8 @@ TEST(GoalSpaceSearch, LbfgsConvergesOnIllConditionedSingularValues) {
     const Matrix Ga = randn(n, n, rng), Gb = randn(n, n, rng);
     const lga::GoalSpaceProblem P(0.5 * Ga * Ga.transpose(), 0.1 * Gb * Gb.transpose(), d, norm);
     const auto a = lga::solve_lbfgs(P);
-    std::printf("%s: %lld iterations, relative gradient %.3g (%s)\n", lga::cost_norm_name(norm).c_str(),
-                a.iterations, a.relative_gradient, a.message.c_str());
+    std::printf("%s: %lld iterations, relative gradient %.3g (%s)\n", lga::cost_norm_name(norm).c_str(), a.iterations,
+                a.relative_gradient, a.message.c_str());
     EXPECT_LT(a.iterations, 300) << a.message;
     // Converged to gradient_tol = 1e-10, or (Frobenius: E = sqrt(...) is flatter) stopped where E
     // is flat to machine precision just above it.
@@ -354,7 +354,8 @@ TEST(LatentGoalAnalysis, BadInputsRaiseNamedErrors) {
   const Vector u = randn(4, 1, rng), w = randn(4, 1, rng);
   R.topRightCorner(4, 4) = u * w.transpose();
   R.bottomLeftCorner(4, 4) = w * u.transpose();
-  expect_msg([&] { lga::LatentGoalAnalysis(opts(2)).fit(R, 4); }, "n_components = 2 exceeds the numerical rank of Kca (1");
+  expect_msg([&] { lga::LatentGoalAnalysis(opts(2)).fit(R, 4); },
+             "n_components = 2 exceeds the numerical rank of Kca (1");
   expect_msg([] { lga::parse_cost_norm("spectral"); }, "norm");
   expect_msg([] { lga::parse_goal_solver("adam"); }, "solver");
   lga::LatentGoalAnalysis unfitted(opts(1));

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "lga/byte_stream.hpp"
-#include "lga/local_linear_map.hpp"
+#include "lga/online/local_linear_map.hpp"
 #include "lga/random_stream.hpp"
 
 using lga::Index;
@@ -30,8 +30,7 @@ RowMatrix randm(lga::RandomStream& rng, Index r, Index c, double sd = 1.0) {
 }
 
 // A map with n models at centres uniform in [-w, w]^din and random parameters.
-LocalLinearMap random_map(Index din, Index dout, double r, Index n, double w, std::uint64_t seed,
-                          double cutoff = 3.0) {
+LocalLinearMap random_map(Index din, Index dout, double r, Index n, double w, std::uint64_t seed, double cutoff = 3.0) {
   lga::RandomStream rng(seed);
   LocalLinearMap m(din, dout, r, cutoff);
   for (Index k = 0; k < n; ++k) {

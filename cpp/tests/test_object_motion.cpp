@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "lga/byte_stream.hpp"
-#include "lga/object_motion.hpp"
+#include "lga/reaching/object_motion.hpp"
 
 using lga::ObjectMotion;
 using lga::ObjectMotionParams;

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "lga/byte_stream.hpp"
-#include "lga/online_lga.hpp"
+#include "lga/online/online_lga.hpp"
 #include "lga/random_stream.hpp"
 
 using lga::Index;
@@ -134,7 +134,7 @@ TEST(OnlineLGA, EpsilonTermsFollowTheSpec) {
   const double ehc = m.effort_context(c), eha = m.effort_action(a);
   const double e_expect = r - m.predict(c, a);
   const double s = e_expect + eps * (eha + ehc);
-  const Vector gf = m.f().parameter_gradient(a, s * (xs - xh));   // (x^* - x^)^T df^/dtheta_f, scaled by s
+  const Vector gf = m.f().parameter_gradient(a, s * (xs - xh));  // (x^* - x^)^T df^/dtheta_f, scaled by s
   const Vector gh = m.h().parameter_gradient(c, -s * (xs - xh));
   const Vector gea = m.ea().parameter_gradient(a, Vector::Constant(1, e_expect - eps * eha));
   const Vector gec = m.ec().parameter_gradient(c, Vector::Constant(1, e_expect - eps * ehc));
@@ -273,7 +273,7 @@ TEST(OnlineLGA, ReplayMemoGivesBitIdenticalUpdates) {
     EXPECT_EQ(plain.to_bytes(), memod.to_bytes()) << "after pass " << pass;
   }
   EXPECT_GT(plain.ec().size(), models_before);  // the insertion path was exercised
-  EXPECT_EQ(memo.ec.filled(), n);                // every slot holds an entry after the last pass
+  EXPECT_EQ(memo.ec.filled(), n);               // every slot holds an entry after the last pass
   EXPECT_EQ(memo.h.filled(), n);
   // A slot primed with another input is refilled, not misused.
   const Vector c2 = randn(rng, 3, 0.5), a2 = randn(rng, 2, 0.5);

@@ -15,8 +15,8 @@
 #include <cstdlib>
 #include <new>
 
-#include "lga/goal_babbling.hpp"
-#include "lga/online_lga.hpp"
+#include "lga/online/goal_babbling.hpp"
+#include "lga/online/online_lga.hpp"
 #include "lga/random_stream.hpp"
 
 namespace {

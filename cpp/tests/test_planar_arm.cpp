@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "lga/planar_arm.hpp"
+#include "lga/reaching/planar_arm.hpp"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "lga/errors.hpp"
-#include "lga/r6b_reader.hpp"
-#include "lga/r6b_writer.hpp"
+#include "lga/recommend/r6b_reader.hpp"
+#include "lga/recommend/r6b_writer.hpp"
 
 namespace {
 
@@ -108,8 +108,9 @@ TEST(R6BReader, ArticleIdsKeepLeadingZeros) {
 TEST(R6BReader, PlainEqualsGzipAndBatchSizesAgree) {
   std::string text;
   for (int i = 0; i < 3000; ++i)
-    text += std::to_string(1317513291 + i) + " id-55" + std::to_string(1000 + i % 7) + " " + std::to_string(i % 3 == 0) +
-            " |user 1 " + std::to_string(2 + i % 100) + " |id-551000 |id-551001 |id-551002 |id-551003 |id-551004 |id-551005 |id-551006\n";
+    text += std::to_string(1317513291 + i) + " id-55" + std::to_string(1000 + i % 7) + " " +
+            std::to_string(i % 3 == 0) + " |user 1 " + std::to_string(2 + i % 100) +
+            " |id-551000 |id-551001 |id-551002 |id-551003 |id-551004 |id-551005 |id-551006\n";
   const auto plain = write_text("many.txt", text);
   const auto gz = write_gz("many.txt.gz", text);
   lga::R6BReaderOptions small;
@@ -190,7 +191,8 @@ TEST(R6BReader, EachMalformedKindRaisesParseErrorWithFileAndLine) {
     } catch (const lga::ParseError& e) {
       EXPECT_EQ(e.file(), p);
       EXPECT_EQ(e.line(), 3) << bad[i].line;
-      EXPECT_NE(std::string(e.what()).find(bad[i].what), std::string::npos) << e.what() << " / expected " << bad[i].what;
+      EXPECT_NE(std::string(e.what()).find(bad[i].what), std::string::npos)
+          << e.what() << " / expected " << bad[i].what;
       EXPECT_NE(std::string(e.what()).find(p + ":3:"), std::string::npos) << e.what();
     }
     EXPECT_THROW(r.next(b), lga::ParseError);  // the reader stays failed
@@ -229,7 +231,8 @@ TEST(R6BReader, SkipModeCountsAndReportsFirstLines) {
 
 TEST(R6BReader, TruncatedGzipRaisesAndSkipModeCountsIt) {
   std::string text;
-  for (int i = 0; i < 20000; ++i) text += std::to_string(i) + " id-1 0 |user 1 " + std::to_string(2 + i % 50) + " |id-1 |id-2\n";
+  for (int i = 0; i < 20000; ++i)
+    text += std::to_string(i) + " id-1 0 |user 1 " + std::to_string(2 + i % 50) + " |id-1 |id-2\n";
   const auto full = write_gz("full.gz", text);
   const std::string bytes = read_bytes(full);
   const auto cut = temp_path("cut.gz");

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "lga/reaching_experiment.hpp"
+#include "lga/reaching/reaching_experiment.hpp"
 
 using lga::EpochRecord;
 using lga::ReachingExperiment;

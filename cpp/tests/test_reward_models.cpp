@@ -3,10 +3,10 @@
 
 #include <random>
 
-#include "lga/bilinear_reward_model.hpp"
+#include "lga/batch/bilinear_reward_model.hpp"
+#include "lga/batch/quadratic_reward_model.hpp"
+#include "lga/batch/reward_solver.hpp"
 #include "lga/errors.hpp"
-#include "lga/quadratic_reward_model.hpp"
-#include "lga/reward_solver.hpp"
 
 namespace {
 
@@ -66,8 +66,8 @@ TEST(QuadraticRewardModel, ExactSolveEqualsLongRunGradientDescentFromZero) {
   auto s = P.stats(lga::RewardDesign::Quadratic);
   auto exact = lga::solve_min_norm(s, 0.0);
   const double lmax = lga::estimate_lambda_max(s.gram(), 200) / static_cast<double>(P.N);
-  lga::Vector gd = lga::gradient_descent(s, lga::Vector::Zero(s.n_parameters()), 1.0 / lmax, 200000, 0.0, {}, nullptr,
-                                         "test");
+  lga::Vector gd =
+      lga::gradient_descent(s, lga::Vector::Zero(s.n_parameters()), 1.0 / lmax, 200000, 0.0, {}, nullptr, "test");
   EXPECT_LE((gd - exact.theta).cwiseAbs().maxCoeff(), 1e-8 * exact.theta.cwiseAbs().maxCoeff());
   EXPECT_LT(exact.n_active, s.n_parameters() + 1);
 }
@@ -80,7 +80,8 @@ TEST(QuadraticRewardModel, RankingGaugeKeepsEveryPrediction) {
   lga::RewardFitOptions o;
   o.gauge = "ranking";
   rk.fit(s, o);
-  EXPECT_LE((mn.predict(P.contexts(), P.actions()) - rk.predict(P.contexts(), P.actions())).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE((mn.predict(P.contexts(), P.actions()) - rk.predict(P.contexts(), P.actions())).cwiseAbs().maxCoeff(),
+            1e-9);
   EXPECT_GT((mn.Kca() - rk.Kca()).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LE(rk.Kca().row(0).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_LE(rk.Kca().rowwise().sum().cwiseAbs().maxCoeff(), 1e-10);

@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "lga/reward_features.hpp"
-#include "lga/reward_statistics.hpp"
+#include "lga/batch/reward_features.hpp"
+#include "lga/batch/reward_statistics.hpp"
 
 namespace {
 
@@ -66,10 +66,18 @@ void expect_matches_explicit(lga::RewardDesign d, bool binary) {
 
 }  // namespace
 
-TEST(RewardStatistics, QuadraticBinaryFastPathMatchesExplicitDesign) { expect_matches_explicit(lga::RewardDesign::Quadratic, true); }
-TEST(RewardStatistics, QuadraticGenericPathMatchesExplicitDesign) { expect_matches_explicit(lga::RewardDesign::Quadratic, false); }
-TEST(RewardStatistics, BilinearBinaryFastPathMatchesExplicitDesign) { expect_matches_explicit(lga::RewardDesign::Bilinear, true); }
-TEST(RewardStatistics, BilinearGenericPathMatchesExplicitDesign) { expect_matches_explicit(lga::RewardDesign::Bilinear, false); }
+TEST(RewardStatistics, QuadraticBinaryFastPathMatchesExplicitDesign) {
+  expect_matches_explicit(lga::RewardDesign::Quadratic, true);
+}
+TEST(RewardStatistics, QuadraticGenericPathMatchesExplicitDesign) {
+  expect_matches_explicit(lga::RewardDesign::Quadratic, false);
+}
+TEST(RewardStatistics, BilinearBinaryFastPathMatchesExplicitDesign) {
+  expect_matches_explicit(lga::RewardDesign::Bilinear, true);
+}
+TEST(RewardStatistics, BilinearGenericPathMatchesExplicitDesign) {
+  expect_matches_explicit(lga::RewardDesign::Bilinear, false);
+}
 
 TEST(RewardStatistics, SparseEqualsDenseAndShardsMergeToTheWhole) {
   const Index N = 300, p = 6, m = 4;
@@ -81,14 +89,16 @@ TEST(RewardStatistics, SparseEqualsDenseAndShardsMergeToTheWhole) {
     indptr.push_back(static_cast<std::int64_t>(indices.size()));
   }
   lga::RewardStatistics whole(lga::RewardDesign::Quadratic, p, m, true), sparse = whole, a = whole, b = whole;
-  whole.accumulate(lga::ContextBatch::dense(L.X.data(), N, p), lga::ActionBatch::one_hot(L.a.data(), N, m), L.r.data(), N);
+  whole.accumulate(lga::ContextBatch::dense(L.X.data(), N, p), lga::ActionBatch::one_hot(L.a.data(), N, m), L.r.data(),
+                   N);
   sparse.accumulate(lga::ContextBatch::csr(indptr.data(), N, indices.data(), nullptr, indices.size(), p),
                     lga::ActionBatch::one_hot(L.a.data(), N, m), L.r.data(), N);
   EXPECT_EQ((sparse.gram() - whole.gram()).cwiseAbs().maxCoeff(), 0.0);
   const Index h = 101;
-  a.accumulate(lga::ContextBatch::dense(L.X.data(), h, p), lga::ActionBatch::one_hot(L.a.data(), h, m), L.r.data(), h, 1);
-  b.accumulate(lga::ContextBatch::dense(L.X.data() + h * p, N - h, p), lga::ActionBatch::one_hot(L.a.data() + h, N - h, m),
-               L.r.data() + h, N - h, 2);
+  a.accumulate(lga::ContextBatch::dense(L.X.data(), h, p), lga::ActionBatch::one_hot(L.a.data(), h, m), L.r.data(), h,
+               1);
+  b.accumulate(lga::ContextBatch::dense(L.X.data() + h * p, N - h, p),
+               lga::ActionBatch::one_hot(L.a.data() + h, N - h, m), L.r.data() + h, N - h, 2);
   a.merge(b);
   EXPECT_EQ(a.n_events(), N);
   EXPECT_LE((a.gram() - whole.gram()).cwiseAbs().maxCoeff(), 1e-12);

@@ -1,11 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
-#include "lga/saliency_reward.hpp"
+#include "lga/reaching/saliency_reward.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <opencv2/core.hpp>
 #include <random>
 
-#include "lga/scene_renderer.hpp"
+#include "lga/reaching/scene_renderer.hpp"
 
 namespace {
 

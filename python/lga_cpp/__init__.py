@@ -8,20 +8,20 @@ two experiments of the paper as command-line drivers (``lga recommend``, ``lga r
 from __future__ import annotations
 
 from . import _core
-from ._core import GoalBabbling, LocalLinearMap, OnlineLGA
-from ._core import ObjectMotion, ReachingExperiment, ReachingParams  # reaching experiment (branch reach)
+from ._core import GoalBabbling, LocalLinearMap, ObjectMotion, OnlineLGA, ReachingExperiment, ReachingParams
 from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
-from .r6b import R6BBatch, R6BReader, n_features, read_r6b
+from .reaching.perception import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 from .recommend import ClickLog, RecommenderMethods, model_recommend, model_recommend_many, nctr
+from .recommend.r6b import R6BBatch, R6BReader, n_features, read_r6b
+from .recommend.simulator import SimulatorConfig, SimulatorTruth, simulate_r6b
 from .regression import BilinearRewardRegressor, QuadraticRewardRegressor, RewardStatistics
-from .saliency import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
-from .simulator import SimulatorConfig, SimulatorTruth, simulate_r6b
 
 __version__ = _core.__version__
 
 # Every public name imported above is exported; the import lines are the one list to edit.
 __all__ = sorted(
-    name for name, obj in list(globals().items())
+    name
+    for name, obj in list(globals().items())
     if not name.startswith("_") and name != "annotations" and type(obj).__name__ != "module"
 ) + ["__version__"]

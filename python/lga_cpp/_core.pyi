@@ -670,7 +670,7 @@ class PlanarArm:
         ...
 class R6BReader:
     """
-    Streaming reader of Yahoo! R6B click logs (plain or gzip); see lga_cpp.r6b.R6BReader.
+    Streaming reader of Yahoo! R6B click logs (plain or gzip); see lga_cpp.recommend.r6b.R6BReader.
     """
     def __init__(self, paths: collections.abc.Sequence[str], batch_size: typing.SupportsInt | typing.SupportsIndex = 100000, skip_malformed: bool = False, max_reported: typing.SupportsInt | typing.SupportsIndex = 10, articles: collections.abc.Sequence[str] = [], extend_articles: bool = False, buffer_bytes: typing.SupportsInt | typing.SupportsIndex = 4194304, max_line_bytes: typing.SupportsInt | typing.SupportsIndex = 1048576) -> None:
         ...

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 
 def build_parser() -> argparse.ArgumentParser:
     from . import __version__
+
     parser = argparse.ArgumentParser(prog="lga", description="Latent Goal Analysis (Rolf & Asada) experiments.")
     parser.add_argument("--version", action="version", version=f"lga_cpp {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

@@ -103,7 +103,7 @@ class LatentGoalAnalysis(BaseEstimator):
         self.paper_step = paper_step
 
     # ------------------------------------------------------------------ fitting
-    def _validate_params(self):  # noqa: D401 - sklearn-like name, own checks
+    def _validate_params(self):
         if not isinstance(self.n_components, numbers.Integral) or isinstance(self.n_components, bool):
             raise ValueError(f"n_components must be an integer, got {self.n_components!r}")
         if self.n_components < 0:
@@ -152,12 +152,19 @@ class LatentGoalAnalysis(BaseEstimator):
         self._copy_attributes()
         sol = self.solution_
         if sol["diverged"]:
-            warnings.warn(f"LatentGoalAnalysis(solver={self.solver!r}): {sol['message']}; keeping the last "
-                          "finite iterate (r̂ is exact for any v, s)", ConvergenceWarning, stacklevel=2)
+            warnings.warn(
+                f"LatentGoalAnalysis(solver={self.solver!r}): {sol['message']}; keeping the last "
+                "finite iterate (r̂ is exact for any v, s)",
+                ConvergenceWarning,
+                stacklevel=2,
+            )
         elif not sol["converged"] and (self.solver == "paper" or not sol["relative_gradient"] <= 1e-8):
             # (a stall between 1e-10 and 1e-8 is round-off, recorded in solution_ but not warned about)
-            warnings.warn(f"LatentGoalAnalysis(solver={self.solver!r}) did not converge: {sol['message']}",
-                          ConvergenceWarning, stacklevel=2)
+            warnings.warn(
+                f"LatentGoalAnalysis(solver={self.solver!r}) did not converge: {sol['message']}",
+                ConvergenceWarning,
+                stacklevel=2,
+            )
         check = self.self_check_
         if not (check["factorization"] <= 1e-10 and check["reward"] <= 1e-10):
             warnings.warn(f"LatentGoalAnalysis self-check failed: {check}", RuntimeWarning, stacklevel=2)
@@ -199,8 +206,9 @@ class LatentGoalAnalysis(BaseEstimator):
         solver's: H, M, Rc, Ra and ``self_check_`` are recomputed (the rank-n reward r̂ is not changed).
         Returns self."""
         self._check_fitted()
-        self._core.set_latent_basis(np.ascontiguousarray(v, dtype=np.float64),
-                                    np.ascontiguousarray(s, dtype=np.float64).ravel())
+        self._core.set_latent_basis(
+            np.ascontiguousarray(v, dtype=np.float64), np.ascontiguousarray(s, dtype=np.float64).ravel()
+        )
         objective, n_iter = self.objective_, self.n_iter_
         self._copy_basis()
         self.objective_, self.n_iter_ = objective, n_iter
@@ -246,10 +254,7 @@ class LatentGoalAnalysis(BaseEstimator):
         (the policy argmin_a ‖ĥ(c) − f̂(a)‖). The policy is the argmax of each row."""
         self._check_fitted()
         c = _as_context(psi_c)
-        if psi_a is None:
-            a = np.eye(self.n_action_features_)
-        else:
-            a = _as_dense(psi_a, "psi_a")
+        a = np.eye(self.n_action_features_) if psi_a is None else _as_dense(psi_a, "psi_a")
         f = self._core.policy_scores_sparse if sp.issparse(c) else self._core.policy_scores
         return f(c, a, bool(with_action_cost))
 

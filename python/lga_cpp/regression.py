@@ -166,14 +166,12 @@ class _RewardRegressor(BaseEstimator):
     # -- prediction ----------------------------------------------------------------------------------
     def _check_fitted(self, what):
         if not hasattr(self, "train_rmse_"):
-            raise NotFittedError(
-                f"This {type(self).__name__} instance is not fitted yet; call fit before {what}"
-            )
+            raise NotFittedError(f"This {type(self).__name__} instance is not fitted yet; call fit before {what}")
 
     def predict(self, contexts, actions):
         """Predicted rewards r̂ (N) for the given contexts and actions."""
         self._check_fitted("predict")
-        contexts, (actions, one_hot) = _as_contexts(contexts), _as_actions(actions)
+        contexts, (actions, _one_hot) = _as_contexts(contexts), _as_actions(actions)
         return self._model().predict(contexts, actions)
 
     def scores(self, contexts):
@@ -207,8 +205,18 @@ class QuadraticRewardRegressor(_RewardRegressor):
     _design = "quadratic"
     _model_class = _core.QuadraticRewardModel
 
-    def __init__(self, solver="exact", ridge=0.0, gauge="minimum-norm", constant_feature=None, step=0.01,
-                 epochs=10000, whitened_step=1e-4, whitened_epochs=1000, n_threads=0):
+    def __init__(
+        self,
+        solver="exact",
+        ridge=0.0,
+        gauge="minimum-norm",
+        constant_feature=None,
+        step=0.01,
+        epochs=10000,
+        whitened_step=1e-4,
+        whitened_epochs=1000,
+        n_threads=0,
+    ):
         self.solver = solver
         self.ridge = ridge
         self.gauge = gauge
@@ -232,8 +240,9 @@ class QuadraticRewardRegressor(_RewardRegressor):
         self.gauge_ = model.gauge
 
     def _model(self):
-        return _core.QuadraticRewardModel.from_matrix(self.K_, self.n_context_features_, self.one_hot_actions_,
-                                                      self.solver_, self.gauge_)
+        return _core.QuadraticRewardModel.from_matrix(
+            self.K_, self.n_context_features_, self.one_hot_actions_, self.solver_, self.gauge_
+        )
 
 
 class BilinearRewardRegressor(_RewardRegressor):
@@ -248,8 +257,17 @@ class BilinearRewardRegressor(_RewardRegressor):
     _design = "bilinear"
     _model_class = _core.BilinearRewardModel
 
-    def __init__(self, solver="exact", ridge=0.0, constant_feature=None, step=0.01, epochs=10000,
-                 whitened_step=1e-4, whitened_epochs=1000, n_threads=0):
+    def __init__(
+        self,
+        solver="exact",
+        ridge=0.0,
+        constant_feature=None,
+        step=0.01,
+        epochs=10000,
+        whitened_step=1e-4,
+        whitened_epochs=1000,
+        n_threads=0,
+    ):
         self.solver = solver
         self.ridge = ridge
         self.constant_feature = constant_feature

@@ -121,8 +121,8 @@ class ByteReader {
   bool at_end() const noexcept { return pos_ == data_.size(); }
   std::size_t position() const noexcept { return pos_; }
   [[noreturn]] void fail(const char* field, const std::string& why) const {
-    throw std::invalid_argument(msg(what_, ": corrupt or truncated state while reading '", field, "' at byte ",
-                                    pos_, " of ", data_.size(), ": ", why));
+    throw std::invalid_argument(msg(what_, ": corrupt or truncated state while reading '", field, "' at byte ", pos_,
+                                    " of ", data_.size(), ": ", why));
   }
 
  private:

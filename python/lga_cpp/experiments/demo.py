@@ -8,8 +8,6 @@ term -||h(c) - f(a)||^2 and the cost terms e_c(c), e_a(a), and the self-check re
 
 from __future__ import annotations
 
-CLI_ORDER = 90  # after the experiments in `lga --help`
-
 import argparse
 import json
 import time
@@ -18,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 import scipy.sparse as sp
+
+CLI_ORDER = 90  # after the experiments in `lga --help`
 
 
 @dataclass
@@ -126,7 +126,9 @@ def format_result(result: DemoResult) -> str:
     if "max_abs_diff_to_full_model" in last:
         lines.append(f"n = rank: max |r_hat - phi^T K phi| = {last['max_abs_diff_to_full_model']:.2e}")
     t = result.timings
-    lines.append(f"time: generate {t['generate_s']:.2f} s, fit K {t['fit_K_s']:.2f} s, LGA all n {t['lga_all_n_s']:.2f} s")
+    lines.append(
+        f"time: generate {t['generate_s']:.2f} s, fit K {t['fit_K_s']:.2f} s, LGA all n {t['lga_all_n_s']:.2f} s"
+    )
     return "\n".join(lines)
 
 
@@ -149,5 +151,5 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=d.seed)
     p.add_argument("--solver", default=d.solver, choices=["exact", "paper"])
     p.add_argument("--gauge", default=d.gauge, choices=["minimum-norm", "ranking"])
-    p.add_argument("--out", default=None, help="directory for demo.json")
+    p.add_argument("--out", default="out/demo", help="directory for demo.json (default out/demo)")
     p.set_defaults(func=_run)

@@ -10,102 +10,26 @@ cluster (``scheduler``). The CLI and the tests call the same functions.
 
 from __future__ import annotations
 
-CLI_ORDER = 30
-
 import argparse
 import dataclasses
 import json
-import math
 import os
 import platform
 import sys
 import time
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 
-from .._core import SALIENCY_NORMALISER as _SALIENCY_NORMALISER
+from ..reaching.config import ReachingConfig, config_key, make_params, with_added_fields
+from ..reaching.results import summarise_trial
 
-__all__ = ["ReachingConfig", "ReachingResult", "run_reaching", "run_trial", "write_outputs", "add_parser",
-           "make_params", "summarise_trial"]
+CLI_ORDER = 30
 
-
-@dataclass
-class ReachingConfig:
-    """Every parameter of the reaching experiment. Defaults: the paper's values (Sec. V) or, where
-    the paper leaves a choice open or contains a typo, the spec's (shared/spec/reaching.md).
-
-    The C++ loop takes the same names (``lga_cpp.ReachingParams``); ``samples`` and ``trials`` are
-    the driver's. The paper ran 5 trials x 10**6 samples.
-    """
-
-    samples: int = 1_000_000           # samples per trial (paper 10**6)
-    trials: int = 5                    # independent trials (paper 5)
-    # world: object on a continuous path in the upper half-annulus (spec)
-    object_r_min: float = 0.4
-    object_r_max: float = 0.9
-    object_angle_min: float = 0.0
-    object_angle_max: float = math.pi
-    object_speed: float = 0.02
-    noise_dims: int = 2                # ε ∈ R² in c = (o; x_{t−1}; ε)
-    noise_std: float = 0.5             # ε_i ~ N(0, 0.5²) (paper's "N(0.5, 0)" read as intended)
-    # reward
-    reward_normaliser: float = _SALIENCY_NORMALISER  # C, measured for the renderer (docs/saliency.md)
-    saliency_sigma: float = 10.0       # σ of the visual field [px]
-    # online LGA (paper values)
-    latent_dim: int = 2                # n
-    eta_d: float = 0.015
-    eta_c: float = 0.005
-    epsilon: float = 0.05
-    radius_h: float = 2.0
-    radius_f: float = 0.25
-    radius_ec: float = 0.5
-    radius_ea: float = 0.5
-    init_sd: float = 0.01
-    cutoff: float = 3.0
-    # goal babbling (paper: η 0.02, σ 0.15; radius 0.15 latent -> spec default 0.06, see docs)
-    gb_eta: float = 0.02
-    gb_radius: float = 0.06
-    gb_sigma: float = 0.15
-    gb_sigma_delta_ratio: float = 0.1
-    home_q1: float = 0.0
-    home_q2: float = math.pi / 4
-    home_q3: float = math.pi / 4
-    home_probability: float = 0.0
-    home_interval: int = 25
-    # epochs and consolidation (paper: every 1,000 samples replay the last 10,000 ten times)
-    epoch_samples: int = 1000
-    consolidation: bool = True
-    replay_size: int = 10_000
-    replay_passes: int = 10
-    gb_replay_passes: int = 0          # consolidate g as well (spec's alternative; 0 = off, the paper's)
-
-    @property
-    def n_epochs(self) -> int:
-        return self.samples // self.epoch_samples
-
-    def validate(self) -> None:
-        if not isinstance(self.samples, (int, np.integer)) or self.samples <= 0:
-            raise ValueError(f"samples must be a positive integer, got {self.samples!r}")
-        if not isinstance(self.trials, (int, np.integer)) or self.trials <= 0:
-            raise ValueError(f"trials must be a positive integer, got {self.trials!r}")
-        if self.epoch_samples <= 0:
-            raise ValueError(f"epoch_samples must be >= 1, got {self.epoch_samples}")
-        if self.samples < self.epoch_samples:
-            raise ValueError(f"samples ({self.samples}) must be at least one epoch (epoch_samples = {self.epoch_samples})")
-        make_params(self).validate()  # the C++ checks, naming the field
-
-
-def make_params(config: ReachingConfig):
-    """The lga_cpp.ReachingParams of a config (every field of the C++ struct, by name)."""
-    from .. import _core
-
-    p = _core.ReachingParams()
-    for name in _core.ReachingParams.field_names:
-        setattr(p, name, getattr(config, name))
-    return p
+__all__ = ["ReachingResult", "add_parser", "run_reaching", "run_trial", "write_outputs"]
 
 
 @dataclass
@@ -125,44 +49,29 @@ class ReachingResult:
             "timings": self.timings,
             "versions": _versions(__version__),
             "summary": [summarise_trial(t) for t in self.trials],
-            "trials": [{"seed": t["seed"], "epochs": t["epochs"], "timings": t.get("timings", {}),
-                        "snapshots": t.get("snapshots", {})} for t in self.trials],
+            "trials": [
+                {
+                    "seed": t["seed"],
+                    "epochs": t["epochs"],
+                    "timings": t.get("timings", {}),
+                    "snapshots": t.get("snapshots", {}),
+                }
+                for t in self.trials
+            ],
         }
 
 
 def _versions(lga_version: str) -> dict:
     import sklearn
 
-    v = {"lga_cpp": lga_version, "python": platform.python_version(), "numpy": np.__version__,
-         "scikit-learn": sklearn.__version__, "platform": platform.platform()}
-    return v
-
-
-def _first_epoch_above(epochs: list, key: str, level: float):
-    for e in epochs:
-        if e[key] > level:
-            return e["epoch"]
-    return None
-
-
-def summarise_trial(trial: dict) -> dict:
-    """Final values (mean over the last min(10, epochs) epochs and the last epoch) and the first
-    epochs at which hand contact exceeded 50% and 90% (arm contact likewise)."""
-    ep = trial["epochs"]
-    tail = ep[-min(10, len(ep)):]
-    keys = ("self_nrmse", "goal_nrmse", "self_pc1_nrmse", "goal_pc1_nrmse", "hand_contact", "arm_contact",
-            "mean_reward")
-    return {
-        "seed": trial["seed"],
-        "epochs": len(ep),
-        "final": {k: ep[-1][k] for k in keys} | {"models": ep[-1]["models"]},
-        "last10_mean": {k: float(np.mean([e[k] for e in tail])) for k in keys},
-        "hand_contact_first_above_50": _first_epoch_above(ep, "hand_contact", 0.5),
-        "hand_contact_first_above_90": _first_epoch_above(ep, "hand_contact", 0.9),
-        "arm_contact_first_above_50": _first_epoch_above(ep, "arm_contact", 0.5),
-        "arm_contact_first_above_90": _first_epoch_above(ep, "arm_contact", 0.9),
-        "wall_s": trial.get("timings", {}).get("wall_s"),
+    v = {
+        "lga_cpp": lga_version,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scikit-learn": sklearn.__version__,
+        "platform": platform.platform(),
     }
+    return v
 
 
 def _snapshot_epochs(n_epochs: int) -> dict:
@@ -173,31 +82,25 @@ def _snapshot_epochs(n_epochs: int) -> dict:
 def _snapshot(exp, rec: dict) -> dict:
     """What a Fig. 5a picture needs (small): the last sample's noise-free posture g(ĥ(c)), the
     object and the executed action, plus the contacts over the epoch."""
-    return {"epoch": int(rec["epoch"]), "inverse_action": rec["inverse_action"][-1].tolist(),
-            "action": rec["action"][-1].tolist(), "object": rec["object"][-1].tolist(),
-            "objects": rec["object"][::50].tolist(), "inverse_hands": rec["inverse_hand"][::50].tolist()}
+    return {
+        "epoch": int(rec["epoch"]),
+        "inverse_action": rec["inverse_action"][-1].tolist(),
+        "action": rec["action"][-1].tolist(),
+        "object": rec["object"][-1].tolist(),
+        "objects": rec["object"][::50].tolist(),
+        "inverse_hands": rec["inverse_hand"][::50].tolist(),
+    }
 
 
-# Fields added to ReachingConfig after the first results.json / checkpoint format, with the value
-# every run of an older version used (a field is only ever added with the old behaviour as its
-# default): a results.json or checkpoint that lacks one is read with it.
-ADDED_FIELDS = {"gb_replay_passes": 0}
-
-
-def with_added_fields(config_dict: dict) -> dict:
-    """``config_dict`` of a results.json or checkpoint, with the fields it predates filled in."""
-    return {**ADDED_FIELDS, **config_dict}
-
-
-def _config_key(config: ReachingConfig) -> dict:
-    d = asdict(config)
-    d.pop("trials", None)  # a trial does not depend on how many others run
-    d.pop("samples", None)  # a checkpointed run may be extended to more samples with --resume
-    return d
-
-
-def run_trial(config: ReachingConfig, seed: int, checkpoint_dir: str | None = None, checkpoint_every: int = 0,
-              resume: bool = False, quiet: bool = True, position: int = 0) -> dict:
+def run_trial(
+    config: ReachingConfig,
+    seed: int,
+    checkpoint_dir: str | None = None,
+    checkpoint_every: int = 0,
+    resume: bool = False,
+    quiet: bool = True,
+    position: int = 0,
+) -> dict:
     """One trial: ``config.n_epochs`` epochs of the closed loop; returns
     ``{"seed", "epochs": [metrics per epoch], "snapshots", "timings"}``."""
     from .. import _core
@@ -219,16 +122,19 @@ def run_trial(config: ReachingConfig, seed: int, checkpoint_dir: str | None = No
     if resume and checkpoint_dir:
         ck, rejected = latest_checkpoint(checkpoint_dir)
         if ck is not None:
-            if with_added_fields(ck.meta.get("config") or {}) != _config_key(config) or ck.meta.get("seed") != seed:
-                raise ValueError(f"checkpoint {ck.path} belongs to another configuration or seed; "
-                                 "use another --out directory or drop --resume")
+            if with_added_fields(ck.meta.get("config") or {}) != config_key(config) or ck.meta.get("seed") != seed:
+                raise ValueError(
+                    f"checkpoint {ck.path} belongs to another configuration or seed; "
+                    "use another --out directory or drop --resume"
+                )
             exp = _core.ReachingExperiment.from_bytes(ck.state)
             epochs = ck.meta["epochs"]
             snapshots = ck.meta.get("snapshots", {})
             resumed_from = ck.epoch
             if resumed_from > n_epochs:
-                raise ValueError(f"checkpoint {ck.path} is at epoch {resumed_from}, beyond the {n_epochs} epochs "
-                                 "requested")
+                raise ValueError(
+                    f"checkpoint {ck.path} is at epoch {resumed_from}, beyond the {n_epochs} epochs requested"
+                )
             if snap_at["late"] > resumed_from:
                 snapshots.pop("late", None)  # an extended run: the late picture is taken at its new end
     if exp is None:
@@ -237,8 +143,16 @@ def run_trial(config: ReachingConfig, seed: int, checkpoint_dir: str | None = No
     bar = None
     if not quiet:
         from tqdm import tqdm
-        bar = tqdm(total=n_epochs, initial=len(epochs), desc=f"trial seed={seed}", position=position,
-                   leave=True, dynamic_ncols=True, file=sys.stderr)
+
+        bar = tqdm(
+            total=n_epochs,
+            initial=len(epochs),
+            desc=f"trial seed={seed}",
+            position=position,
+            leave=True,
+            dynamic_ncols=True,
+            file=sys.stderr,
+        )
     for _ in range(len(epochs), n_epochs):
         rec = exp.run_epoch()
         m = epoch_metrics(rec["epoch"], rec["samples"], rec)
@@ -247,18 +161,30 @@ def run_trial(config: ReachingConfig, seed: int, checkpoint_dir: str | None = No
             if rec["epoch"] == at:
                 snapshots[name] = _snapshot(exp, rec)
         if bar is not None:
-            bar.set_postfix(hand=f"{m['hand_contact']:.2f}", arm=f"{m['arm_contact']:.2f}",
-                            goal=f"{m['goal_nrmse']:.2f}", refresh=False)
+            bar.set_postfix(
+                hand=f"{m['hand_contact']:.2f}",
+                arm=f"{m['arm_contact']:.2f}",
+                goal=f"{m['goal_nrmse']:.2f}",
+                refresh=False,
+            )
             bar.update(1)
         if checkpoint_dir and checkpoint_every and (rec["epoch"] % checkpoint_every == 0 or rec["epoch"] == n_epochs):
-            meta = {"seed": int(seed), "config": _config_key(config), "epochs": epochs, "snapshots": snapshots}
+            meta = {"seed": int(seed), "config": config_key(config), "epochs": epochs, "snapshots": snapshots}
             save_rotating(checkpoint_dir, rec["epoch"], meta, exp.save())
     if bar is not None:
         bar.close()
     wall = time.perf_counter() - t0
-    return {"seed": int(seed), "epochs": epochs, "snapshots": snapshots,
-            "timings": {"wall_s": wall, "resumed_from_epoch": resumed_from, "rejected_checkpoints": rejected,
-                        "s_per_epoch": wall / max(1, n_epochs - resumed_from)}}
+    return {
+        "seed": int(seed),
+        "epochs": epochs,
+        "snapshots": snapshots,
+        "timings": {
+            "wall_s": wall,
+            "resumed_from_epoch": resumed_from,
+            "rejected_checkpoints": rejected,
+            "s_per_epoch": wall / max(1, n_epochs - resumed_from),
+        },
+    }
 
 
 def _trial_job(args):
@@ -272,9 +198,18 @@ def _trial_job(args):
         return run_trial(ReachingConfig(**config_dict), seed, ckdir, every, resume, quiet, position)
 
 
-def run_reaching(config: ReachingConfig | None = None, seed: int = 0, *, trials: int | None = None,
-                 workers: int = 1, scheduler: str | None = None, out: str | os.PathLike | None = None,
-                 checkpoint_every: int = 0, resume: bool = False, quiet: bool = True) -> ReachingResult:
+def run_reaching(
+    config: ReachingConfig | None = None,
+    seed: int = 0,
+    *,
+    trials: int | None = None,
+    workers: int = 1,
+    scheduler: str | None = None,
+    out: str | os.PathLike | None = None,
+    checkpoint_every: int = 0,
+    resume: bool = False,
+    quiet: bool = True,
+) -> ReachingResult:
     """Run ``trials`` (default ``config.trials``) trials with seeds seed, seed+1, ... and return the
     result. With ``out`` and ``checkpoint_every = K`` each trial checkpoints every K epochs under
     ``out/checkpoints/seed-<s>/``; ``resume`` continues from the newest valid checkpoint."""
@@ -287,8 +222,10 @@ def run_reaching(config: ReachingConfig | None = None, seed: int = 0, *, trials:
     if checkpoint_every and out is None:
         raise ValueError("checkpoint_every needs an output directory (out)")
     seeds = [int(seed) + i for i in range(config.trials)]
-    ck = {s: (str(Path(out) / "checkpoints" / f"seed-{s}") if out is not None and checkpoint_every else None)
-          for s in seeds}
+    ck = {
+        s: (str(Path(out) / "checkpoints" / f"seed-{s}") if out is not None and checkpoint_every else None)
+        for s in seeds
+    }
     jobs = [(asdict(config), s, ck[s], checkpoint_every, resume, quiet, i) for i, s in enumerate(seeds)]
     t0 = time.perf_counter()
     if scheduler:
@@ -306,9 +243,12 @@ def run_reaching(config: ReachingConfig | None = None, seed: int = 0, *, trials:
     else:
         trials_out = [_trial_job(j) for j in jobs]
     wall = time.perf_counter() - t0
-    return ReachingResult(config=config, seed=int(seed), trials=trials_out,
-                          timings={"wall_s": wall, "workers": workers, "scheduler": scheduler,
-                                   "cpu_count": os.cpu_count()})
+    return ReachingResult(
+        config=config,
+        seed=int(seed),
+        trials=trials_out,
+        timings={"wall_s": wall, "workers": workers, "scheduler": scheduler, "cpu_count": os.cpu_count()},
+    )
 
 
 def write_outputs(result: ReachingResult, out: str | os.PathLike, figures: bool = True) -> dict:
@@ -331,6 +271,7 @@ def write_outputs(result: ReachingResult, out: str | os.PathLike, figures: bool 
 
 
 # ------------------------------------------------------------------ CLI
+
 
 def _parse_set(items: Sequence[str]) -> dict:
     names = {f.name: f for f in fields(ReachingConfig)}
@@ -355,23 +296,40 @@ def _parse_set(items: Sequence[str]) -> dict:
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("reach", help="reaching experiment (paper Sec. V, Fig. 5): goals from visual saliency",
-                       description="Online LGA + goal babbling on a 3-joint planar arm with a visual-saliency "
-                                   "reward. Writes results.json, fig5_curves.png and fig5_arm_*.png. "
-                                   "Paper reproduction: --trials 5 --samples 1000000 --workers 5 (19 min on 2 cores).")
+    p = sub.add_parser(
+        "reach",
+        help="reaching experiment (paper Sec. V, Fig. 5): goals from visual saliency",
+        description="Online LGA + goal babbling on a 3-joint planar arm with a visual-saliency "
+        "reward. Writes results.json, fig5_curves.png and fig5_arm_*.png. "
+        "Paper reproduction: --trials 5 --samples 1000000 --workers 5 (19 min on 2 cores).",
+    )
     p.add_argument("--trials", type=int, default=2, help="independent trials (paper: 5; default 2)")
-    p.add_argument("--samples", type=int, default=60_000,
-                   help="samples per trial (paper: 1000000; default 60000, ~1-2 min per trial, reaching emerges)")
+    p.add_argument(
+        "--samples",
+        type=int,
+        default=60_000,
+        help="samples per trial (paper: 1000000; default 60000, ~1-2 min per trial, reaching emerges)",
+    )
     p.add_argument("--seed", type=int, default=0, help="seed of the first trial (trial i uses seed+i)")
-    p.add_argument("--out", default="results/reaching", help="output directory (default results/reaching)")
+    p.add_argument("--out", default="out/reach", help="output directory (default out/reach)")
     p.add_argument("--workers", type=int, default=1, help="trials in parallel processes")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS", help="run the trials on this Dask scheduler")
-    p.add_argument("--checkpoint-every", type=int, default=0, metavar="K",
-                   help="checkpoint every K epochs (atomic, checksummed, last two kept)")
+    p.add_argument(
+        "--checkpoint-every",
+        type=int,
+        default=0,
+        metavar="K",
+        help="checkpoint every K epochs (atomic, checksummed, last two kept)",
+    )
     p.add_argument("--resume", action="store_true", help="continue from the newest valid checkpoints in --out")
     p.add_argument("--no-consolidation", action="store_true", help="disable the replay consolidation")
-    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="override any ReachingConfig field, e.g. --set gb_radius=0.15 (repeatable)")
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="override any ReachingConfig field, e.g. --set gb_radius=0.15 (repeatable)",
+    )
     p.add_argument("--no-figures", action="store_true", help="write results.json only")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=_main)
@@ -382,14 +340,24 @@ def _main(args: argparse.Namespace) -> int:
     if args.no_consolidation:
         overrides["consolidation"] = False
     config = ReachingConfig(samples=args.samples, trials=args.trials, **overrides)
-    result = run_reaching(config, args.seed, workers=args.workers, scheduler=args.scheduler, out=args.out,
-                          checkpoint_every=args.checkpoint_every, resume=args.resume, quiet=args.quiet)
+    result = run_reaching(
+        config,
+        args.seed,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        out=args.out,
+        checkpoint_every=args.checkpoint_every,
+        resume=args.resume,
+        quiet=args.quiet,
+    )
     paths = write_outputs(result, args.out, figures=not args.no_figures)
     if not args.quiet:
         for s in result.to_dict()["summary"]:
             f = s["final"]
-            print(f"seed {s['seed']}: epochs {s['epochs']}  self NRMSE {f['self_nrmse']:.3f}  goal NRMSE "
-                  f"{f['goal_nrmse']:.3f}  hand contact {f['hand_contact']:.2f}  arm contact {f['arm_contact']:.2f}  "
-                  f"hand>50% @ {s['hand_contact_first_above_50']}  hand>90% @ {s['hand_contact_first_above_90']}")
+            print(
+                f"seed {s['seed']}: epochs {s['epochs']}  self NRMSE {f['self_nrmse']:.3f}  goal NRMSE "
+                f"{f['goal_nrmse']:.3f}  hand contact {f['hand_contact']:.2f}  arm contact {f['arm_contact']:.2f}  "
+                f"hand>50% @ {s['hand_contact_first_above_50']}  hand>90% @ {s['hand_contact_first_above_90']}"
+            )
         print(f"wall time {result.timings['wall_s']:.1f} s; wrote {', '.join(str(p) for p in paths.values())}")
     return 0

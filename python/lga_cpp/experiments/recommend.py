@@ -12,21 +12,19 @@ import os
 import platform
 import sys
 import time
-from dataclasses import asdict, dataclass, field
-from typing import List, Optional, Sequence
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
 CLI_ORDER = 10
-
-TABLE_NS = (0, 1, 2, 5, 10, 20)
 
 
 @dataclass
 class RecommendConfig:
     """Parameters of one run (the paper's values as defaults where it has them)."""
 
-    data: Optional[List[str]] = None  # R6B files; None: simulate
+    data: list[str] | None = None  # R6B files; None: simulate
     events: int = 200_000  # simulated events (the paper's day 1: 1,607,525)
     components: int = 20  # N: n = 0..N
     protocols: Sequence[str] = ("in-sample", "held-out")
@@ -34,12 +32,12 @@ class RecommendConfig:
     methods: Sequence[str] = ("lga", "lga-no-cost", "blr-svd", "pca-qr", "pca-blr")
     solvers: Sequence[str] = ("exact",)
     gauges: Sequence[str] = ("ranking", "minimum-norm")
-    ridge: Optional[float] = None
+    ridge: float | None = None
     seed: int = 0
-    out: str = "lga_recommend_out"
-    scheduler: Optional[str] = None  # dask scheduler address
-    workers: Optional[int] = None  # LocalCluster size
-    n_shards: Optional[int] = None  # statistics shards (default: 1, or 2 per worker with Dask)
+    out: str = "out/recommend"
+    scheduler: str | None = None  # dask scheduler address
+    workers: int | None = None  # LocalCluster size
+    n_shards: int | None = None  # statistics shards (default: 1, or 2 per worker with Dask)
     skip_malformed: bool = False
     plot: bool = True
     quiet: bool = False
@@ -74,8 +72,13 @@ def _versions() -> dict:
 
     from .. import __version__
 
-    return {"lga_cpp": __version__, "python": platform.python_version(), "numpy": numpy.__version__,
-            "scipy": scipy.__version__, "scikit-learn": sklearn.__version__}
+    return {
+        "lga_cpp": __version__,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "scikit-learn": sklearn.__version__,
+    }
 
 
 def _data_statistics(log) -> dict:
@@ -84,13 +87,19 @@ def _data_statistics(log) -> dict:
     shows = np.bincount(log.displayed, minlength=log.n_articles)
     clicks = np.bincount(log.displayed, weights=log.clicks, minlength=log.n_articles)
     ctr = clicks[shows > 0] / shows[shows > 0]
-    return {"n_events": len(log), "n_articles": int(log.n_articles), "n_clicks": int(log.clicks.sum()),
-            "ctr": float(log.clicks.mean()), "features_seen": int(np.count_nonzero(np.asarray(X.sum(axis=0)))),
-            "mean_active_features": float(nnz.mean()), "anonymous_fraction": float(np.mean(nnz == 1)),
-            "mean_pool_size": float(log.pool_sizes.mean()),
-            "article_ctr_min": float(ctr.min()) if ctr.size else None,
-            "article_ctr_max": float(ctr.max()) if ctr.size else None,
-            "time_span_s": int(log.timestamps.max() - log.timestamps.min()) if len(log) else 0}
+    return {
+        "n_events": len(log),
+        "n_articles": int(log.n_articles),
+        "n_clicks": int(log.clicks.sum()),
+        "ctr": float(log.clicks.mean()),
+        "features_seen": int(np.count_nonzero(np.asarray(X.sum(axis=0)))),
+        "mean_active_features": float(nnz.mean()),
+        "anonymous_fraction": float(np.mean(nnz == 1)),
+        "mean_pool_size": float(log.pool_sizes.mean()),
+        "article_ctr_min": float(ctr.min()) if ctr.size else None,
+        "article_ctr_max": float(ctr.max()) if ctr.size else None,
+        "time_span_s": int(log.timestamps.max() - log.timestamps.min()) if len(log) else 0,
+    }
 
 
 def _load(config: RecommendConfig, progress):
@@ -100,35 +109,63 @@ def _load(config: RecommendConfig, progress):
     if config.data:
         t0 = time.perf_counter()
         log = read_log(config.data, skip_malformed=config.skip_malformed, progress=progress)
-        return log, None, {"source": "r6b", "files": [os.path.abspath(p) for p in config.data],
-                           "read_s": time.perf_counter() - t0,
-                           "n_malformed": int(getattr(log, "n_malformed", 0))}
-    from ..recommend import simulation
+        return (
+            log,
+            None,
+            {
+                "source": "r6b",
+                "files": [os.path.abspath(p) for p in config.data],
+                "read_s": time.perf_counter() - t0,
+                "n_malformed": int(getattr(log, "n_malformed", 0)),
+            },
+        )
+    from ..recommend.simulator import log_probabilities, simulate_r6b
 
     os.makedirs(config.out, exist_ok=True)
     path = os.path.join(config.out, f"simulated_r6b_seed{config.seed}_{config.events}.txt.gz")
     t0 = time.perf_counter()
-    sim_path, truth = simulation.simulate(path, config.events, config.seed)
+    truth = simulate_r6b(path, int(config.events), seed=int(config.seed))
+    sim_path = path
     sim_s = time.perf_counter() - t0
     t0 = time.perf_counter()
     log = read_log(sim_path, progress=progress)
-    return log, simulation.probabilities_fn(truth, log), {
-        "source": "simulated", "file": os.path.abspath(sim_path), "seed": config.seed, "events": config.events,
-        "simulate_s": sim_s, "read_s": time.perf_counter() - t0, "n_malformed": 0}
+    return (
+        log,
+        log_probabilities(truth, log),
+        {
+            "source": "simulated",
+            "file": os.path.abspath(sim_path),
+            "seed": config.seed,
+            "events": config.events,
+            "simulate_s": sim_s,
+            "read_s": time.perf_counter() - t0,
+            "n_malformed": 0,
+        },
+    )
 
 
-def run_recommend(config: Optional[RecommendConfig] = None) -> dict:
+def run_recommend(config: RecommendConfig | None = None) -> dict:
     """Run the experiment; returns the result dict (also written to ``<out>/results.json``)."""
-    from ..recommend import (RecommenderMethods, log_nctr, model_recommend, model_recommend_many, oracle_policy,
-                             random_policy, split_log)
+    from ..recommend import (
+        RecommenderMethods,
+        log_nctr,
+        model_recommend,
+        model_recommend_many,
+        oracle_policy,
+        random_policy,
+        split_log,
+    )
     from ..recommend.distributed import dask_client, statistics_from_log
+    from ..recommend.report import format_table, plot_nctr
 
     config = config or RecommendConfig()
     _validate(config)
     os.makedirs(config.out, exist_ok=True)
     t_start = time.perf_counter()
     say = (lambda *a: None) if config.quiet else (lambda *a: print(*a, file=sys.stderr))
-    say(f"lga recommend: {'reading ' + str(len(config.data)) + ' file(s)' if config.data else f'simulating {config.events} events (seed {config.seed})'}")
+    say(
+        f"lga recommend: {'reading ' + str(len(config.data)) + ' file(s)' if config.data else f'simulating {config.events} events (seed {config.seed})'}"
+    )
     log, prob_fn, data_info = _load(config, not config.quiet)
     stats_info = _data_statistics(log)
     rows, references, timings, fits = [], {}, {"load": data_info}, {}
@@ -150,43 +187,89 @@ def run_recommend(config: Optional[RecommendConfig] = None) -> dict:
                 if need_b:
                     statistics["bilinear"] = statistics_from_log(fit_log, "bilinear", n_shards, client, contexts=Xa)
             t_stats = time.perf_counter() - t0
-            model = RecommenderMethods(n_components=config.components, methods=tuple(config.methods),
-                                       solvers=tuple(config.solvers), gauges=tuple(config.gauges),
-                                       ridge=config.ridge, random_state=config.seed, progress=not config.quiet)
+            model = RecommenderMethods(
+                n_components=config.components,
+                methods=tuple(config.methods),
+                solvers=tuple(config.solvers),
+                gauges=tuple(config.gauges),
+                ridge=config.ridge,
+                random_state=config.seed,
+                progress=not config.quiet,
+            )
             t0 = time.perf_counter()
             model.fit(fit_log, statistics=statistics)
             t_fit = time.perf_counter() - t0
             t0 = time.perf_counter()
             items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
             # every policy in one shared C++ pass (the same choices as model_recommend per policy)
-            all_chosen = model_recommend_many([pol for _, pol in items] + [model.popularity_], eval_log.pool_indptr,
-                                              eval_log.pool_indices, eval_log.contexts) if items else None
-            for k, ((method, gauge, solver, n), pol) in enumerate(items):
+            all_chosen = (
+                model_recommend_many(
+                    [pol for _, pol in items] + [model.popularity_],
+                    eval_log.pool_indptr,
+                    eval_log.pool_indices,
+                    eval_log.contexts,
+                )
+                if items
+                else None
+            )
+            for k, ((method, gauge, solver, n), _pol) in enumerate(items):
                 r = log_nctr(eval_log, all_chosen[k])
-                rows.append({"method": method, "protocol": protocol, "gauge": gauge, "solver": solver, "n": int(n),
-                             "nctr": r.nctr, "ci_low": r.ci_low, "ci_high": r.ci_high})
+                rows.append(
+                    {
+                        "method": method,
+                        "protocol": protocol,
+                        "gauge": gauge,
+                        "solver": solver,
+                        "n": int(n),
+                        "nctr": r.nctr,
+                        "ci_low": r.ci_low,
+                        "ci_high": r.ci_high,
+                    }
+                )
             ref = {}
             ref["random"] = _ref(log_nctr(eval_log, random_policy(eval_log, config.seed)))
-            pop_chosen = all_chosen[-1] if all_chosen is not None else model_recommend(
-                model.popularity_, eval_log.pool_indptr, eval_log.pool_indices, contexts=eval_log.contexts)
+            pop_chosen = (
+                all_chosen[-1]
+                if all_chosen is not None
+                else model_recommend(
+                    model.popularity_, eval_log.pool_indptr, eval_log.pool_indices, contexts=eval_log.contexts
+                )
+            )
             ref["popularity"] = _ref(log_nctr(eval_log, pop_chosen))
             del all_chosen
             ref["oracle"] = _ref(log_nctr(eval_log, oracle_policy(eval_log, prob_fn))) if prob_fn else None
             references[protocol] = ref
             t_eval = time.perf_counter() - t0
-            timings[protocol] = {"statistics_s": t_stats, "fit_s": t_fit, "evaluate_s": t_eval,
-                                 "fit_detail_s": model.timings_, "n_fit_events": len(fit_log),
-                                 "n_eval_events": len(eval_log), "n_shards": n_shards}
-            fits[protocol] = {"ranks": {f"{g},{s}": int(k) for (g, s), k in model.ranks_.items()},
-                              "skipped": [list(map(_jsonable, s)) for s in model.skipped_]}
+            timings[protocol] = {
+                "statistics_s": t_stats,
+                "fit_s": t_fit,
+                "evaluate_s": t_eval,
+                "fit_detail_s": model.timings_,
+                "n_fit_events": len(fit_log),
+                "n_eval_events": len(eval_log),
+                "n_shards": n_shards,
+            }
+            fits[protocol] = {
+                "ranks": {f"{g},{s}": int(k) for (g, s), k in model.ranks_.items()},
+                "skipped": [list(map(_jsonable, s)) for s in model.skipped_],
+            }
             say(f"  {protocol}: fit {t_fit + t_stats:.1f} s, evaluate {t_eval:.1f} s")
     timings["total_s"] = time.perf_counter() - t_start
     cfg = asdict(config)
     cfg["protocols"], cfg["methods"] = list(config.protocols), list(config.methods)
     cfg["solvers"], cfg["gauges"] = list(config.solvers), list(config.gauges)
-    result = {"experiment": "recommend", "config": cfg, "seed": config.seed, "data": {**data_info, **stats_info},
-              "rows": rows, "references": references, "fits": fits, "timings": timings, "versions": _versions(),
-              "nctr_definition": "matched clicks / sum_t r_t/|A(t)|; 95% CI by the delta method"}
+    result = {
+        "experiment": "recommend",
+        "config": cfg,
+        "seed": config.seed,
+        "data": {**data_info, **stats_info},
+        "rows": rows,
+        "references": references,
+        "fits": fits,
+        "timings": timings,
+        "versions": _versions(),
+        "nctr_definition": "matched clicks / sum_t r_t/|A(t)|; 95% CI by the delta method",
+    }
     with open(os.path.join(config.out, "results.json"), "w") as f:
         json.dump(result, f, indent=1, default=_jsonable)
     if config.plot:
@@ -215,75 +298,10 @@ def _jsonable(x):
     return str(x)
 
 
-def _label(row) -> str:
-    s = row["method"]
-    if row.get("gauge"):
-        s += f" [{row['gauge']}]"
-    if row.get("solver") and row["solver"] != "exact":
-        s += f" ({row['solver']})"
-    return s
-
-
-def format_table(result: dict, ns: Sequence[int] = TABLE_NS) -> str:
-    """nCTR per method (rows) and n (columns), one block per protocol, then the references."""
-    lines = []
-    for protocol in result["config"]["protocols"]:
-        rows = [r for r in result["rows"] if r["protocol"] == protocol]
-        labels = sorted({_label(r) for r in rows})
-        show = [n for n in ns if any(r["n"] == n for r in rows)]
-        lines.append(f"nCTR, {protocol} ({result['timings'][protocol]['n_eval_events']} events scored)")
-        lines.append(f"{'method':<34}" + "".join(f"{'n=' + str(n):>8}" for n in show))
-        for lab in labels:
-            vals = {r["n"]: r["nctr"] for r in rows if _label(r) == lab}
-            lines.append(f"{lab:<34}" + "".join(f"{vals[n]:8.3f}" if n in vals else f"{'-':>8}" for n in show))
-        ref = result["references"][protocol]
-        lines.append("references: " + ", ".join(
-            f"{k} {v['nctr']:.3f} [{v['ci_low']:.3f}, {v['ci_high']:.3f}]" for k, v in ref.items() if v))
-        lines.append("")
-    return "\n".join(lines)
-
-
-def plot_nctr(result: dict, path: str) -> None:
-    """Fig. 3 layout: nCTR against n for every method, the references as horizontal lines; one
-    panel per protocol."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.ticker import MaxNLocator
-
-    protocols = result["config"]["protocols"]
-    fig, axes = plt.subplots(1, len(protocols), figsize=(6.4 * len(protocols), 4.8), squeeze=False)
-    styles = {"lga": ("C0", "o"), "lga-no-cost": ("C1", "s"), "blr-svd": ("C2", "^"), "pca-qr": ("C3", "v"),
-              "pca-blr": ("C4", "D")}
-    refstyle = {"random": ("0.5", ":"), "popularity": ("k", "--"), "oracle": ("C5", "-.")}
-    for ax, protocol in zip(axes[0], protocols):
-        rows = [r for r in result["rows"] if r["protocol"] == protocol]
-        for lab in sorted({_label(r) for r in rows}):
-            rr = sorted((r for r in rows if _label(r) == lab), key=lambda r: r["n"])
-            color, marker = styles.get(rr[0]["method"], ("C6", "x"))
-            ls = "--" if rr[0].get("gauge") == "minimum-norm" else "-"
-            n = [r["n"] for r in rr]
-            ax.plot(n, [r["nctr"] for r in rr], ls, color=color, marker=marker, ms=3, label=lab)
-            ax.fill_between(n, [r["ci_low"] for r in rr], [r["ci_high"] for r in rr], color=color, alpha=0.08)
-        for k, v in result["references"][protocol].items():
-            if v:
-                c, ls = refstyle[k]
-                ax.axhline(v["nctr"], color=c, ls=ls, lw=1, label=f"{k} ({v['nctr']:.2f})")
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-        ax.set_xlabel("number of components n")
-        ax.set_ylabel("nCTR")
-        ax.set_title(f"{protocol}")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
 def add_parser(sub) -> None:
-    p = sub.add_parser("recommend", help="news recommendation (paper Sec. IV, Fig. 3): nCTR of LGA and baselines",
-                       description=__doc__)
+    p = sub.add_parser(
+        "recommend", help="news recommendation (paper Sec. IV, Fig. 3): nCTR of LGA and baselines", description=__doc__
+    )
     p.add_argument("--data", nargs="+", metavar="FILE", help="R6B files (plain or .gz); default: simulate a day")
     p.add_argument("--events", type=int, default=200_000, help="simulated events (default 200000; a full day 1607525)")
     p.add_argument("--components", type=int, default=20, help="N: evaluate n = 0..N (default 20)")
@@ -294,7 +312,7 @@ def add_parser(sub) -> None:
     p.add_argument("--gauge", choices=("ranking", "minimum-norm", "both"), default="both")
     p.add_argument("--ridge", type=float, default=None)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--out", default="lga_recommend_out", help="output directory")
+    p.add_argument("--out", default="out/recommend", help="output directory (default out/recommend)")
     p.add_argument("--scheduler", default=None, help="address of a running dask.distributed scheduler")
     p.add_argument("--workers", type=int, default=None, help="start a dask LocalCluster with N workers")
     p.add_argument("--shards", type=int, default=None, help="statistics shards")
@@ -305,13 +323,27 @@ def add_parser(sub) -> None:
 
 
 def _main(args) -> int:
-    both = lambda v, pair: list(pair) if v == "both" else [v]  # noqa: E731
+    def both(v, pair):
+        return list(pair) if v == "both" else [v]
+
     config = RecommendConfig(
-        data=args.data, events=args.events, components=args.components,
-        protocols=both(args.protocol, ("in-sample", "held-out")), fit_fraction=args.fit_fraction,
+        data=args.data,
+        events=args.events,
+        components=args.components,
+        protocols=both(args.protocol, ("in-sample", "held-out")),
+        fit_fraction=args.fit_fraction,
         methods=tuple(args.methods) if args.methods else RecommendConfig.methods,
-        solvers=both(args.solver, ("exact", "paper")), gauges=both(args.gauge, ("ranking", "minimum-norm")),
-        ridge=args.ridge, seed=args.seed, out=args.out, scheduler=args.scheduler, workers=args.workers,
-        n_shards=args.shards, skip_malformed=args.skip_malformed, plot=not args.no_plot, quiet=args.quiet)
+        solvers=both(args.solver, ("exact", "paper")),
+        gauges=both(args.gauge, ("ranking", "minimum-norm")),
+        ridge=args.ridge,
+        seed=args.seed,
+        out=args.out,
+        scheduler=args.scheduler,
+        workers=args.workers,
+        n_shards=args.shards,
+        skip_malformed=args.skip_malformed,
+        plot=not args.no_plot,
+        quiet=args.quiet,
+    )
     run_recommend(config)  # bad input -> "lga recommend: error: ..." and exit 2 (lga_cpp.cli.main)
     return 0

@@ -10,16 +10,18 @@ CLI_ORDER = 20
 def run(args: argparse.Namespace) -> int:
     from ..simulator import sidecar_path, simulate_r6b
 
-    truth = simulate_r6b(args.out, n_events=args.events, seed=args.seed,
-                         gzip=True if args.gzip else None)
+    truth = simulate_r6b(args.out, n_events=args.events, seed=args.seed, gzip=True if args.gzip else None)
     print(f"wrote {args.events} events ({truth.n_articles} articles) to {args.out}; truth in {sidecar_path(args.out)}")
     return 0
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("simulate-r6b", help="write a simulated Yahoo! R6B click log (+ sidecar JSON)",
-                       description="Write a simulated day of the Yahoo! R6B click log in its exact format "
-                                   "(gzip if FILE ends in .gz) and the true parameters to FILE.json.")
+    p = sub.add_parser(
+        "simulate-r6b",
+        help="write a simulated Yahoo! R6B click log (+ sidecar JSON)",
+        description="Write a simulated day of the Yahoo! R6B click log in its exact format "
+        "(gzip if FILE ends in .gz) and the true parameters to FILE.json.",
+    )
     p.add_argument("--events", type=int, default=1_607_525, help="number of events (default: 1,607,525 = R6B day 1)")
     p.add_argument("--out", required=True, metavar="FILE", help="output file (.gz: gzip)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")

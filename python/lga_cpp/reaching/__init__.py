@@ -7,5 +7,14 @@ The closed loop itself is the C++ class ``lga_cpp.ReachingExperiment``; the driv
 from .checkpoint import CheckpointError, latest_checkpoint, read_checkpoint, save_rotating, write_checkpoint
 from .metrics import EPOCH_KEYS, epoch_metrics, linear_fit_nrmse, pc1_nrmse
 
-__all__ = ["CheckpointError", "latest_checkpoint", "read_checkpoint", "save_rotating", "write_checkpoint",
-           "EPOCH_KEYS", "epoch_metrics", "linear_fit_nrmse", "pc1_nrmse"]
+__all__ = [
+    "CheckpointError",
+    "latest_checkpoint",
+    "read_checkpoint",
+    "save_rotating",
+    "write_checkpoint",
+    "EPOCH_KEYS",
+    "epoch_metrics",
+    "linear_fit_nrmse",
+    "pc1_nrmse",
+]

@@ -13,6 +13,7 @@ previous checkpoint is used instead; the last ``keep`` (default 2) checkpoints a
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -22,8 +23,15 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["CheckpointError", "Checkpoint", "write_checkpoint", "read_checkpoint", "list_checkpoints",
-           "latest_checkpoint", "save_rotating"]
+__all__ = [
+    "CheckpointError",
+    "Checkpoint",
+    "write_checkpoint",
+    "read_checkpoint",
+    "list_checkpoints",
+    "latest_checkpoint",
+    "save_rotating",
+]
 
 MAGIC = b"LGACKPT1"
 _HEADER = struct.Struct("<8sQ32s")
@@ -73,10 +81,8 @@ def write_checkpoint(path: str | os.PathLike, meta: dict, state: bytes) -> Path:
             os.fsync(f.fileno())
         os.replace(tmp, path)
     except BaseException:
-        try:
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
-        except OSError:
-            pass
         raise
     _fsync_dir(path.parent)
     return path
@@ -91,7 +97,7 @@ def read_checkpoint(path: str | os.PathLike) -> Checkpoint:
     magic, length, digest = _HEADER.unpack_from(data)
     if magic != MAGIC:
         raise CheckpointError(f"{path}: not a checkpoint (magic {magic!r})")
-    payload = data[_HEADER.size:]
+    payload = data[_HEADER.size :]
     if len(payload) != length:
         raise CheckpointError(f"{path}: torn checkpoint (payload {len(payload)} bytes, header says {length})")
     if hashlib.sha256(payload).digest() != digest:
@@ -99,8 +105,8 @@ def read_checkpoint(path: str | os.PathLike) -> Checkpoint:
     (meta_len,) = struct.unpack_from("<Q", payload)
     if 8 + meta_len > len(payload):
         raise CheckpointError(f"{path}: metadata length {meta_len} exceeds the payload")
-    meta = json.loads(payload[8:8 + meta_len].decode("utf-8"))
-    return Checkpoint(path=path, meta=meta, state=payload[8 + meta_len:])
+    meta = json.loads(payload[8 : 8 + meta_len].decode("utf-8"))
+    return Checkpoint(path=path, meta=meta, state=payload[8 + meta_len :])
 
 
 def list_checkpoints(directory: str | os.PathLike) -> list[Path]:
@@ -136,8 +142,6 @@ def save_rotating(directory: str | os.PathLike, epoch: int, meta: dict, state: b
     directory.mkdir(parents=True, exist_ok=True)
     path = write_checkpoint(directory / f"ckpt-{int(epoch):08d}.lgack", dict(meta, epoch=int(epoch)), state)
     for old in list_checkpoints(directory)[keep:]:
-        try:
+        with contextlib.suppress(OSError):
             old.unlink()
-        except OSError:
-            pass
     return path

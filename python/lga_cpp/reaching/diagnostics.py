@@ -26,8 +26,16 @@ import numpy as np
 from .figures import _pyplot, _save
 from .metrics import _affine_fit, object_sectors
 
-__all__ = ["continue_trial", "random_postures", "evenly_spaced", "reward_landscape", "pick_contexts",
-           "plot_reward_landscape", "plot_goal_map", "plot_model_counts"]
+__all__ = [
+    "continue_trial",
+    "random_postures",
+    "evenly_spaced",
+    "reward_landscape",
+    "pick_contexts",
+    "plot_reward_landscape",
+    "plot_goal_map",
+    "plot_model_counts",
+]
 
 LEARNERS = ("h", "f", "ec", "ea", "g")
 
@@ -62,8 +70,14 @@ def evenly_spaced(indices, k: int) -> np.ndarray:
     return indices[np.linspace(0, len(indices) - 1, min(k, len(indices))).astype(int)]
 
 
-def reward_landscape(objects, reward_normaliser: float, saliency_sigma: float = 10.0, n_postures: int = 100_000,
-                     grid: int = 48, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+def reward_landscape(
+    objects,
+    reward_normaliser: float,
+    saliency_sigma: float = 10.0,
+    n_postures: int = 100_000,
+    grid: int = 48,
+    seed: int = 0,
+) -> tuple[np.ndarray, np.ndarray]:
     """For each object position (K×2), the best reward over ``n_postures`` random postures (uniform in
     the joint limits, seeded) whose hand lies in each cell of a ``grid``×``grid`` partition of
     [−1, 1]²: returns (L, edges) with L of shape (K, grid, grid) — row i = y cell from the top, as in
@@ -102,9 +116,16 @@ def pick_contexts(record: dict, n_sectors: int = 6) -> list[int]:
     return [int(i_worst), int(i_best)]
 
 
-def plot_reward_landscape(record: dict, path, reward_normaliser: float, saliency_sigma: float = 10.0,
-                          samples: list | None = None, n_postures: int = 100_000, grid: int = 48,
-                          title: str = "") -> Path:
+def plot_reward_landscape(
+    record: dict,
+    path,
+    reward_normaliser: float,
+    saliency_sigma: float = 10.0,
+    samples: list | None = None,
+    n_postures: int = 100_000,
+    grid: int = 48,
+    title: str = "",
+) -> Path:
     """fig_reward_landscape.png for the given samples of an epoch record (default: pick_contexts)."""
     plt = _pyplot()
     idx = pick_contexts(record) if samples is None else [int(i) for i in samples]
@@ -113,8 +134,9 @@ def plot_reward_landscape(record: dict, path, reward_normaliser: float, saliency
     L, edges = reward_landscape(o, reward_normaliser, saliency_sigma, n_postures, grid)
     fig, axes = plt.subplots(1, len(idx), figsize=(5.2 * len(idx), 4.6), constrained_layout=True, squeeze=False)
     for ax, land, ok, rk, i in zip(axes[0], L, o, reach, idx):
-        im = ax.imshow(land, extent=(-1, 1, -1, 1), origin="upper", cmap="viridis", vmin=np.nanmin(L),
-                       vmax=np.nanmax(L))
+        im = ax.imshow(
+            land, extent=(-1, 1, -1, 1), origin="upper", cmap="viridis", vmin=np.nanmin(L), vmax=np.nanmax(L)
+        )
         ax.add_patch(plt.Circle(ok, 0.1, fill=False, color="w", lw=1.5, label="object"))
         r_best = np.unravel_index(np.nanargmax(land), land.shape)
         cx = 0.5 * (edges[r_best[1]] + edges[r_best[1] + 1])
@@ -137,20 +159,21 @@ def plot_goal_map(record: dict, path, every: int = 5, title: str = "") -> Path:
     plt = _pyplot()
     o = np.asarray(record["object"])
     goal = np.asarray(record["goal"])
-    R, _ = _affine_fit(goal, o)            # R = o − L(ĥ(c)) (centred fit)
+    R, _ = _affine_fit(goal, o)  # R = o − L(ĥ(c)) (centred fit)
     goal_world = o - R
     reach = np.asarray(record["inverse_hand"])
     contact = np.asarray(record["hand_contact"], dtype=bool)
     sel = np.arange(0, len(o), max(1, int(every)))
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.8), constrained_layout=True)
     th = np.linspace(0, np.pi, 100)
-    for ax, target, name in ((axes[0], goal_world, "goal detection L(ĥ(c))"),
-                             (axes[1], reach, "noise-free reach hand(g(ĥ(c)))")):
+    for ax, target, name in (
+        (axes[0], goal_world, "goal detection L(ĥ(c))"),
+        (axes[1], reach, "noise-free reach hand(g(ĥ(c)))"),
+    ):
         for r0 in (0.4, 0.9):
             ax.plot(r0 * np.cos(th), r0 * np.sin(th), color="0.7", lw=0.8)
         for ok, tk, hit in zip(o[sel], target[sel], contact[sel]):
-            ax.annotate("", xy=tk, xytext=ok, arrowprops=dict(arrowstyle="->", lw=0.6,
-                                                              color="C2" if hit else "C3"))
+            ax.annotate("", xy=tk, xytext=ok, arrowprops=dict(arrowstyle="->", lw=0.6, color="C2" if hit else "C3"))
         ax.plot(o[sel, 0], o[sel, 1], "k.", ms=2, label="object o")
         ax.plot([], [], color="C2", label="hand contact")
         ax.plot([], [], color="C3", label="no hand contact")

@@ -50,7 +50,10 @@ def plot_curves(data: dict, path) -> Path:
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
     panels = [
         ("(b) self-detection", [("self_nrmse", "x̂ → hand x", "C0"), ("self_pc1_nrmse", "PC1(x̂) → top-down y", "C1")]),
-        ("(c) goal-detection", [("goal_nrmse", "x̂* → object o", "C0"), ("goal_pc1_nrmse", "PC1(x̂*) → top-down y", "C1")]),
+        (
+            "(c) goal-detection",
+            [("goal_nrmse", "x̂* → object o", "C0"), ("goal_pc1_nrmse", "PC1(x̂*) → top-down y", "C1")],
+        ),
         ("(d) reaching via g(ĥ(c))", [("hand_contact", "hand contact", "C2"), ("arm_contact", "arm contact", "C3")]),
     ]
     for ax, (title, lines) in zip(axes, panels):
@@ -73,7 +76,7 @@ def plot_curves(data: dict, path) -> Path:
 def plot_arm_snapshots(data: dict, out, config=None) -> dict:
     """One picture per stored snapshot (early/middle/late) of the first trial."""
     from .. import _core
-    from ..experiments.reaching import ReachingConfig, make_params
+    from .config import ReachingConfig, make_params
 
     plt = _pyplot()
     if config is None:
@@ -120,8 +123,10 @@ def plot_arm_snapshots(data: dict, out, config=None) -> dict:
             a.set_xticks([])
             a.set_yticks([])
         if m:
-            fig.suptitle(f"{name}: hand contact {m['hand_contact']:.2f}, arm contact {m['arm_contact']:.2f}, "
-                         f"self NRMSE {m['self_nrmse']:.2f}, goal NRMSE {m['goal_nrmse']:.2f}")
+            fig.suptitle(
+                f"{name}: hand contact {m['hand_contact']:.2f}, arm contact {m['arm_contact']:.2f}, "
+                f"self NRMSE {m['self_nrmse']:.2f}, goal NRMSE {m['goal_nrmse']:.2f}"
+            )
         p = Path(out) / f"fig5_arm_{name}.png"
         fig.savefig(p, dpi=100)
         plt.close(fig)

@@ -15,16 +15,33 @@ encoded at all.
 
 from __future__ import annotations
 
-from typing import Mapping
+from collections.abc import Mapping
 
 import numpy as np
 
-__all__ = ["linear_fit_nrmse", "linear_fit_residuals", "pc1_nrmse", "epoch_metrics", "object_sectors",
-           "contact_by_sector", "EPOCH_KEYS"]
+__all__ = [
+    "linear_fit_nrmse",
+    "linear_fit_residuals",
+    "pc1_nrmse",
+    "epoch_metrics",
+    "object_sectors",
+    "contact_by_sector",
+    "EPOCH_KEYS",
+]
 
 #: The keys of one epoch record of results.json, in order.
-EPOCH_KEYS = ("epoch", "samples", "self_nrmse", "goal_nrmse", "self_pc1_nrmse", "goal_pc1_nrmse",
-              "hand_contact", "arm_contact", "mean_reward", "models")
+EPOCH_KEYS = (
+    "epoch",
+    "samples",
+    "self_nrmse",
+    "goal_nrmse",
+    "self_pc1_nrmse",
+    "goal_pc1_nrmse",
+    "hand_contact",
+    "arm_contact",
+    "mean_reward",
+    "models",
+)
 
 
 def _as_2d(a, name: str) -> np.ndarray:
@@ -85,7 +102,7 @@ def pc1_nrmse(internal, actual_y) -> float:
         raise ValueError(f"actual_y must be one coordinate, got {y.shape[1]} columns")
     if X.shape[0] != y.shape[0]:
         raise ValueError(f"internal and actual_y must have the same number of rows, got {X.shape[0]} and {y.shape[0]}")
-    if np.all(X == X[0]):
+    if np.all(X[0] == X):
         p = np.zeros((X.shape[0], 1))  # no principal direction: the projection carries nothing
     else:
         p = PCA(n_components=1, svd_solver="full").fit_transform(X)
@@ -153,8 +170,12 @@ def contact_by_sector(objects, hand_contact, inverse_hand=None, n_sectors: int =
     rows = []
     for k in range(int(n_sectors)):
         m = idx == k
-        row = {"from_deg": float(edges[k]), "to_deg": float(edges[k + 1]), "n": int(m.sum()),
-               "hand_contact": float(hc[m].mean()) if m.any() else float("nan")}
+        row = {
+            "from_deg": float(edges[k]),
+            "to_deg": float(edges[k + 1]),
+            "n": int(m.sum()),
+            "hand_contact": float(hc[m].mean()) if m.any() else float("nan"),
+        }
         if err is not None:
             row["hand_error"] = float(err[m].mean()) if m.any() else float("nan")
         rows.append(row)

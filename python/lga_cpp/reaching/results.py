@@ -14,12 +14,48 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-__all__ = ["merge_results", "trial_table"]
+import numpy as np
+
+from .config import with_added_fields
+
+__all__ = ["merge_results", "summarise_trial", "trial_table"]
+
+
+def _first_epoch_above(epochs: list, key: str, level: float):
+    for e in epochs:
+        if e[key] > level:
+            return e["epoch"]
+    return None
+
+
+def summarise_trial(trial: dict) -> dict:
+    """Final values (mean over the last min(10, epochs) epochs and the last epoch) and the first
+    epochs at which hand contact exceeded 50% and 90% (arm contact likewise)."""
+    ep = trial["epochs"]
+    tail = ep[-min(10, len(ep)) :]
+    keys = (
+        "self_nrmse",
+        "goal_nrmse",
+        "self_pc1_nrmse",
+        "goal_pc1_nrmse",
+        "hand_contact",
+        "arm_contact",
+        "mean_reward",
+    )
+    return {
+        "seed": trial["seed"],
+        "epochs": len(ep),
+        "final": {k: ep[-1][k] for k in keys} | {"models": ep[-1]["models"]},
+        "last10_mean": {k: float(np.mean([e[k] for e in tail])) for k in keys},
+        "hand_contact_first_above_50": _first_epoch_above(ep, "hand_contact", 0.5),
+        "hand_contact_first_above_90": _first_epoch_above(ep, "hand_contact", 0.9),
+        "arm_contact_first_above_50": _first_epoch_above(ep, "arm_contact", 0.5),
+        "arm_contact_first_above_90": _first_epoch_above(ep, "arm_contact", 0.9),
+        "wall_s": trial.get("timings", {}).get("wall_s"),
+    }
 
 
 def merge_results(paths: list) -> dict:
-    from ..experiments.reaching import summarise_trial, with_added_fields
-
     if not paths:
         raise ValueError("merge_results needs at least one results.json")
     runs = [json.loads(Path(p).read_text()) for p in paths]
@@ -39,23 +75,40 @@ def merge_results(paths: list) -> dict:
                 raise ValueError(f"{p}: seed {t['seed']} appears twice")
             seeds.add(t["seed"])
             trials.append(t)
-        meta.append({"file": str(p), "seeds": [t["seed"] for t in r["trials"]], "timings": r["timings"],
-                     "versions": r["versions"]})
+        meta.append(
+            {
+                "file": str(p),
+                "seeds": [t["seed"] for t in r["trials"]],
+                "timings": r["timings"],
+                "versions": r["versions"],
+            }
+        )
     trials.sort(key=lambda t: t["seed"])
     config["trials"] = len(trials)
-    return {"experiment": "reaching", "config": config, "seed": trials[0]["seed"], "runs": meta,
-            "versions": runs[0]["versions"], "summary": [summarise_trial(t) for t in trials], "trials": trials}
+    return {
+        "experiment": "reaching",
+        "config": config,
+        "seed": trials[0]["seed"],
+        "runs": meta,
+        "versions": runs[0]["versions"],
+        "summary": [summarise_trial(t) for t in trials],
+        "trials": trials,
+    }
 
 
 def trial_table(data: dict) -> str:
-    head = ("| seed | epochs | self NRMSE | goal NRMSE | hand contact | arm contact | last-10 mean hand / self / goal "
-            "| hand >50% @ | hand >90% @ | arm >50% @ | arm >90% @ | models h/f/ec/ea/g |")
+    head = (
+        "| seed | epochs | self NRMSE | goal NRMSE | hand contact | arm contact | last-10 mean hand / self / goal "
+        "| hand >50% @ | hand >90% @ | arm >50% @ | arm >90% @ | models h/f/ec/ea/g |"
+    )
     lines = [head, "|" + "---|" * 12]
     for s in data["summary"]:
         f, l10, m = s["final"], s["last10_mean"], s["final"]["models"]
-        lines.append(f"| {s['seed']} | {s['epochs']} | {f['self_nrmse']:.3f} | {f['goal_nrmse']:.3f} | "
-                     f"{f['hand_contact']:.3f} | {f['arm_contact']:.3f} | {l10['hand_contact']:.3f} / "
-                     f"{l10['self_nrmse']:.3f} / {l10['goal_nrmse']:.3f} | {s['hand_contact_first_above_50']} | "
-                     f"{s['hand_contact_first_above_90']} | {s['arm_contact_first_above_50']} | "
-                     f"{s['arm_contact_first_above_90']} | {m['h']}/{m['f']}/{m['ec']}/{m['ea']}/{m['g']} |")
+        lines.append(
+            f"| {s['seed']} | {s['epochs']} | {f['self_nrmse']:.3f} | {f['goal_nrmse']:.3f} | "
+            f"{f['hand_contact']:.3f} | {f['arm_contact']:.3f} | {l10['hand_contact']:.3f} / "
+            f"{l10['self_nrmse']:.3f} / {l10['goal_nrmse']:.3f} | {s['hand_contact_first_above_50']} | "
+            f"{s['hand_contact_first_above_90']} | {s['arm_contact_first_above_50']} | "
+            f"{s['arm_contact_first_above_90']} | {m['h']}/{m['f']}/{m['ec']}/{m['ea']}/{m['g']} |"
+        )
     return "\n".join(lines) + "\n"

@@ -5,6 +5,20 @@ from .evaluation import NCTR, PROTOCOLS, log_nctr, model_recommend, model_recomm
 from .log import ClickLog, concatenate
 from .methods import METHODS, REFERENCES, AffinePolicy, RecommenderMethods, oracle_policy
 
-__all__ = ["AffinePolicy", "ClickLog", "METHODS", "NCTR", "PROTOCOLS", "REFERENCES", "RecommenderMethods",
-           "concatenate", "log_nctr", "model_recommend", "model_recommend_many",
-           "nctr", "oracle_policy", "random_policy", "split_log"]
+__all__ = [
+    "AffinePolicy",
+    "ClickLog",
+    "METHODS",
+    "NCTR",
+    "PROTOCOLS",
+    "REFERENCES",
+    "RecommenderMethods",
+    "concatenate",
+    "log_nctr",
+    "model_recommend",
+    "model_recommend_many",
+    "nctr",
+    "oracle_policy",
+    "random_policy",
+    "split_log",
+]

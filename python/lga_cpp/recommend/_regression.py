@@ -36,8 +36,9 @@ def statistics(kind: str, contexts, actions, rewards, n_actions: int):
     else:
         contexts = np.ascontiguousarray(contexts, dtype=np.float64)
     s = RewardStatistics(kind, int(contexts.shape[1]), int(n_actions), True)
-    s.accumulate(contexts, np.ascontiguousarray(actions, dtype=np.int64),
-                 np.ascontiguousarray(rewards, dtype=np.float64))
+    s.accumulate(
+        contexts, np.ascontiguousarray(actions, dtype=np.int64), np.ascontiguousarray(rewards, dtype=np.float64)
+    )
     return s
 
 
@@ -73,8 +74,9 @@ def regauge_quadratic(fitted, gauge: str):
         raise ValueError(f"cannot re-gauge a {fitted.gauge_!r} fit to {gauge!r}: fit 'minimum-norm' first")
     c0 = fitted.constant_feature_
     if c0 is None:
-        raise ValueError("gauge='ranking' needs a constant context feature (a column equal to 1 in every event); "
-                         "none was found")
+        raise ValueError(
+            "gauge='ranking' needs a constant context feature (a column equal to 1 in every event); none was found"
+        )
     p = fitted.n_context_features_
     K = np.asarray(_core.QuadraticRewardModel.apply_ranking_gauge(np.asarray(fitted.K_), p, int(c0)))
     out = copy.copy(fitted)
@@ -91,9 +93,9 @@ def fit_bilinear(stats, solver: str = "exact", ridge=None):
     return BilinearRewardRegressor(solver=solver, **kw).fit_statistics(stats)
 
 
-def fit_lga(K, n_context_features: int, n: int, norm: str = "squared-frobenius", solver: str = "lbfgs",
-            seed: int = 0):
+def fit_lga(K, n_context_features: int, n: int, norm: str = "squared-frobenius", solver: str = "lbfgs", seed: int = 0):
     from ..lga import LatentGoalAnalysis
 
     return LatentGoalAnalysis(n_components=n, norm=norm, solver=solver, random_state=seed).fit(
-        np.asarray(K), n_context_features)
+        np.asarray(K), n_context_features
+    )

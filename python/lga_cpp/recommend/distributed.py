@@ -11,7 +11,7 @@ solves. Three ways to run:
 from __future__ import annotations
 
 import contextlib
-from typing import Iterator, List, Optional, Sequence
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from .log import ClickLog
 
 
 @contextlib.contextmanager
-def dask_client(scheduler: Optional[str] = None, workers: Optional[int] = None) -> Iterator[object]:
+def dask_client(scheduler: str | None = None, workers: int | None = None) -> Iterator[object]:
     """A dask.distributed Client for `scheduler` (an address) or a LocalCluster of `workers`
     processes, closed on exit; ``None`` when neither is given (run in-process)."""
     if scheduler and workers:
@@ -39,8 +39,9 @@ def dask_client(scheduler: Optional[str] = None, workers: Optional[int] = None) 
         return
     if int(workers) < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
-    cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=40)
+    cluster = LocalCluster(
+        n_workers=int(workers), threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=40
+    )
     client = Client(cluster)
     try:
         yield client
@@ -52,7 +53,7 @@ def dask_client(scheduler: Optional[str] = None, workers: Optional[int] = None) 
 def _file_statistics(path: str, kind: str, articles: Sequence[str], batch_size: int, columns=None):
     """Worker task: read one R6B file (fixed article vocabulary) and accumulate its statistics
     (of the context columns `columns` only, if given)."""
-    from ..r6b import R6BReader
+    from .r6b import R6BReader
 
     reader = R6BReader(path, batch_size=batch_size, articles=list(articles))
     total = None
@@ -69,7 +70,7 @@ def _shard_statistics(contexts, displayed, clicks, kind: str, n_articles: int):
     return reg.statistics(kind, contexts, displayed, clicks, n_articles)
 
 
-def _tree_reduce(client, futures: List[object]):
+def _tree_reduce(client, futures: list[object]):
     """Merge statistics pairwise on the cluster (depth log2 k); returns the merged future."""
     while len(futures) > 1:
         nxt = [client.submit(reg.merge, futures[i], futures[i + 1], pure=False) for i in range(0, len(futures) - 1, 2)]
@@ -79,8 +80,14 @@ def _tree_reduce(client, futures: List[object]):
     return futures[0]
 
 
-def statistics_from_files(paths: Sequence[str], articles: Sequence[str], kind: str = "quadratic", client=None,
-                          batch_size: int = 200_000, columns=None):
+def statistics_from_files(
+    paths: Sequence[str],
+    articles: Sequence[str],
+    kind: str = "quadratic",
+    client=None,
+    batch_size: int = 200_000,
+    columns=None,
+):
     """Statistics of the `kind` regression over R6B files, one task per file on `client` (or
     in-process when client is None), tree-merged. `articles` fixes the vocabulary so that every
     shard uses the same article indices; `columns` (sorted context column indices, e.g. the active
@@ -125,12 +132,12 @@ def statistics_from_log(log: ClickLog, kind: str = "quadratic", n_shards: int = 
     return _tree_reduce(client, futures).result()
 
 
-def split_r6b_file(path: str, n_shards: int, out_dir: str) -> List[str]:
+def split_r6b_file(path: str, n_shards: int, out_dir: str) -> list[str]:
     """Split an R6B text file into `n_shards` consecutive files of (almost) equal line counts in
     `out_dir` (a sharded dataset like the 15 daily files). Returns their paths."""
     import os
 
-    from ..r6b import expand_paths
+    from .r6b import expand_paths
 
     (path,) = expand_paths(path)
     n_shards = int(n_shards)

@@ -18,7 +18,6 @@ Protocols: "in-sample" (the paper: fit and score the same log) and "held-out" (f
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Tuple
 
 import numpy as np
 
@@ -40,9 +39,14 @@ class NCTR:
     n_events: int
 
     def as_dict(self) -> dict:
-        return {"nctr": self.nctr, "ci_low": self.ci_low, "ci_high": self.ci_high,
-                "matched_clicks": self.matched_clicks, "expected_random_clicks": self.expected_random_clicks,
-                "n_events": self.n_events}
+        return {
+            "nctr": self.nctr,
+            "ci_low": self.ci_low,
+            "ci_high": self.ci_high,
+            "matched_clicks": self.matched_clicks,
+            "expected_random_clicks": self.expected_random_clicks,
+            "n_events": self.n_events,
+        }
 
 
 def nctr(chosen, displayed, clicks, pool_sizes, z: float = 1.959963984540054) -> NCTR:
@@ -75,7 +79,7 @@ def log_nctr(log: ClickLog, chosen) -> NCTR:
     return nctr(chosen, log.displayed, log.clicks, log.pool_sizes)
 
 
-def split_log(log: ClickLog, protocol: str = "held-out", fit_fraction: float = 2.0 / 3.0) -> Tuple[ClickLog, ClickLog]:
+def split_log(log: ClickLog, protocol: str = "held-out", fit_fraction: float = 2.0 / 3.0) -> tuple[ClickLog, ClickLog]:
     """(fit part, evaluation part) of a protocol. "in-sample": both are the whole log.
     "held-out": the log ordered by time (stable), the first `fit_fraction` of the visits to fit,
     the rest to evaluate."""
@@ -117,16 +121,18 @@ def model_recommend(scores_or_model, pool_indptr, pool_indices, contexts=None) -
 
         c = sp.csr_matrix(contexts)
         data = c.data if not np.all(c.data == 1.0) else np.empty(0)
-        return _core.recommend_linear(c.indptr, c.indices, data, scores_or_model.W_, scores_or_model.bias_,
-                                      pool_indptr, pool_indices)
+        return _core.recommend_linear(
+            c.indptr, c.indices, data, scores_or_model.W_, scores_or_model.bias_, pool_indptr, pool_indices
+        )
     scores = np.asarray(scores_or_model, dtype=np.float64)
     if scores.ndim != 2:
         raise ValueError(f"scores must be an (N, m) matrix or a fitted policy, got an array of shape {scores.shape}")
     return _core.recommend_from_scores(scores, pool_indptr, pool_indices)
 
 
-def model_recommend_many(models, pool_indptr, pool_indices, contexts, n_threads: int = 0,
-                         deduplicate: bool = True) -> np.ndarray:
+def model_recommend_many(
+    models, pool_indptr, pool_indices, contexts, n_threads: int = 0, deduplicate: bool = True
+) -> np.ndarray:
     """The greedy choices of several fitted affine policies (objects with ``W_`` (p', m) and
     ``bias_`` (m,)) on the same visits, in one C++ pass: row k equals
     ``model_recommend(models[k], pool_indptr, pool_indices, contexts=contexts)`` exactly.
@@ -144,21 +150,31 @@ def model_recommend_many(models, pool_indptr, pool_indices, contexts, n_threads:
         raise ValueError("models must hold at least one fitted policy, got none")
     for k, mdl in enumerate(models):
         if not (hasattr(mdl, "W_") and hasattr(mdl, "bias_")):
-            raise ValueError(f"models[{k}] is not a fitted affine policy (needs W_ and bias_), got {type(mdl).__name__}")
+            raise ValueError(
+                f"models[{k}] is not a fitted affine policy (needs W_ and bias_), got {type(mdl).__name__}"
+            )
     Ws = [np.asarray(mdl.W_, dtype=np.float64) for mdl in models]
     bs = [np.asarray(mdl.bias_, dtype=np.float64).reshape(-1) for mdl in models]
     shape = Ws[0].shape
     for k, (W, b) in enumerate(zip(Ws, bs)):
         if W.ndim != 2 or W.shape != shape or b.shape != (shape[1],):
-            raise ValueError(f"every policy needs W_ of shape {shape} and bias_ of shape ({shape[1]},) like models[0]; "
-                             f"models[{k}] has {W.shape} and {b.shape}")
+            raise ValueError(
+                f"every policy needs W_ of shape {shape} and bias_ of shape ({shape[1]},) like models[0]; "
+                f"models[{k}] has {W.shape} and {b.shape}"
+            )
     c = sp.csr_matrix(contexts)
     data = c.data if not np.all(c.data == 1.0) else np.empty(0)
-    out = _core.recommend_linear_many(c.indptr.astype(np.int64, copy=False), c.indices.astype(np.int64, copy=False),
-                                      data, np.concatenate(Ws, axis=0), np.stack(bs),
-                                      np.ascontiguousarray(pool_indptr, dtype=np.int64),
-                                      np.ascontiguousarray(pool_indices, dtype=np.int64), int(n_threads),
-                                      bool(deduplicate))
+    out = _core.recommend_linear_many(
+        c.indptr.astype(np.int64, copy=False),
+        c.indices.astype(np.int64, copy=False),
+        data,
+        np.concatenate(Ws, axis=0),
+        np.stack(bs),
+        np.ascontiguousarray(pool_indptr, dtype=np.int64),
+        np.ascontiguousarray(pool_indices, dtype=np.int64),
+        int(n_threads),
+        bool(deduplicate),
+    )
     return out.T
 
 

@@ -8,8 +8,8 @@ reader's vocabulary), so a model fitted on one part scores the other.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Optional, Sequence
 
 import numpy as np
 import scipy.sparse as sp
@@ -36,7 +36,9 @@ class ClickLog:
         n = self.timestamps.shape[0]
         for name in ("displayed", "clicks"):
             if getattr(self, name).shape != (n,):
-                raise ValueError(f"{name} must have length len(timestamps) = {n}, got shape {getattr(self, name).shape}")
+                raise ValueError(
+                    f"{name} must have length len(timestamps) = {n}, got shape {getattr(self, name).shape}"
+                )
         if self.contexts.shape[0] != n:
             raise ValueError(f"contexts must have {n} rows (one per visit), got {self.contexts.shape[0]}")
         if self.pool_indptr.shape != (n + 1,):
@@ -67,7 +69,7 @@ class ClickLog:
     def n_features(self) -> int:
         return int(self.contexts.shape[1])
 
-    def subset(self, rows: np.ndarray) -> "ClickLog":
+    def subset(self, rows: np.ndarray) -> ClickLog:
         """The visits `rows` (indices, in the given order) as a new log with the same vocabulary."""
         rows = np.asarray(rows, dtype=np.int64)
         sizes = self.pool_sizes[rows]
@@ -75,8 +77,16 @@ class ClickLog:
         np.cumsum(sizes, out=indptr[1:])
         starts = self.pool_indptr[rows]
         take = np.repeat(starts - indptr[:-1], sizes) + np.arange(indptr[-1], dtype=np.int64)
-        return ClickLog(self.timestamps[rows], self.displayed[rows], self.clicks[rows], self.contexts[rows],
-                        indptr, self.pool_indices[take], self.n_articles, list(self.article_names))
+        return ClickLog(
+            self.timestamps[rows],
+            self.displayed[rows],
+            self.clicks[rows],
+            self.contexts[rows],
+            indptr,
+            self.pool_indices[take],
+            self.n_articles,
+            list(self.article_names),
+        )
 
     def pool_mask(self) -> sp.csr_matrix:
         """The pools as a binary N×m CSR matrix (row t = indicator of A(t))."""
@@ -92,28 +102,37 @@ def concatenate(logs: Sequence[ClickLog]) -> ClickLog:
     names = max((lg.article_names for lg in logs), key=len)
     offsets = np.cumsum([0] + [lg.pool_indices.shape[0] for lg in logs])
     indptr = np.concatenate([[0]] + [lg.pool_indptr[1:] + off for lg, off in zip(logs, offsets[:-1])])
-    return ClickLog(np.concatenate([lg.timestamps for lg in logs]), np.concatenate([lg.displayed for lg in logs]),
-                    np.concatenate([lg.clicks for lg in logs]), sp.vstack([lg.contexts for lg in logs], format="csr"),
-                    indptr, np.concatenate([lg.pool_indices for lg in logs]), m, list(names))
+    return ClickLog(
+        np.concatenate([lg.timestamps for lg in logs]),
+        np.concatenate([lg.displayed for lg in logs]),
+        np.concatenate([lg.clicks for lg in logs]),
+        sp.vstack([lg.contexts for lg in logs], format="csr"),
+        indptr,
+        np.concatenate([lg.pool_indices for lg in logs]),
+        m,
+        list(names),
+    )
 
 
 def log_from_batch(batch, articles=None) -> ClickLog:
     """A ClickLog from an :class:`lga_cpp.R6BBatch` (read_r6b)."""
     names = list(articles if articles is not None else getattr(batch, "articles", []))
     m = int(max(batch.n_articles, len(names)))
-    return ClickLog(batch.timestamps, batch.displayed, batch.clicks, batch.contexts, batch.pool_indptr,
-                    batch.pool_indices, m, names)
+    return ClickLog(
+        batch.timestamps, batch.displayed, batch.clicks, batch.contexts, batch.pool_indptr, batch.pool_indices, m, names
+    )
 
 
-def read_log(paths, skip_malformed: bool = False, articles=None, progress: bool = False,
-             batch_size: Optional[int] = None) -> ClickLog:
-    """Read R6B files into one ClickLog (the C++ reader of :mod:`lga_cpp.r6b`; a tqdm bar over the
+def read_log(
+    paths, skip_malformed: bool = False, articles=None, progress: bool = False, batch_size: int | None = None
+) -> ClickLog:
+    """Read R6B files into one ClickLog (the C++ reader of :mod:`lga_cpp.recommend.r6b`; a tqdm bar over the
     bytes read with `progress`). The malformed-line count is ``log.n_malformed``.
 
     batch_size: events per reader batch; None reads everything as one batch (no concatenation
     of batches afterwards: on a full day that was half of the reading time) unless `progress` asks
     for a bar, which then advances every 500,000 events."""
-    from ..r6b import R6BBatch, R6BReader
+    from .r6b import R6BBatch, R6BReader
 
     if batch_size is None:
         batch_size = 500_000 if progress else 1 << 40

@@ -28,8 +28,8 @@ from __future__ import annotations
 
 import time
 import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -52,8 +52,8 @@ class AffinePolicy:
     n: int
     W_: np.ndarray  # (p', m)
     bias_: np.ndarray  # (m,)
-    gauge: Optional[str] = None
-    solver: Optional[str] = None
+    gauge: str | None = None
+    solver: str | None = None
     info: dict = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -68,7 +68,7 @@ class AffinePolicy:
         return model_recommend(self, pool_indptr, pool_indices, contexts=contexts)
 
 
-def check_methods(methods: Iterable[str]) -> Tuple[str, ...]:
+def check_methods(methods: Iterable[str]) -> tuple[str, ...]:
     methods = tuple(methods)
     for m in methods:
         if m not in METHODS:
@@ -78,7 +78,7 @@ def check_methods(methods: Iterable[str]) -> Tuple[str, ...]:
     return methods
 
 
-def _components(n_components) -> List[int]:
+def _components(n_components) -> list[int]:
     if np.isscalar(n_components):
         n_max = int(n_components)
         if n_max < 0:
@@ -94,11 +94,13 @@ def constant_column(contexts: sp.csr_matrix, constant_feature: int) -> None:
     """Check that column `constant_feature` is the constant 1 of every visit (R6B feature 1)."""
     col = contexts[:, constant_feature]
     if col.nnz != contexts.shape[0] or not np.all(col.data == 1.0):
-        raise ValueError(f"context column {constant_feature} must be the constant feature (1 on every visit); "
-                         f"it is non-zero on {col.nnz} of {contexts.shape[0]} visits")
+        raise ValueError(
+            f"context column {constant_feature} must be the constant feature (1 on every visit); "
+            f"it is non-zero on {col.nnz} of {contexts.shape[0]} visits"
+        )
 
 
-def lga_affine(model, Kaa_diag: np.ndarray, with_action_cost: bool) -> Tuple[np.ndarray, np.ndarray]:
+def lga_affine(model, Kaa_diag: np.ndarray, with_action_cost: bool) -> tuple[np.ndarray, np.ndarray]:
     """(W, bias) of a fitted LatentGoalAnalysis for one-hot actions (see the module doc)."""
     H = np.asarray(model.H_)  # goal-detection matrix (n×p')
     M = np.asarray(model.M_)  # outcome matrix (n×m')
@@ -111,7 +113,7 @@ def lga_affine(model, Kaa_diag: np.ndarray, with_action_cost: bool) -> Tuple[np.
     return W, bias
 
 
-def blr_svd_affine(B: np.ndarray, n: int, constant_feature: int = 0) -> Tuple[np.ndarray, np.ndarray]:
+def blr_svd_affine(B: np.ndarray, n: int, constant_feature: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """(W, bias) of BLR-SVD: bias = B[constant, :] (kept), the other rows truncated to rank n."""
     B = np.asarray(B, dtype=np.float64)
     rest = np.delete(np.arange(B.shape[0]), constant_feature)
@@ -124,7 +126,7 @@ def blr_svd_affine(B: np.ndarray, n: int, constant_feature: int = 0) -> Tuple[np
     return W, bias
 
 
-def popularity_affine(log: ClickLog) -> Tuple[np.ndarray, np.ndarray]:
+def popularity_affine(log: ClickLog) -> tuple[np.ndarray, np.ndarray]:
     """Per-article CTR on `log` (unseen articles: the overall CTR), as a context-free policy."""
     m = log.n_articles
     shows = np.bincount(log.displayed, minlength=m).astype(np.float64)
@@ -148,9 +150,19 @@ class RecommenderMethods(BaseEstimator):
     context columns fitted), ``statistics_``, ``models_`` (the fitted regressors), ``timings_``.
     """
 
-    def __init__(self, n_components=20, methods=METHODS, solvers=("exact",), gauges=None, ridge=None,
-                 lga_norm="squared-frobenius", lga_solver="lbfgs", constant_feature=0, random_state=0,
-                 progress=False):
+    def __init__(
+        self,
+        n_components=20,
+        methods=METHODS,
+        solvers=("exact",),
+        gauges=None,
+        ridge=None,
+        lga_norm="squared-frobenius",
+        lga_solver="lbfgs",
+        constant_feature=0,
+        random_state=0,
+        progress=False,
+    ):
         self.n_components = n_components
         self.methods = methods
         self.solvers = solvers
@@ -192,13 +204,16 @@ class RecommenderMethods(BaseEstimator):
         c0 = int(np.searchsorted(cols, self.constant_feature))  # the constant feature among them
         pa = cols.shape[0]
         self.active_columns_ = cols
-        expand = lambda W: _expand_rows(W, cols, p)  # noqa: E731
-        timings: Dict[str, float] = {}
-        self.policies_: Dict[tuple, AffinePolicy] = {}
-        self.ranks_: Dict[tuple, int] = {}
-        self.skipped_: List[tuple] = []
-        self.warnings_: List[str] = []
-        self.models_: Dict[tuple, object] = {}
+
+        def expand(W):
+            return _expand_rows(W, cols, p)
+
+        timings: dict[str, float] = {}
+        self.policies_: dict[tuple, AffinePolicy] = {}
+        self.ranks_: dict[tuple, int] = {}
+        self.skipped_: list[tuple] = []
+        self.warnings_: list[str] = []
+        self.models_: dict[tuple, object] = {}
         bar = _bar(self.progress, total=self._n_steps(methods, ns, solvers, gauges), desc="fitting")
 
         W0, b0 = popularity_affine(log)
@@ -207,21 +222,22 @@ class RecommenderMethods(BaseEstimator):
         need_q = any(mm in LGA_METHODS for mm in methods)
         need_b = "blr-svd" in methods
         t0 = time.perf_counter()
-        if need_q or need_b:
-            if statistics is None:
-                statistics = {}
-                if need_q:
-                    statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
-                if need_b and need_q and X.nnz and np.all(X.data == 1.0):
-                    # binary contexts: the bilinear statistics are a scaled sub-block of the quadratic
-                    # ones (bit-identical to accumulating them, one pass over the events less)
-                    statistics["bilinear"] = statistics["quadratic"].bilinear_part()
-                elif need_b:
-                    statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
+        if (need_q or need_b) and statistics is None:
+            statistics = {}
+            if need_q:
+                statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
+            if need_b and need_q and X.nnz and np.all(X.data == 1.0):
+                # binary contexts: the bilinear statistics are a scaled sub-block of the quadratic
+                # ones (bit-identical to accumulating them, one pass over the events less)
+                statistics["bilinear"] = statistics["quadratic"].bilinear_part()
+            elif need_b:
+                statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
         for kind, st in (statistics or {}).items():
             if st.n_context_features != pa or st.n_action_features != m:
-                raise ValueError(f"{kind} statistics have {st.n_context_features} context features and "
-                                 f"{st.n_action_features} actions; this log needs {pa} (its active columns) and {m}")
+                raise ValueError(
+                    f"{kind} statistics have {st.n_context_features} context features and "
+                    f"{st.n_action_features} actions; this log needs {pa} (its active columns) and {m}"
+                )
         self.statistics_ = statistics
         timings["statistics"] = time.perf_counter() - t0
 
@@ -233,9 +249,12 @@ class RecommenderMethods(BaseEstimator):
                 for gauge in gauges:
                     t0 = time.perf_counter()
                     if solved is None:
-                        solved = reg.fit_quadratic(statistics["quadratic"], solver=solver,
-                                                   gauge=gauge if len(set(gauges)) == 1 else "minimum-norm",
-                                                   ridge=self.ridge)
+                        solved = reg.fit_quadratic(
+                            statistics["quadratic"],
+                            solver=solver,
+                            gauge=gauge if len(set(gauges)) == 1 else "minimum-norm",
+                            ridge=self.ridge,
+                        )
                     q = reg.regauge_quadratic(solved, gauge)
                     timings[f"quadratic[{solver},{gauge}]"] = time.perf_counter() - t0
                     self.models_[("quadratic", gauge, solver)] = q
@@ -251,15 +270,17 @@ class RecommenderMethods(BaseEstimator):
                             continue
                         with warnings.catch_warnings(record=True) as caught:
                             warnings.simplefilter("always")
-                            lga = reg.fit_lga(K, pa, n, norm=self.lga_norm, solver=self.lga_solver,
-                                              seed=self.random_state)
+                            lga = reg.fit_lga(
+                                K, pa, n, norm=self.lga_norm, solver=self.lga_solver, seed=self.random_state
+                            )
                         for w in caught:  # e.g. "E is flat to machine precision": recorded, not raised
                             self.warnings_.append(f"lga[{gauge},{solver},n={n}]: {w.message}")
                         for mm in LGA_METHODS:
                             if mm in methods:
                                 W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
-                                self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, expand(W), b, gauge,
-                                                                                      solver)
+                                self.policies_[(mm, gauge, solver, n)] = AffinePolicy(
+                                    mm, n, expand(W), b, gauge, solver
+                                )
                         bar.update(1)
                     timings[f"lga[{solver},{gauge}]"] = time.perf_counter() - t0
 
@@ -271,8 +292,9 @@ class RecommenderMethods(BaseEstimator):
                 B = np.asarray(bl.B_)
                 for n in ns:
                     W, b = blr_svd_affine(B, n, c0)
-                    self.policies_[("blr-svd", None, solver, n)] = AffinePolicy("blr-svd", n, expand(W), b, None,
-                                                                                solver)
+                    self.policies_[("blr-svd", None, solver, n)] = AffinePolicy(
+                        "blr-svd", n, expand(W), b, None, solver
+                    )
                     bar.update(1)
                 timings[f"blr-svd[{solver}]"] = time.perf_counter() - t0
 
@@ -334,13 +356,17 @@ class RecommenderMethods(BaseEstimator):
                     if solver == "exact":
                         lin, b = _prefix_solve(stats_max, kind, n + 1, m)
                     else:  # the paper's gradient descent needs its own statistics (and whitening) per n
-                        stats = reg.statistics(kind, np.ascontiguousarray(x_max[:, : n + 1]), log.displayed,
-                                               log.clicks, m)
+                        stats = reg.statistics(
+                            kind, np.ascontiguousarray(x_max[:, : n + 1]), log.displayed, log.clicks, m
+                        )
                         if kind == "quadratic":
                             K = np.asarray(reg.fit_quadratic(stats, solver=solver, ridge=self.ridge).K_)
-                            lin, b = 2.0 * K[: n + 1, n + 1:], np.diag(K)[n + 1:].copy()
+                            lin, b = 2.0 * K[: n + 1, n + 1 :], np.diag(K)[n + 1 :].copy()
                         else:
-                            lin, b = np.asarray(reg.fit_bilinear(stats, solver=solver, ridge=self.ridge).B_), np.zeros(m)
+                            lin, b = (
+                                np.asarray(reg.fit_bilinear(stats, solver=solver, ridge=self.ridge).B_),
+                                np.zeros(m),
+                            )
                     # back to ψc-space: x = [1; Wᵀ(ψc − μ)] → bias += lin[0] − μᵀW lin[1:], W_ψ = W lin[1:]
                     W = np.zeros((p, m))
                     W[rest] = Wn @ lin[1:]
@@ -350,7 +376,7 @@ class RecommenderMethods(BaseEstimator):
             timings[mm] = time.perf_counter() - t0
 
 
-def pca_covariance_eigh(X, n_components: int, gram) -> Tuple[np.ndarray, np.ndarray]:
+def pca_covariance_eigh(X, n_components: int, gram) -> tuple[np.ndarray, np.ndarray]:
     """(axes W (p × n_components), mean μ) of ``sklearn.decomposition.PCA(n_components,
     svd_solver="covariance_eigh").fit(X)`` with XᵀX given as `gram`: the same operations as
     scikit-learn's solver (C = XᵀX − N μμᵀ, C /= N − 1, eigh, descending, sign flip of each axis

@@ -1,0 +1,113 @@
+// Bindings of lga/recommend/greedy_policy.hpp: the batched greedy policy over a score matrix and a pool CSR.
+#include "common.hpp"
+#include "lga/recommend/greedy_policy.hpp"
+
+namespace lga_py {
+
+void bind_greedy_policy(py::module_& m) {
+  m.def(
+      "recommend_from_scores",
+      [](const DoubleArray& scores, const Int64Array& pool_indptr, const Int64Array& pool_indices) {
+        auto s = as_matrix(scores, "scores");
+        auto p = as_index_vector(pool_indptr, "pool_indptr");
+        auto i = as_index_vector(pool_indices, "pool_indices");
+        lga::IndexVector out;
+        {
+          py::gil_scoped_release release;
+          out = lga::recommend(s, p, i);
+        }
+        return py::array_t<std::int64_t>(out.size(), out.data());
+      },
+      py::arg("scores"), py::arg("pool_indptr"), py::arg("pool_indices"),
+      R"doc(Greedy policy π(c_t) = argmax over the pool A(t) of scores[t, a], for every visit t.
+
+scores: (N, m) float array; pool_indptr (N+1,) and pool_indices: the pools as CSR rows of article
+indices. Ties go to the lowest article index. Returns an int64 array of N article indices.
+Raises ValueError for an empty pool, a non-finite score in a pool or inconsistent shapes, and
+IndexError for an article index outside [0, m).)doc");
+  m.def(
+      "recommend_matches",
+      [](const DoubleArray& scores, const Int64Array& pool_indptr, const Int64Array& pool_indices,
+         const Int64Array& displayed) {
+        auto s = as_matrix(scores, "scores");
+        auto p = as_index_vector(pool_indptr, "pool_indptr");
+        auto i = as_index_vector(pool_indices, "pool_indices");
+        auto d = as_index_vector(displayed, "displayed");
+        Eigen::Matrix<bool, Eigen::Dynamic, 1> out;
+        {
+          py::gil_scoped_release release;
+          out = lga::recommend_matches(s, p, i, d);
+        }
+        return py::array_t<bool>(out.size(), out.data());
+      },
+      py::arg("scores"), py::arg("pool_indptr"), py::arg("pool_indices"), py::arg("displayed"),
+      R"doc(Replay match mask: out[t] = (argmax over pool t of scores[t] == displayed[t]).
+
+Validates as recommend_from_scores and that each displayed article is in its visit's pool
+(ValueError naming the visit otherwise).)doc");
+  m.def(
+      "recommend_linear",
+      [](const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,
+         const DoubleArray& W, const DoubleArray& bias, const Int64Array& pool_indptr, const Int64Array& pool_indices) {
+        auto ci = as_index_vector(context_indptr, "context_indptr");
+        auto cj = as_index_vector(context_indices, "context_indices");
+        auto cd = as_vector(context_data, "context_data");
+        auto w = as_matrix(W, "W");
+        auto b = as_vector(bias, "bias");
+        auto p = as_index_vector(pool_indptr, "pool_indptr");
+        auto i = as_index_vector(pool_indices, "pool_indices");
+        lga::IndexVector out;
+        {
+          py::gil_scoped_release release;
+          out = lga::recommend_linear(ci, cj, cd, w, b, p, i);
+        }
+        return py::array_t<std::int64_t>(out.size(), out.data());
+      },
+      py::arg("context_indptr"), py::arg("context_indices"), py::arg("context_data"), py::arg("W"), py::arg("bias"),
+      py::arg("pool_indptr"), py::arg("pool_indices"),
+      R"doc(Greedy policy of an affine score, without an N×m score matrix:
+π(c_t) = argmax_{a ∈ A(t)} ψc(t)ᵀ W[:, a] + bias[a], ties to the lowest article index.
+
+Contexts ψc as CSR (context_indptr (N+1,), context_indices, context_data: same length as the
+indices or empty for binary ones); W (p, m); bias (m,); pools as CSR of article indices.
+Returns an int64 array of N article indices. ValueError for inconsistent shapes, an empty pool
+or non-finite inputs; IndexError for a feature or article index out of range.)doc");
+  m.def(
+      "recommend_linear_many",
+      [](const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,
+         const DoubleArray& W_stacked, const DoubleArray& biases, const Int64Array& pool_indptr,
+         const Int64Array& pool_indices, int n_threads, bool deduplicate) {
+        auto ci = as_index_vector(context_indptr, "context_indptr");
+        auto cj = as_index_vector(context_indices, "context_indices");
+        auto cd = as_vector(context_data, "context_data");
+        auto w = as_matrix(W_stacked, "W_stacked");
+        auto b = as_matrix(biases, "biases");
+        auto p = as_index_vector(pool_indptr, "pool_indptr");
+        auto i = as_index_vector(pool_indices, "pool_indices");
+        lga::ChoiceMatrix out;
+        {
+          py::gil_scoped_release release;
+          out = lga::recommend_linear_many(ci, cj, cd, w, b, p, i, n_threads, deduplicate);
+        }
+        // Hand the result to NumPy without a copy (N·P entries: ~0.7 GB for a day of visits and 105 policies).
+        auto* held = new lga::ChoiceMatrix(std::move(out));
+        py::capsule owner(held, [](void* q) { delete static_cast<lga::ChoiceMatrix*>(q); });
+        const py::ssize_t rows = held->rows(), cols = held->cols();
+        return py::array_t<std::int32_t>({rows, cols},
+                                         {cols * py::ssize_t(sizeof(std::int32_t)), py::ssize_t(sizeof(std::int32_t))},
+                                         held->data(), owner);
+      },
+      py::arg("context_indptr"), py::arg("context_indices"), py::arg("context_data"), py::arg("W_stacked"),
+      py::arg("biases"), py::arg("pool_indptr"), py::arg("pool_indices"), py::arg("n_threads") = 0,
+      py::arg("deduplicate") = true,
+      R"doc(Greedy choices of P affine policies in one pass (exactly recommend_linear per policy):
+out[t, k] = argmax_{a ∈ A(t)} ψc(t)ᵀ W_k[:, a] + biases[k, a], ties to the lowest article index.
+
+W_stacked: (P·p, m), policy k's W in rows k·p … (k+1)·p − 1; biases: (P, m). Contexts and pools as
+for recommend_linear. The visits are sorted by (context, pool): equal (context, pool) visits share
+their choices and consecutive contexts share the sums of their common prefix (deduplicate=False:
+every visit computed on its own; the same result). n_threads ≤ 0: OpenMP default; the result does
+not depend on it. Returns an int32 array (N, P) of article indices.)doc");
+}
+
+}  // namespace lga_py

@@ -1,0 +1,82 @@
+// Solvers of the reward regressions on sufficient statistics (spec lga_batch.md §4): the minimum-norm
+// least-squares solve (solver="exact") and the paper's batch gradient descent (solver="paper").
+// Both act on (G, b, N) only: an epoch of gradient descent costs O(q²), never O(events).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "lga/batch/reward_statistics.hpp"
+#include "lga/types.hpp"
+
+namespace lga {
+
+// y = G x for a symmetric G (parallel over columns).
+Vector symmetric_matvec(const Matrix& G, const Vector& x);
+// Power-iteration estimate (a lower bound, close after a few iterations) of λmax of a symmetric PSD G.
+double estimate_lambda_max(const Matrix& G, int iterations = 30);
+
+struct MinNormSolution {
+  Vector theta;         // in the layout of the statistics
+  double lambda = 0.0;  // λN added to the diagonal of G
+  Index n_active = 0;   // parameters with G_tt > 0 (the others are 0: invisible to the data)
+  int refinements = 0;  // iterated-Tikhonov steps towards the minimum-norm solution (0: plain ridge)
+};
+
+// Minimises (1/2N)‖Zθ − r‖² + (ridge/2)‖θ‖². ridge·N below the relative floor 1e-8·λmax(G): the
+// minimum-norm least-squares solution (ridge with λN = floor, then iterated Tikhonov refinement, which
+// removes the ridge bias from every direction G sees and never leaves the row space of Z). Parameters
+// with a zero G diagonal are dropped (set to 0). With one-hot actions the per-action blocks of G are
+// mutually uncoupled: they are eliminated first (block-diagonal Cholesky) and only the Schur complement
+// on the Kcc block is factorised densely. std::runtime_error if a factorisation breaks down.
+MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge);
+
+// Batch gradient descent θ ← θ − η·P(∇θ), ∇θ = (Gθ − b)/N + ridge·θ, for `epochs` epochs. P maps the
+// gradient to the update direction (identity if empty). Divergence (a non-finite or growing loss)
+// throws std::runtime_error naming the step and the stability bound 2/λmax(G/N). losses (if given)
+// receives the loss after every epoch.
+Vector gradient_descent(const RewardStatistics& stats, Vector theta, double step, long epochs, double ridge,
+                        const std::function<void(Vector&)>& precondition, std::vector<double>* losses,
+                        const std::string& phase);
+
+// Whitening of the contexts from the statistics: T (p'×p') with ψc' = Tψc. With a constant feature c0:
+// ψc'[c0] = 1, the other features centred and whitened, Σ^{-1/2}(x − μ) (pseudo-inverse square root
+// with relative cut-off 1e-12). Without one: ψc' = M^{-1/2}ψc, M = E[ψcψcᵀ].
+Matrix context_whitening(const RewardStatistics& stats, Index constant_feature);
+
+}  // namespace lga
+
+namespace lga {
+
+// Options shared by QuadraticRewardModel and BilinearRewardModel.
+struct RewardFitOptions {
+  std::string solver = "exact";        // "exact" (minimum-norm least squares) or "paper" (batch GD)
+  double ridge = 0.0;                  // (ridge/2)‖θ‖² added to (1/2N)‖Zθ − r‖²
+  std::string gauge = "minimum-norm";  // quadratic only: "minimum-norm" or "ranking"
+  Index constant_feature = -2;         // -2: detect from the statistics, -1: none, ≥ 0: that column
+  double step = 0.01;                  // solver="paper": 10000 epochs with step 0.01 from θ = 0,
+  long epochs = 10000;
+  double whitened_step = 1e-4;  // then whitened contexts, 1000 epochs with step 0.0001
+  long whitened_epochs = 1000;
+};
+
+// Validates solver and gauge names (std::invalid_argument naming the option) and resolves the constant
+// context feature against the statistics (a given column must be constant in the data).
+Index resolve_constant_feature(const RewardStatistics& stats, Index requested);
+void validate_fit_options(const RewardFitOptions& opt, bool gauge_allowed);
+
+// θ of a reward model from its statistics, shared by both models. solver "exact": solve_min_norm;
+// "paper": the paper's first phase from θ = 0, then the context whitening T and the whitened phase
+// with the update direction make_precondition(T) (which maps a gradient to the whitened update).
+struct ParameterFit {
+  Vector theta;
+  double lambda = 0.0;
+  Index n_active = 0;
+  Matrix whitening;  // T (solver "paper" only)
+  std::vector<double> losses;
+};
+ParameterFit fit_parameters(const RewardStatistics& stats, const RewardFitOptions& opt, Index constant_feature,
+                            const std::function<std::function<void(Vector&)>(const Matrix& T)>& make_precondition);
+
+}  // namespace lga

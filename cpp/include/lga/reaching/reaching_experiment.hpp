@@ -1,0 +1,182 @@
+// The reaching experiment of the paper (Sec. V, Fig. 5; spec reaching.md): the complete per-sample
+// closed loop in C++, run one epoch at a time.
+//
+// Per sample t (all in run_epoch):
+//   o_t        = ObjectMotion.step()                          (object on a continuous path)
+//   ε_t        ~ N(0, noise_std²) per noise dimension        (own RandomStream "noise")
+//   c_t        = (o_t; x_{t−1}; ε_t) ∈ R⁶                     (x_{t−1}: true hand after the previous action)
+//   x̂*_t       = ĥ(c_t)                                       (goal-detection, OnlineLGA::goal)
+//   a_t        = clip(g(x̂*_t) + E_t(x̂*_t))                    (goal babbling with exploratory noise)
+//   x_t        = hand(a_t);  r_t = saliency(render(a_t, o_t))  (the reward, after-action image)
+//   evaluation x̂_t = f̂(a_t) (before the update), a⁰_t = clip(g(x̂*_t)) (noise-free), its hand and
+//              its hand/arm contact with o_t
+//   LGA        OnlineLGA::update(c_t, a_t, r_t)                (spec "Online LGA")
+//   babbling   GoalBabbling::train(f̂(a_t), f̂(a_{t−1}), x̂*_t, x̂*_{t−1}, a_t, a_{t−1})  — the learned
+//              self-detection's outcome (both with the current f̂), never the true hand
+//   replay     (c_t, a_t, r_t) appended to a ring buffer of replay_size samples
+// After every epoch (epoch_samples samples), consolidation: the last min(stored, replay_size)
+// samples are replayed replay_passes times, each pass in a fresh random order (own RandomStream
+// "replay"), through the LGA update only (not goal babbling). Optionally (gb_replay_passes > 0, off
+// by default: the spec's prototype found it destabilises f̂) g is consolidated as well: every stored
+// sample with its stored predecessor becomes a goal-babbling pair (f̂(a_t), f̂(a_{t−1}), ĥ(c_t),
+// ĥ(c_{t−1}), a_t, a_{t−1}) recomputed with the consolidated learners, replayed gb_replay_passes
+// times in random order through GoalBabbling::replay (same weights and clip as online).
+//
+// Every value of the spec is a named field of ReachingParams with the paper's (or the spec's)
+// default. The RNG streams (object, noise dims, babbling noise, replay, h^/f^ initialisation) are
+// seeded from one seed by a fixed derivation, so an experiment is a function of (params, seed);
+// save() captures the complete state (learners, streams, replay buffer, noise process, counters),
+// and load() of those bytes continues bit-identically.
+//
+// Not thread-safe (one object per thread); run_epoch is pure C++ and is called with the GIL released.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lga/online/goal_babbling.hpp"
+#include "lga/online/online_lga.hpp"
+#include "lga/random_stream.hpp"
+#include "lga/reaching/object_motion.hpp"
+#include "lga/reaching/planar_arm.hpp"
+#include "lga/reaching/saliency_reward.hpp"
+#include "lga/reaching/scene_renderer.hpp"
+#include "lga/types.hpp"
+
+namespace lga {
+
+class ByteReader;
+class ByteWriter;
+
+struct ReachingParams {
+  // --- world (spec "World, arm, object") ---
+  double object_r_min = 0.4;  // upper half-annulus 0.4 <= |o| <= 0.9
+  double object_r_max = 0.9;
+  double object_angle_min = 0.0;  // angle range [rad]
+  double object_angle_max = 3.14159265358979323846;
+  double object_speed = 0.02;  // path length per step
+  Index noise_dims = 2;        // ε ∈ R^noise_dims in the context
+  double noise_std = 0.5;      // ε_i ~ N(0, 0.5²) (paper: "N(0.5, 0)", a typo)
+  // --- reward (spec "Saliency reward"); the geometry of SceneRenderer/SaliencyReward defaults ---
+  double reward_normaliser = kSaliencyNormaliser;  // C
+  double saliency_sigma = 10.0;                    // visual-field blur [px]
+  // --- online LGA (spec "Online LGA") ---
+  Index latent_dim = 2;  // n
+  double eta_d = 0.015;
+  double eta_c = 0.005;
+  double epsilon = 0.05;
+  double radius_h = 2.0;
+  double radius_f = 0.25;
+  double radius_ec = 0.5;
+  double radius_ea = 0.5;
+  double init_sd = 0.01;  // h^, f^ initial parameters N(0, 0.01²)
+  double cutoff = 3.0;    // LLM neighbour cutoff (units of radius)
+  // --- goal babbling (spec "Goal babbling") ---
+  double gb_eta = 0.02;
+  double gb_radius = GoalBabblingParams::kDefaultRadius;  // 0.06 latent (paper: 0.15, see header)
+  double gb_sigma = 0.15;                                 // exploration amplitude σ
+  double gb_sigma_delta_ratio = 0.1;                      // σ_Δ = 0.1 σ
+  double home_q1 = 0.0, home_q2 = 0.7853981633974483, home_q3 = 0.7853981633974483;  // a_home
+  double home_probability = 0.0;  // home returns off by default (spec: 0.1 as option)
+  Index home_interval = 25;
+  // --- epochs and consolidation ---
+  Index epoch_samples = 1000;
+  bool consolidation = true;
+  Index replay_size = 10000;
+  Index replay_passes = 10;
+  Index gb_replay_passes =
+      0;  // consolidation of g as well (0 = off, the paper's); with consolidation on, independent of replay_passes
+
+  // Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+// What the evaluation needs from one epoch (N = epoch_samples rows, in time order).
+struct EpochRecord {
+  Index epoch = 0;                         // 1-based number of this epoch
+  std::int64_t samples = 0;                // samples seen after this epoch
+  RowMatrix context;                       // c_t (N x 6)
+  RowMatrix object;                        // o_t (N x 2)
+  RowMatrix hand;                          // x_t = hand(a_t), true (N x 2)
+  RowMatrix action;                        // a_t executed (N x 3)
+  RowMatrix outcome;                       // x̂_t = f̂(a_t) before the update (N x n)
+  RowMatrix goal;                          // x̂*_t = ĥ(c_t) (N x n)
+  RowMatrix inverse_action;                // a⁰_t = clip(g(ĥ(c_t))), noise-free (N x 3)
+  RowMatrix inverse_hand;                  // hand(a⁰_t) (N x 2)
+  Vector reward;                           // r_t (N)
+  Vector error;                            // e_t of the online update (N)
+  Vector gb_weight;                        // w_t of goal babbling (N)
+  std::vector<std::uint8_t> hand_contact;  // of a⁰_t with o_t
+  std::vector<std::uint8_t> arm_contact;
+  double replay_mse = 0.0;        // mean e² of the consolidation updates (0 without consolidation)
+  double gb_replay_weight = 0.0;  // mean w of the consolidation of g (0 when gb_replay_passes = 0)
+  // model counts after the epoch
+  Index models_h = 0, models_f = 0, models_ec = 0, models_ea = 0, models_g = 0;
+  std::int64_t gb_clipped = 0;  // cumulative count of w_eff clips
+};
+
+class ReachingExperiment {
+ public:
+  explicit ReachingExperiment(const ReachingParams& params = ReachingParams(), std::uint64_t seed = 0);
+
+  const ReachingParams& params() const noexcept { return p_; }
+  std::uint64_t seed() const noexcept { return seed_; }
+  std::int64_t samples() const noexcept { return t_; }
+  Index epochs() const noexcept { return epoch_; }
+  Index replay_stored() const noexcept { return stored_; }
+
+  // Run one epoch (epoch_samples samples + consolidation) and return its record.
+  EpochRecord run_epoch();
+
+  // Pieces, for pictures and diagnostics.
+  const OnlineLGA& lga() const noexcept { return lga_; }
+  const GoalBabbling& babbling() const noexcept { return gb_; }
+  const ObjectMotion& object() const noexcept { return object_; }
+  const PlanarArm& arm() const noexcept { return arm_; }
+  SaliencyReward& saliency() noexcept { return reward_; }
+  const Eigen::Vector2d& previous_hand() const noexcept { return x_prev_; }
+  const Vector& previous_action() const noexcept { return a_prev_; }
+  // The context the next sample would see for object position o with noise ε (zeros if empty).
+  Vector context_for(const Eigen::Vector2d& o, const Eigen::Ref<const Vector>& noise) const;
+
+  // Complete state as bytes (tagged; load() checks that the params match).
+  std::string save() const;
+  void load(const std::string& data);
+  static ReachingExperiment from_bytes(const std::string& data);
+  bool operator==(const ReachingExperiment& o) const;
+
+ private:
+  void write(ByteWriter& w) const;
+  void read(ByteReader& r);
+  void consolidate(EpochRecord& rec);
+  void consolidate_babbling(EpochRecord& rec);
+
+  ReachingParams p_;
+  std::uint64_t seed_;
+  PlanarArm arm_;
+  SaliencyReward reward_;
+  ObjectMotion object_;
+  OnlineLGA lga_;
+  GoalBabbling gb_;
+  RandomStream noise_rng_, replay_rng_;
+  // closed-loop state
+  Eigen::Vector2d x_prev_;  // x_{t−1}
+  Vector a_prev_;           // a_{t−1}
+  Vector goal_prev_;        // x̂*_{t−1}
+  bool has_prev_ = false;
+  std::int64_t t_ = 0;
+  Index epoch_ = 0;
+  // replay ring buffer (c, a, r)
+  RowMatrix buf_c_, buf_a_;
+  Vector buf_r_;
+  Index head_ = 0, stored_ = 0;
+  std::vector<Index> order_;    // scratch of consolidation
+  OnlineLGA::ReplayMemo memo_;  // scratch of consolidation: the replayed samples' neighbour sets
+  RowMatrix gb_x_, gb_xp_, gb_g_, gb_gp_, gb_a_, gb_ap_;  // scratch of the consolidation of g
+};
+
+// Derived seed of stream `stream` for experiment seed `seed` (splitmix64 of both).
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream);
+
+}  // namespace lga

@@ -1,0 +1,66 @@
+// The greedy recommendation policy of the news experiment (paper Sec. IV; spec lga_batch.md §5):
+//   π(c_t) = argmax_{a ∈ A(t)} score(c_t, a),
+// batched over visits. A(t) (the pool of visit t) is row t of a CSR matrix of article indices
+// (indptr of length N+1, indices into the columns of the score matrix). Ties go to the lowest
+// article index, whatever the order of the pool row, so the policy is deterministic.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "lga/types.hpp"
+
+namespace lga {
+
+// scores: N×m (row t = the model's score of every article for visit t; NaN is an error).
+// pool_indptr: N+1 non-decreasing offsets starting at 0; pool_indices: article indices in [0, m).
+// Returns the chosen article index per visit. Throws std::invalid_argument for shape mismatch,
+// an empty pool or a non-finite score in a pool, std::out_of_range for an article index outside
+// [0, m).
+IndexVector recommend(const Eigen::Ref<const RowMatrix>& scores, const Eigen::Ref<const IndexVector>& pool_indptr,
+                      const Eigen::Ref<const IndexVector>& pool_indices);
+
+// The same as a boolean match against the displayed articles: out[t] = (π(c_t) == displayed[t]).
+// Used by the replay (nCTR) evaluation; validates as above and that displayed[t] is in pool t.
+Eigen::Matrix<bool, Eigen::Dynamic, 1> recommend_matches(const Eigen::Ref<const RowMatrix>& scores,
+                                                         const Eigen::Ref<const IndexVector>& pool_indptr,
+                                                         const Eigen::Ref<const IndexVector>& pool_indices,
+                                                         const Eigen::Ref<const IndexVector>& displayed);
+
+// The greedy policy of a model whose score is affine in the context features (every model of the
+// news experiment with one-hot actions: LGA r̂_n, LGA without ê_a, BLR-SVD, PCA&QR, PCA&BLR,
+// popularity): score(c_t, a) = ψc(t)ᵀ W[:, a] + bias[a], computed only for what the policy needs
+// (no N×m score matrix). ψc(t) is row t of a CSR matrix (indptr N+1, column indices in
+// [0, p), values `data` of the same length as indices, or empty for a binary matrix of ones).
+// W: p×m, bias: m. Returns π(c_t) per visit, ties to the lowest article index. Validation as in
+// recommend(); additionally std::out_of_range for a context column outside [0, p) and
+// std::invalid_argument for non-finite W, bias or data.
+IndexVector recommend_linear(const Eigen::Ref<const IndexVector>& context_indptr,
+                             const Eigen::Ref<const IndexVector>& context_indices,
+                             const Eigen::Ref<const Vector>& context_data, const Eigen::Ref<const RowMatrix>& W,
+                             const Eigen::Ref<const Vector>& bias, const Eigen::Ref<const IndexVector>& pool_indptr,
+                             const Eigen::Ref<const IndexVector>& pool_indices);
+
+// Choices of several policies, one row per visit (int32 article indices: N·P entries can be many).
+using ChoiceMatrix = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// P affine policies on the same visits in one pass: out(t, k) = π_k(c_t) (int32) = argmax_{a ∈ A(t)}
+// ψc(t)ᵀ W_k[:, a] + bias_k[a], with W_k = rows [k·p, (k+1)·p) of W_stacked ((P·p)×m) and bias_k = row k
+// of biases (P×m). Exactly recommend_linear per policy (the same additions in the same order, the same
+// tie rule), but the work is shared:
+//  * the visits are sorted by (context row, pool); a visit whose context and pool equal the previous
+//    one's reuses its choices (anonymous R6B visits share one context and ~24 pools exist per day);
+//  * the score vectors are accumulated along the prefix tree of the sorted context rows:
+//    s(j1..jd) = s(j1..jd-1) + x_d W[jd, :], starting from bias, so a prefix shared by consecutive
+//    visits is added once (the order of the additions is the row's stored order, as in recommend_linear);
+//  * policies are processed in blocks that keep their W in cache; visits in n_threads contiguous
+//    shards of the sorted order (n_threads ≤ 0: OpenMP default). Results do not depend on n_threads.
+// deduplicate = false disables the reuse of equal (context, pool) visits and the prefix sharing (every
+// visit accumulated from bias; for tests and measurements: the results are the same).
+// Validation as recommend_linear (shapes, finite W/biases/data, index ranges, non-empty pools).
+ChoiceMatrix recommend_linear_many(
+    const Eigen::Ref<const IndexVector>& context_indptr, const Eigen::Ref<const IndexVector>& context_indices,
+    const Eigen::Ref<const Vector>& context_data, const Eigen::Ref<const RowMatrix>& W_stacked,
+    const Eigen::Ref<const RowMatrix>& biases, const Eigen::Ref<const IndexVector>& pool_indptr,
+    const Eigen::Ref<const IndexVector>& pool_indices, int n_threads = 0, bool deduplicate = true);
+
+}  // namespace lga

@@ -1,0 +1,746 @@
+// Sufficient statistics G = ZᵀZ, b = Zᵀr, Σr², N of the quadratic and bilinear reward designs.
+#include "lga/batch/reward_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "lga/errors.hpp"
+
+namespace lga {
+
+namespace {
+
+constexpr Index kMaxParameters = 40000;  // G would exceed 12.8 GB
+
+int thread_count(int requested) {
+#ifdef _OPENMP
+  // More threads than processors only multiplies the per-thread tables.
+  return requested > 0 ? std::min(requested, std::max(1, omp_get_num_procs())) : omp_get_max_threads();
+#else
+  (void)requested;
+  return 1;
+#endif
+}
+
+int this_thread() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+// C(x, k) for x = 0..p (combinatorial number system: the subset {s0 < s1 < ... } of size k has index
+// Σ_t C(s_t, t+1)).
+struct Binomials {
+  std::vector<std::int64_t> c2, c3, c4;
+  explicit Binomials(Index p) : c2(p + 1), c3(p + 1), c4(p + 1) {
+    for (Index x = 0; x <= p; ++x) {
+      c2[x] = x * (x - 1) / 2;
+      c3[x] = x * (x - 1) * (x - 2) / 6;
+      c4[x] = x * (x - 1) * (x - 2) * (x - 3) / 24;
+    }
+  }
+};
+
+// Sort and deduplicate up to 4 feature indices in place; returns the number of distinct ones.
+inline int sort_unique(std::int64_t* s, int n) {
+  std::sort(s, s + n);
+  return static_cast<int>(std::unique(s, s + n) - s);
+}
+
+// The sorted distinct elements of {i, j, k, l} for i ≤ j and k ≤ l (two sorted pairs): the same as
+// sort_unique on the four, by a merge (the assembly of the Kcc-Kcc block calls it q²/2 times).
+inline int merge_pairs(std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t l, std::int64_t* out) {
+  const std::int64_t a[2] = {i, j}, b[2] = {k, l};
+  int ia = 0, ib = 0, n = 0;
+  while (ia < 2 || ib < 2) {
+    const std::int64_t x = (ib == 2 || (ia < 2 && a[ia] <= b[ib])) ? a[ia++] : b[ib++];
+    if (n == 0 || out[n - 1] != x) out[n++] = x;
+  }
+  return n;
+}
+
+std::uint64_t fnv1a(const char* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, data + k, 8);
+    h = (h ^ w) * 1099511628211ULL;
+  }
+  for (; k < n; ++k) h = (h ^ static_cast<unsigned char>(data[k])) * 1099511628211ULL;
+  return h;
+}
+
+// G(j, i) = G(i, j) for i > j, j < n_cols: copies the lower part of the first n_cols columns of a
+// symmetric matrix to its upper part, in tiles (cache-friendly; writing G(j, i) directly while
+// filling column j would stride through memory). Exact copies: the result is the same matrix.
+void mirror_lower_columns(Matrix& G, Index n_cols, int n_threads) {
+  const Index q = G.rows(), tile = 64, nt = (n_cols + tile - 1) / tile;
+#pragma omp parallel for schedule(dynamic) num_threads(n_threads)
+  for (Index tj = 0; tj < nt; ++tj) {
+    const Index j0 = tj * tile, wj = std::min(tile, n_cols - j0);
+    for (Index i0 = j0; i0 < q; i0 += tile) {
+      const Index wi = std::min(tile, q - i0);
+      if (i0 == j0) {
+        for (Index j = j0; j < j0 + wj; ++j)
+          for (Index i = j + 1; i < j0 + wi; ++i) G(j, i) = G(i, j);
+      } else {
+        G.block(j0, i0, wj, wi) = G.block(i0, j0, wi, wj).transpose();
+      }
+    }
+  }
+}
+
+}  // namespace
+
+RewardDesign parse_reward_design(const std::string& name) {
+  if (name == "quadratic") return RewardDesign::Quadratic;
+  if (name == "bilinear") return RewardDesign::Bilinear;
+  throw std::invalid_argument(msg("design must be 'quadratic' or 'bilinear', got '", name, "'"));
+}
+
+std::string to_string(RewardDesign d) { return d == RewardDesign::Quadratic ? "quadratic" : "bilinear"; }
+
+RewardStatistics::RewardStatistics(RewardDesign design, Index n_context_features, Index n_action_features,
+                                   bool one_hot_actions)
+    : design_(design), p_(n_context_features), m_(n_action_features), one_hot_(one_hot_actions) {
+  require(p_ >= 1, "n_context_features must be >= 1, got ", p_);
+  require(m_ >= 1, one_hot_ ? "n_actions" : "n_action_features", " must be >= 1, got ", m_);
+  if (design_ == RewardDesign::Quadratic)
+    q_ = p_ * (p_ + 1) / 2 + p_ * m_ + (one_hot_ ? m_ : m_ * (m_ + 1) / 2);
+  else
+    q_ = p_ * m_;
+  require(q_ <= kMaxParameters, "the ", to_string(design_), " design with n_context_features = ", p_,
+          " and n_action_features = ", m_, " has ", q_, " parameters; at most ", kMaxParameters, " are supported");
+  // G (q×q, up to GBs) is zeroed by columns in parallel: the first touch of its pages (page faults
+  // and clearing) is spread over the threads.
+  G_.resize(q_, q_);
+#pragma omp parallel for schedule(static) if (q_ > 2048)
+  for (Index j = 0; j < q_; ++j) G_.col(j).setZero();
+  b_ = Vector::Zero(q_);
+  c_sum_ = Vector::Zero(p_);
+  c_gram_ = Matrix::Zero(p_, p_);
+}
+
+Index RewardStatistics::cc_index(Index i, Index j) const { return i * p_ - i * (i - 1) / 2 + (j - i); }
+Index RewardStatistics::ca_index(Index i, Index k) const { return ca_offset() + i * m_ + k; }
+Index RewardStatistics::aa_index(Index k, Index l) const {
+  if (one_hot_) return aa_offset() + k;
+  return aa_offset() + k * m_ - k * (k - 1) / 2 + (l - k);
+}
+
+void RewardStatistics::accumulate(const ContextBatch& contexts, const ActionBatch& actions, const double* rewards,
+                                  Index n_rewards, int n_threads) {
+  require(contexts.cols() == p_, "contexts must have ", p_, " feature columns (n_context_features), got ",
+          contexts.cols());
+  require(actions.rows() == contexts.rows(), "actions must have one entry per event (", contexts.rows(), "), got ",
+          actions.rows());
+  require(actions.is_one_hot() == one_hot_, "actions must be ",
+          one_hot_ ? "integer indices (one-hot; these statistics were created for one-hot actions)"
+                   : "a 2-D array of action features (these statistics were created for dense actions)");
+  require(actions.dim() == m_, one_hot_ ? "n_actions" : "actions", " must be ", m_, one_hot_ ? "" : " feature columns",
+          " for these statistics, got ", actions.dim());
+  validate_rewards(rewards, n_rewards, contexts.rows());
+  if (one_hot_ && contexts.is_binary()) {
+    accumulate_binary_one_hot(contexts, actions, rewards, n_threads);
+    return;
+  }
+  if (one_hot_) {
+    // Dense-ish contexts (at least half the entries non-zero on average): grouped matrix products.
+    if (2 * contexts.stored_entries() >= contexts.rows() * p_ && p_ <= 256) {
+      accumulate_dense_one_hot(contexts, actions, rewards, n_threads);
+      return;
+    }
+  }
+  accumulate_generic(contexts, actions, rewards, n_threads);
+}
+
+void RewardStatistics::accumulate_generic(const ContextBatch& C, const ActionBatch& A, const double* r, int n_threads) {
+  const Index N = C.rows();
+  int T = thread_count(n_threads);
+  // One private G per thread only while that stays small.
+  if (static_cast<double>(q_) * q_ * 8.0 * T > 1.0e9) T = 1;
+  T = static_cast<int>(std::min<Index>(T, std::max<Index>(1, N / 64)));
+  std::vector<Matrix> Gt(T, Matrix::Zero(q_, q_));
+  std::vector<Vector> bt(T, Vector::Zero(q_)), cst(T, Vector::Zero(p_));
+  std::vector<Matrix> cgt(T, Matrix::Zero(p_, p_));
+  std::vector<double> r2t(T, 0.0), r1t(T, 0.0);
+  const bool quad = design_ == RewardDesign::Quadratic;
+#pragma omp parallel num_threads(T)
+  {
+    const int t = this_thread();
+    std::vector<std::int64_t> ci(p_), ai(m_), zi(q_);
+    std::vector<double> cv(p_), av(m_), zv(q_);
+    Matrix& G = Gt[t];
+    Vector& b = bt[t];
+#pragma omp for schedule(static)
+    for (Index e = 0; e < N; ++e) {
+      const Index nc = C.nonzeros(e, ci.data(), cv.data());
+      const Index na = A.nonzeros(e, ai.data(), av.data());
+      Index nz = 0;
+      if (quad) {
+        for (Index u = 0; u < nc; ++u)  // Kcc: z_ij = w_ij ψc_i ψc_j
+          for (Index v = u; v < nc; ++v) {
+            zi[nz] = cc_index(ci[u], ci[v]);
+            zv[nz++] = (u == v ? 1.0 : 2.0) * cv[u] * cv[v];
+          }
+        for (Index u = 0; u < nc; ++u)  // Kca: z = 2 ψc_i ψa_k
+          for (Index k = 0; k < na; ++k) {
+            zi[nz] = ca_index(ci[u], ai[k]);
+            zv[nz++] = 2.0 * cv[u] * av[k];
+          }
+        for (Index k = 0; k < na; ++k)  // Kaa
+          for (Index l = k; l < na; ++l) {
+            if (one_hot_ && l != k) continue;
+            zi[nz] = aa_index(ai[k], ai[l]);
+            zv[nz++] = (k == l ? 1.0 : 2.0) * av[k] * av[l];
+          }
+      } else {
+        for (Index u = 0; u < nc; ++u)  // B: z = ψc_i ψa_k
+          for (Index k = 0; k < na; ++k) {
+            zi[nz] = ca_index(ci[u], ai[k]);
+            zv[nz++] = cv[u] * av[k];
+          }
+      }
+      for (Index s = 0; s < nz; ++s) {
+        double* col = G.col(zi[s]).data();
+        const double vs = zv[s];
+        for (Index u = 0; u < nz; ++u) col[zi[u]] += vs * zv[u];
+        b[zi[s]] += r[e] * vs;
+      }
+      for (Index u = 0; u < nc; ++u) {
+        cst[t][ci[u]] += cv[u];
+        for (Index v = 0; v < nc; ++v) cgt[t](ci[u], ci[v]) += cv[u] * cv[v];
+      }
+      r2t[t] += r[e] * r[e];
+      r1t[t] += r[e];
+    }
+  }
+  for (int t = 0; t < T; ++t) {
+    G_ += Gt[t];
+    b_ += bt[t];
+    c_sum_ += cst[t];
+    c_gram_ += cgt[t];
+    sum_r2_ += r2t[t];
+    sum_r_ += r1t[t];
+  }
+  n_ += N;
+}
+
+void RewardStatistics::accumulate_dense_one_hot(const ContextBatch& C, const ActionBatch& A, const double* r,
+                                                int n_threads) {
+  const Index N = C.rows(), p = p_, m = m_;
+  const bool quad = design_ == RewardDesign::Quadratic;
+  const Index ncc = quad ? p * (p + 1) / 2 : 0;
+  const Index L = quad ? ncc + p + 1 : p;  // length of the per-action non-zero part w of z
+  // Global θ index of each entry of w, for action a: cc entries are shared by all actions.
+  auto global_index = [&](Index l, Index a) -> Index {
+    if (!quad) return ca_index(l, a);
+    if (l < ncc) return l;  // cc_index(i, j) enumerates i ≤ j row-major, as w does
+    if (l < ncc + p) return ca_index(l - ncc, a);
+    return aa_index(a, a);
+  };
+  // Group the events by action (counting sort, stable).
+  std::vector<Index> start(m + 1, 0), order(N);
+  std::vector<std::int64_t> ai(1);
+  std::vector<double> av(1);
+  std::vector<Index> act(N);
+  for (Index e = 0; e < N; ++e) {
+    A.nonzeros(e, ai.data(), av.data());
+    act[e] = ai[0];
+    ++start[ai[0] + 1];
+  }
+  for (Index a = 0; a < m; ++a) start[a + 1] += start[a];
+  {
+    std::vector<Index> pos(start.begin(), start.end() - 1);
+    for (Index e = 0; e < N; ++e) order[pos[act[e]]++] = e;
+  }
+  constexpr Index kChunk = 1024;
+  int T = thread_count(n_threads);
+  T = static_cast<int>(std::min<Index>(T, m));
+  std::vector<Matrix> Sa(m);  // per-action L×L sums (cc-cc part excluded when quadratic)
+  std::vector<Vector> ba(m);
+  // Per action (summed in action order afterwards: deterministic whatever thread took which action).
+  std::vector<Vector> cst(m, Vector::Zero(p));
+  std::vector<Matrix> cgt(m, Matrix::Zero(p, p));
+  std::vector<double> r2t(m, 0.0), r1t(m, 0.0);
+#pragma omp parallel num_threads(T)
+  {
+    Matrix W(L, kChunk);  // columns: w of one event
+    Vector rw(kChunk);
+    std::vector<std::int64_t> ci(p);
+    std::vector<double> cv(p);
+    Vector x(p);
+#pragma omp for schedule(dynamic)
+    for (Index a = 0; a < m; ++a) {
+      Matrix S = Matrix::Zero(L, L);
+      Vector bv = Vector::Zero(L);
+      for (Index c0 = start[a]; c0 < start[a + 1]; c0 += kChunk) {
+        const Index nb = std::min<Index>(kChunk, start[a + 1] - c0);
+        for (Index k = 0; k < nb; ++k) {
+          const Index e = order[c0 + k];
+          x.setZero();
+          const Index nc = C.nonzeros(e, ci.data(), cv.data());
+          for (Index u = 0; u < nc; ++u) x[ci[u]] = cv[u];
+          double* w = W.col(k).data();
+          if (quad) {
+            Index l = 0;
+            for (Index i = 0; i < p; ++i)  // z_ij = w_ij ψc_i ψc_j, w_ii = 1, w_ij = 2
+              for (Index j = i; j < p; ++j) w[l++] = (i == j ? 1.0 : 2.0) * x[i] * x[j];
+            for (Index i = 0; i < p; ++i) w[l++] = 2.0 * x[i];  // Kca: z = 2 ψc_i (ψa = e_a)
+            w[l] = 1.0;                                         // Kaa[a,a]
+          } else {
+            for (Index i = 0; i < p; ++i) w[i] = x[i];  // B: z = ψc_i
+          }
+          rw[k] = r[e];
+          cst[a] += x;
+          cgt[a].noalias() += x * x.transpose();
+          r2t[a] += r[e] * r[e];
+          r1t[a] += r[e];
+        }
+        auto Wb = W.leftCols(nb);
+        S.selfadjointView<Eigen::Lower>().rankUpdate(Wb);  // S += W Wᵀ (lower triangle)
+        bv.noalias() += Wb * rw.head(nb);
+      }
+      S.triangularView<Eigen::StrictlyUpper>() = S.transpose();
+      Sa[a] = std::move(S);
+      ba[a] = std::move(bv);
+    }
+  }
+  // Scatter into G, b (serial: m small blocks). The cc-cc block, shared by all actions, is summed over
+  // the actions in their order (not per thread: the dynamic schedule would make the rounding of the
+  // sum depend on which thread took which action).
+  if (quad) {
+    for (Index a = 0; a < m; ++a)
+      if (start[a + 1] > start[a]) {
+        G_.topLeftCorner(ncc, ncc) += Sa[a].topLeftCorner(ncc, ncc);
+        Sa[a].topLeftCorner(ncc, ncc).setZero();
+      }
+  }
+  for (Index a = 0; a < m; ++a) {
+    c_sum_ += cst[a];
+    c_gram_ += cgt[a];
+    sum_r2_ += r2t[a];
+    sum_r_ += r1t[a];
+  }
+  std::vector<Index> g(L);
+  for (Index a = 0; a < m; ++a) {
+    if (start[a + 1] == start[a]) continue;
+    for (Index l = 0; l < L; ++l) g[l] = global_index(l, a);
+    const Matrix& S = Sa[a];
+    for (Index j = 0; j < L; ++j) {
+      double* col = G_.col(g[j]).data();
+      for (Index i = 0; i < L; ++i) col[g[i]] += S(i, j);
+      b_[g[j]] += ba[a][j];
+    }
+  }
+  n_ += N;
+}
+
+// Binary contexts (x_i ∈ {0,1}, so x_i² = x_i) and one-hot actions: every entry of G is w·w'·(number of
+// events, possibly of one action, in which a set of ≤ 4 features is active together).
+void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const ActionBatch& A, const double* r,
+                                                 int n_threads) {
+  const Index N = C.rows(), p = p_, m = m_;
+  const bool quad = design_ == RewardDesign::Quadratic;
+  const Binomials bin(p);
+  const std::int64_t n1 = p, n2 = bin.c2[p], n3 = quad ? bin.c3[p] : 0, n4 = quad ? bin.c4[p] : 0;
+  // Table layout (per action a): t0 | t1 | t2 | t3 | r0 | r1 | r2, then the global t4.
+  const std::int64_t o_t0 = 0, o_t1 = m, o_t2 = o_t1 + m * n1, o_t3 = o_t2 + m * n2, o_r0 = o_t3 + m * n3,
+                     o_r1 = o_r0 + m, o_r2 = o_r1 + m * n1, o_t4 = o_r2 + (quad ? m * n2 : 0), total = o_t4 + n4;
+  int T = thread_count(n_threads);
+  T = static_cast<int>(std::min<Index>(T, std::max<Index>(1, N / 256)));
+  // Allocated here, outside the parallel region, so that std::bad_alloc reaches the caller.
+  std::vector<std::vector<double>> tab(T, std::vector<double>(total, 0.0));
+  std::vector<double> r2t(T, 0.0), r1t(T, 0.0);
+#pragma omp parallel num_threads(T)
+  {
+    const int t = this_thread();
+    double* tb = tab[t].data();
+    std::vector<std::int64_t> act(p);
+    std::vector<double> val(p);
+    const std::int64_t *c2 = bin.c2.data(), *c3 = bin.c3.data(), *c4 = bin.c4.data();
+    // Events are processed in chunks; within a chunk the (event, l) pairs are bucketed by the largest
+    // feature index il = act[l] of the enumerated subsets, so that all updates of one bucket fall into
+    // the small table regions that belong to il (cache-resident instead of scattered over ~100 MB).
+    const Index chunk = 16384;
+    std::vector<std::int64_t> ev_off, ev_act, ev_a, b_cnt(p + 1), b_ev, b_pos;
+    std::vector<double> ev_r;
+    Index lo_t, hi_t;
+    {
+#ifdef _OPENMP
+      const Index team = omp_get_num_threads();  // may be fewer than requested
+#else
+      const Index team = 1;
+#endif
+      const Index per = (N + team - 1) / team;
+      lo_t = std::min<Index>(N, per * t);
+      hi_t = std::min<Index>(N, lo_t + per);
+    }
+    for (Index c0 = lo_t; c0 < hi_t; c0 += chunk) {
+      const Index c1 = std::min(hi_t, c0 + chunk), nc = c1 - c0;
+      ev_off.assign(nc + 1, 0);
+      ev_act.clear();
+      ev_a.resize(nc);
+      ev_r.resize(nc);
+      std::fill(b_cnt.begin(), b_cnt.end(), 0);
+      for (Index e = 0; e < nc; ++e) {
+        const Index s = C.nonzeros(c0 + e, act.data(), val.data());
+        const std::int64_t a = A.index(c0 + e);
+        const double re = r[c0 + e];
+        ev_a[e] = a;
+        ev_r[e] = re;
+        tb[o_t0 + a] += 1.0;
+        tb[o_r0 + a] += re;
+        r2t[t] += re * re;
+        r1t[t] += re;
+        for (Index l = 0; l < s; ++l) {
+          ev_act.push_back(act[l]);
+          ++b_cnt[act[l] + 1];
+        }
+        ev_off[e + 1] = static_cast<std::int64_t>(ev_act.size());
+      }
+      for (Index i = 0; i < p; ++i) b_cnt[i + 1] += b_cnt[i];
+      b_ev.resize(ev_act.size());
+      b_pos.resize(ev_act.size());
+      {
+        std::vector<std::int64_t> fill(b_cnt.begin(), b_cnt.end() - 1);
+        for (Index e = 0; e < nc; ++e)
+          for (std::int64_t k = ev_off[e]; k < ev_off[e + 1]; ++k) {
+            const std::int64_t slot = fill[ev_act[k]]++;
+            b_ev[slot] = e;
+            b_pos[slot] = k - ev_off[e];
+          }
+      }
+      for (Index il = 0; il < p; ++il) {
+        for (std::int64_t slot = b_cnt[il]; slot < b_cnt[il + 1]; ++slot) {
+          const Index e = b_ev[slot], l = b_pos[slot];
+          const std::int64_t* ac = ev_act.data() + ev_off[e];
+          const std::int64_t a = ev_a[e];
+          const double re = ev_r[e];
+          double* t2 = tb + o_t2 + a * n2;
+          double* t3 = tb + o_t3 + a * n3;
+          double* q2 = tb + o_r2 + a * n2;
+          double* t4 = tb + o_t4;
+          tb[o_t1 + a * n1 + il] += 1.0;
+          tb[o_r1 + a * n1 + il] += re;
+          for (Index k = 0; k < l; ++k) {
+            const std::int64_t i2 = c2[il] + ac[k];
+            t2[i2] += 1.0;
+            if (!quad) continue;
+            q2[i2] += re;
+            const std::int64_t b3 = c3[il] + c2[ac[k]];
+            const std::int64_t b4 = c4[il] + c3[ac[k]];
+            for (Index j = 0; j < k; ++j) {
+              t3[b3 + ac[j]] += 1.0;
+              const std::int64_t b4j = b4 + c2[ac[j]];
+              for (Index i = 0; i < j; ++i) t4[b4j + ac[i]] += 1.0;
+            }
+          }
+        }
+      }
+    }
+  }
+  // Merge the per-thread tables into tab[0].
+  double* tb = tab[0].data();
+  for (int t = 1; t < T; ++t) {
+    const double* src = tab[t].data();
+#pragma omp parallel for schedule(static) num_threads(T)
+    for (std::int64_t k = 0; k < total; ++k) tb[k] += src[k];
+    std::vector<double>().swap(tab[t]);
+  }
+  // Action-summed tables g1, g2, g3 (counts over all events).
+  std::vector<double> g1(n1, 0.0), g2(n2, 0.0), g3(n3, 0.0);
+  for (Index a = 0; a < m; ++a) {
+    for (std::int64_t k = 0; k < n1; ++k) g1[k] += tb[o_t1 + a * n1 + k];
+    for (std::int64_t k = 0; k < n2; ++k) g2[k] += tb[o_t2 + a * n2 + k];
+    for (std::int64_t k = 0; k < n3; ++k) g3[k] += tb[o_t3 + a * n3 + k];
+  }
+  const double n_all = static_cast<double>(N);
+  const std::int64_t *c2 = bin.c2.data(), *c3 = bin.c3.data(), *c4 = bin.c4.data();
+  // Count of events (all actions) with every feature of the set s (sorted, distinct, size n) active.
+  auto count_all = [&](const std::int64_t* s, int n) -> double {
+    switch (n) {
+      case 0:
+        return n_all;
+      case 1:
+        return g1[s[0]];
+      case 2:
+        return g2[c2[s[1]] + s[0]];
+      case 3:
+        return g3[c3[s[2]] + c2[s[1]] + s[0]];
+      default:
+        return tb[o_t4 + c4[s[3]] + c3[s[2]] + c2[s[1]] + s[0]];
+    }
+  };
+  // The same among the events of action a (sets of size ≤ 3).
+  auto count_action = [&](Index a, const std::int64_t* s, int n) -> double {
+    switch (n) {
+      case 0:
+        return tb[o_t0 + a];
+      case 1:
+        return tb[o_t1 + a * n1 + s[0]];
+      case 2:
+        return tb[o_t2 + a * n2 + c2[s[1]] + s[0]];
+      default:
+        return tb[o_t3 + a * n3 + c3[s[2]] + c2[s[1]] + s[0]];
+    }
+  };
+  const int TA = thread_count(n_threads);
+  if (quad) {
+    const Index ncc = p * (p + 1) / 2;
+    std::vector<std::int64_t> pi(ncc), pj(ncc);
+    for (Index i = 0; i < p; ++i)
+      for (Index j = i; j < p; ++j) {
+        pi[cc_index(i, j)] = i;
+        pj[cc_index(i, j)] = j;
+      }
+    // The per-action counts of the sets of size 1..3 once more with the action innermost, so that the
+    // Kcc-Kca assembly reads the m counts of one set contiguously (the per-action tables lie n3 apart).
+    const std::int64_t off2 = n1 * m, off3 = off2 + n2 * m;
+    std::vector<double> tam(static_cast<std::size_t>(off3 + n3 * m));
+#pragma omp parallel for schedule(static) num_threads(TA)
+    for (std::int64_t k = 0; k < n1 + n2 + n3; ++k) {
+      const std::int64_t src = k < n1 ? o_t1 + k : k < n1 + n2 ? o_t2 + (k - n1) : o_t3 + (k - n1 - n2);
+      const std::int64_t stride = k < n1 ? n1 : k < n1 + n2 ? n2 : n3;
+      for (Index a = 0; a < m; ++a) tam[k * m + a] = tb[src + a * stride];
+    }
+    auto counts_by_action = [&](const std::int64_t* st, int n) -> const double* {
+      switch (n) {
+        case 1:
+          return tam.data() + st[0] * m;
+        case 2:
+          return tam.data() + off2 + (c2[st[1]] + st[0]) * m;
+        default:
+          return tam.data() + off3 + (c3[st[2]] + c2[st[1]] + st[0]) * m;
+      }
+    };
+#pragma omp parallel for schedule(dynamic, 16) num_threads(TA)
+    for (Index u = 0; u < ncc; ++u) {
+      const std::int64_t i = pi[u], j = pj[u];
+      const double wu = i == j ? 1.0 : 2.0;
+      std::int64_t s[4];
+      for (Index v = u; v < ncc; ++v) {  // Kcc-Kcc: w_ij w_kl #(x_i x_j x_k x_l = 1)
+        const int n = merge_pairs(i, j, pi[v], pj[v], s);
+        const double val = wu * (pi[v] == pj[v] ? 1.0 : 2.0) * count_all(s, n);
+        G_(v, u) += val;  // lower triangle only (column u: contiguous); mirrored below
+      }
+      for (Index k = 0; k < p; ++k) {  // Kcc-Kca: 2 w_ij #_a(x_i x_j x_k = 1)
+        s[0] = i, s[1] = j, s[2] = k;
+        const int n = sort_unique(s, 3);
+        const double* cnt = counts_by_action(s, n);  // #_a(x_i x_j x_k = 1) for a = 0..m-1
+        double* g = &G_(ca_index(k, 0), u);          // rows ca_index(k, a) = ca_index(k, 0) + a
+        for (Index a = 0; a < m; ++a) g[a] += 2.0 * wu * cnt[a];
+      }
+      s[0] = i, s[1] = j;
+      const int n = sort_unique(s, 2);
+      double bu = 0.0;
+      for (Index a = 0; a < m; ++a) {  // Kcc-Kaa: w_ij #_a(x_i x_j = 1)
+        const double val = wu * count_action(a, s, n);
+        const Index col = aa_index(a, a);
+        G_(col, u) += val;
+        bu += n == 1 ? tb[o_r1 + a * n1 + s[0]] : tb[o_r2 + a * n2 + c2[s[1]] + s[0]];
+      }
+      b_[u] += wu * bu;  // b_ij = w_ij Σ r x_i x_j
+    }
+    // G_ was symmetric before this batch, so mirroring the updated lower part of the Kcc columns gives
+    // the upper part exactly what adding the same values there would have given.
+    mirror_lower_columns(G_, ncc, TA);
+#pragma omp parallel for schedule(static) num_threads(TA)
+    for (Index i = 0; i < p; ++i) {
+      std::int64_t s[4];
+      for (Index a = 0; a < m; ++a) {
+        const Index row = ca_index(i, a);
+        for (Index k = 0; k < p; ++k) {  // Kca-Kca, block-diagonal across actions: 4 #_a(x_i x_k = 1)
+          s[0] = i, s[1] = k;
+          const int n = sort_unique(s, 2);
+          G_(row, ca_index(k, a)) += 4.0 * count_action(a, s, n);
+        }
+        s[0] = i;
+        const double val = 2.0 * count_action(a, s, 1);  // Kca-Kaa: 2 #_a(x_i = 1)
+        G_(row, aa_index(a, a)) += val;
+        G_(aa_index(a, a), row) += val;
+        b_[row] += 2.0 * tb[o_r1 + a * n1 + i];
+      }
+    }
+    for (Index a = 0; a < m; ++a) {
+      G_(aa_index(a, a), aa_index(a, a)) += tb[o_t0 + a];  // Kaa-Kaa: N_a
+      b_[aa_index(a, a)] += tb[o_r0 + a];
+    }
+  } else {
+#pragma omp parallel for schedule(static) num_threads(TA)
+    for (Index i = 0; i < p; ++i) {
+      std::int64_t s[4];
+      for (Index a = 0; a < m; ++a) {
+        const Index row = ca_index(i, a);
+        for (Index k = 0; k < p; ++k) {  // B-B, block-diagonal across actions: #_a(x_i x_k = 1)
+          s[0] = i, s[1] = k;
+          const int n = sort_unique(s, 2);
+          G_(row, ca_index(k, a)) += count_action(a, s, n);
+        }
+        b_[row] += tb[o_r1 + a * n1 + i];
+      }
+    }
+  }
+  for (Index i = 0; i < p; ++i) {
+    c_sum_[i] += g1[i];
+    c_gram_(i, i) += g1[i];
+    for (Index j = i + 1; j < p; ++j) {
+      c_gram_(i, j) += g2[c2[j] + i];
+      c_gram_(j, i) += g2[c2[j] + i];
+    }
+  }
+  for (int t = 0; t < T; ++t) {
+    sum_r2_ += r2t[t];
+    sum_r_ += r1t[t];
+  }
+  n_ += N;
+}
+
+void RewardStatistics::merge(const RewardStatistics& o) {
+  require(o.design_ == design_, "other must use the same design ('", to_string(design_), "'), got '",
+          to_string(o.design_), "'");
+  require(o.p_ == p_ && o.m_ == m_ && o.one_hot_ == one_hot_, "other must have the same dimensions (p' = ", p_,
+          ", m' = ", m_, ", one-hot = ", one_hot_, "), got (", o.p_, ", ", o.m_, ", ", o.one_hot_, ")");
+  G_ += o.G_;
+  b_ += o.b_;
+  sum_r2_ += o.sum_r2_;
+  sum_r_ += o.sum_r_;
+  c_sum_ += o.c_sum_;
+  c_gram_ += o.c_gram_;
+  n_ += o.n_;
+}
+
+RewardStatistics RewardStatistics::bilinear_part() const {
+  require(design_ == RewardDesign::Quadratic && one_hot_,
+          "bilinear_part needs quadratic statistics with one-hot actions, got design '", to_string(design_),
+          "' with one-hot = ", one_hot_);
+  RewardStatistics out(RewardDesign::Bilinear, p_, m_, true);
+  const Index o = ca_offset(), nq = p_ * m_;  // bilinear θ index i·m + k = quadratic ca_index(i, k) − o
+#pragma omp parallel for schedule(static) if (nq > 2048)
+  for (Index j = 0; j < nq; ++j) out.G_.col(j) = 0.25 * G_.col(o + j).segment(o, nq);  // z_B = z_ca / 2
+  out.b_ = 0.5 * b_.segment(o, nq);
+  out.sum_r2_ = sum_r2_;
+  out.sum_r_ = sum_r_;
+  out.c_sum_ = c_sum_;
+  out.c_gram_ = c_gram_;
+  out.n_ = n_;
+  return out;
+}
+
+Index RewardStatistics::constant_feature() const {
+  if (n_ == 0) return -1;
+  const double n = static_cast<double>(n_), tol = 1e-12 * n;
+  for (Index i = 0; i < p_; ++i)
+    if (std::abs(c_sum_[i] - n) <= tol && std::abs(c_gram_(i, i) - n) <= tol) return i;
+  return -1;
+}
+
+double RewardStatistics::loss(const Vector& theta) const {
+  require(theta.size() == q_, "theta must have ", q_, " entries, got ", theta.size());
+  require(n_ > 0, "the statistics are empty (no events accumulated)");
+  const double quad = theta.dot(G_.selfadjointView<Eigen::Lower>() * theta);
+  return std::max(0.0, quad - 2.0 * b_.dot(theta) + sum_r2_) / (2.0 * static_cast<double>(n_));
+}
+
+// ---- serialisation -----------------------------------------------------------------------------------
+namespace {
+constexpr char kMagic[8] = {'L', 'G', 'A', 'R', 'S', 'T', 'A', 'T'};
+constexpr std::uint32_t kVersion = 1;
+
+struct Writer {
+  std::string out;
+  template <class T>
+  void put(const T& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  void put_doubles(const double* d, std::size_t n) { out.append(reinterpret_cast<const char*>(d), n * sizeof(double)); }
+};
+
+struct Reader {
+  const std::string& in;
+  std::size_t pos = 0;
+  template <class T>
+  T get(const char* what) {
+    if (pos + sizeof(T) > in.size())
+      throw std::invalid_argument(
+          msg("RewardStatistics.from_bytes: buffer truncated while reading ", what, " (", in.size(), " bytes)"));
+    T v;
+    std::memcpy(&v, in.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  void get_doubles(double* d, std::size_t n) {
+    std::memcpy(d, in.data() + pos, n * sizeof(double));
+    pos += n * sizeof(double);
+  }
+};
+}  // namespace
+
+std::string RewardStatistics::to_bytes() const {
+  Writer w;
+  w.out.reserve(64 + sizeof(double) * (q_ * (q_ + 1) / 2 + q_ + p_ * (p_ + 3) / 2 + 4));
+  w.out.append(kMagic, 8);
+  w.put(kVersion);
+  w.put(static_cast<std::uint32_t>(design_));
+  w.put(static_cast<std::int64_t>(p_));
+  w.put(static_cast<std::int64_t>(m_));
+  w.put(static_cast<std::uint32_t>(one_hot_ ? 1 : 0));
+  w.put(static_cast<std::int64_t>(n_));
+  w.put(sum_r2_);
+  w.put(sum_r_);
+  w.put_doubles(b_.data(), q_);
+  for (Index j = 0; j < q_; ++j) w.put_doubles(G_.col(j).data(), j + 1);  // upper triangle, column by column
+  w.put_doubles(c_sum_.data(), p_);
+  for (Index j = 0; j < p_; ++j) w.put_doubles(c_gram_.col(j).data(), j + 1);
+  w.put(fnv1a(w.out.data(), w.out.size()));
+  return std::move(w.out);
+}
+
+RewardStatistics RewardStatistics::from_bytes(const std::string& bytes) {
+  const char* head = "RewardStatistics.from_bytes: ";
+  require(bytes.size() >= 8 && std::memcmp(bytes.data(), kMagic, 8) == 0, head,
+          "not a RewardStatistics buffer (bad magic, ", bytes.size(), " bytes)");
+  Reader r{bytes, 8};
+  const auto version = r.get<std::uint32_t>("the version");
+  require(version == kVersion, head, "unsupported version ", version, " (this build reads version ", kVersion, ")");
+  const auto design = r.get<std::uint32_t>("the design");
+  require(design <= 1, head, "corrupt buffer: design code ", design);
+  const auto p = r.get<std::int64_t>("n_context_features");
+  const auto m = r.get<std::int64_t>("n_action_features");
+  const auto one_hot = r.get<std::uint32_t>("one_hot_actions");
+  const auto n = r.get<std::int64_t>("n_events");
+  require(p >= 1 && p <= 1000000 && m >= 1 && m <= 1000000 && one_hot <= 1 && n >= 0, head,
+          "corrupt buffer: dimensions p' = ", p, ", m' = ", m, ", one-hot = ", one_hot, ", N = ", n);
+  RewardStatistics s(static_cast<RewardDesign>(design), p, m, one_hot == 1);
+  const std::size_t q = static_cast<std::size_t>(s.q_);
+  const std::size_t expected = r.pos + 16 + 8 * (q + q * (q + 1) / 2 + p + p * (p + 1) / 2) + 8;
+  require(bytes.size() == expected, head, "buffer truncated or corrupt: ", bytes.size(), " bytes, expected ", expected,
+          " for p' = ", p, ", m' = ", m);
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+  require(stored == fnv1a(bytes.data(), bytes.size() - 8), head, "checksum mismatch (corrupt buffer)");
+  s.n_ = n;
+  s.sum_r2_ = r.get<double>("sum of squared rewards");
+  s.sum_r_ = r.get<double>("sum of rewards");
+  r.get_doubles(s.b_.data(), q);
+  for (Index j = 0; j < s.q_; ++j) r.get_doubles(s.G_.col(j).data(), j + 1);
+  for (Index j = 0; j < s.q_; ++j)
+    for (Index i = j + 1; i < s.q_; ++i) s.G_(i, j) = s.G_(j, i);
+  r.get_doubles(s.c_sum_.data(), p);
+  for (Index j = 0; j < p; ++j) r.get_doubles(s.c_gram_.col(j).data(), j + 1);
+  for (Index j = 0; j < p; ++j)
+    for (Index i = j + 1; i < p; ++i) s.c_gram_(i, j) = s.c_gram_(j, i);
+  return s;
+}
+
+}  // namespace lga

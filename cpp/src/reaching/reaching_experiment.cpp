@@ -1,0 +1,486 @@
+#include "lga/reaching/reaching_experiment.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "lga/byte_stream.hpp"
+#include "lga/errors.hpp"
+
+namespace lga {
+
+namespace {
+
+// Stream ids of derive_seed (fixed: changing them changes every result).
+enum : std::uint64_t { kStreamObject = 1, kStreamNoise = 2, kStreamBabbling = 3, kStreamReplay = 4, kStreamLGA = 5 };
+
+// Format 2 added gb_replay_passes to the params; format 1 states (without it) load with 0.
+constexpr const char* kTag = "ReachingExperiment/2";
+constexpr const char* kTagV1 = "ReachingExperiment/1";
+
+void positive(double v, const char* name) {
+  require(std::isfinite(v) && v > 0.0, "ReachingParams: ", name, " must be finite and > 0, got ", v);
+}
+void non_negative(double v, const char* name) {
+  require(std::isfinite(v) && v >= 0.0, "ReachingParams: ", name, " must be finite and >= 0, got ", v);
+}
+
+ObjectMotionParams object_params(const ReachingParams& p) {
+  ObjectMotionParams o;
+  o.r_min = p.object_r_min;
+  o.r_max = p.object_r_max;
+  o.angle_min = p.object_angle_min;
+  o.angle_max = p.object_angle_max;
+  o.speed = p.object_speed;
+  return o;
+}
+
+SaliencyParams saliency_params(const ReachingParams& p) {
+  SaliencyParams s;
+  s.sigma = p.saliency_sigma;
+  s.normaliser = p.reward_normaliser;
+  return s;
+}
+
+OnlineLGAParams lga_params(const ReachingParams& p, std::uint64_t seed) {
+  OnlineLGAParams l;
+  l.context_dim = 4 + p.noise_dims;
+  l.action_dim = 3;
+  l.latent_dim = p.latent_dim;
+  l.radius_h = p.radius_h;
+  l.radius_f = p.radius_f;
+  l.radius_ec = p.radius_ec;
+  l.radius_ea = p.radius_ea;
+  l.eta_d = p.eta_d;
+  l.eta_c = p.eta_c;
+  l.epsilon = p.epsilon;
+  l.init_sd = p.init_sd;
+  l.cutoff = p.cutoff;
+  l.seed = derive_seed(seed, kStreamLGA);
+  return l;
+}
+
+GoalBabblingParams gb_params(const ReachingParams& p, const PlanarArm& arm, std::uint64_t seed) {
+  GoalBabblingParams g;
+  g.latent_dim = p.latent_dim;
+  g.action_dim = 3;
+  g.radius = p.gb_radius;
+  g.eta = p.gb_eta;
+  g.sigma = p.gb_sigma;
+  g.sigma_delta_ratio = p.gb_sigma_delta_ratio;
+  g.cutoff = p.cutoff;
+  g.home = Vector(3);
+  g.home << p.home_q1, p.home_q2, p.home_q3;
+  g.lower = arm.params().lower;
+  g.upper = arm.params().upper;
+  g.home_probability = p.home_probability;
+  g.home_interval = p.home_interval;
+  g.home_steps = p.home_interval;
+  g.seed = derive_seed(seed, kStreamBabbling);
+  return g;
+}
+
+}  // namespace
+
+std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
+  // splitmix64 over (seed, stream): independent-looking streams from one user seed.
+  return mix64(seed * 0x9E3779B97F4A7C15ULL + (stream + 1) * 0xD1B54A32D192ED03ULL);
+}
+
+void ReachingParams::validate() const {
+  // Object region and speed (ObjectMotionParams::validate repeats these with its own names).
+  non_negative(object_r_min, "object_r_min");
+  require(std::isfinite(object_r_max) && object_r_max > object_r_min,
+          "ReachingParams: object_r_max must be > object_r_min (", object_r_min, "), got ", object_r_max);
+  require(std::isfinite(object_angle_min) && std::isfinite(object_angle_max) && object_angle_max > object_angle_min,
+          "ReachingParams: object_angle_max must be > object_angle_min, got ", object_angle_min, " .. ",
+          object_angle_max);
+  positive(object_speed, "object_speed");
+  require(noise_dims >= 0 && noise_dims <= 16, "ReachingParams: noise_dims must be in [0, 16], got ", noise_dims);
+  non_negative(noise_std, "noise_std");
+  positive(reward_normaliser, "reward_normaliser");
+  positive(saliency_sigma, "saliency_sigma");
+  require(latent_dim == 2,
+          "ReachingParams: latent_dim must be 2 (the reaching experiment's latent space is the 2-D "
+          "goal/outcome plane; the evaluation and the inverse model assume n = 2), got ",
+          latent_dim);
+  positive(eta_d, "eta_d");
+  positive(eta_c, "eta_c");
+  require(std::isfinite(epsilon) && epsilon >= 0.0 && epsilon < 1.0, "ReachingParams: epsilon must be in [0, 1), got ",
+          epsilon);
+  positive(radius_h, "radius_h");
+  positive(radius_f, "radius_f");
+  positive(radius_ec, "radius_ec");
+  positive(radius_ea, "radius_ea");
+  non_negative(init_sd, "init_sd");
+  require(std::isfinite(cutoff) && cutoff > 1.0, "ReachingParams: cutoff must be > 1, got ", cutoff);
+  positive(gb_eta, "gb_eta");
+  positive(gb_radius, "gb_radius");
+  non_negative(gb_sigma, "gb_sigma");
+  non_negative(gb_sigma_delta_ratio, "gb_sigma_delta_ratio");
+  require(std::isfinite(home_q1) && std::isfinite(home_q2) && std::isfinite(home_q3),
+          "ReachingParams: home_q1..3 must be finite, got (", home_q1, ", ", home_q2, ", ", home_q3, ")");
+  require(std::isfinite(home_probability) && home_probability >= 0.0 && home_probability <= 1.0,
+          "ReachingParams: home_probability must be in [0, 1], got ", home_probability);
+  require(home_interval >= 1, "ReachingParams: home_interval must be >= 1, got ", home_interval);
+  require(epoch_samples >= 1, "ReachingParams: epoch_samples must be >= 1, got ", epoch_samples);
+  require(replay_size >= 1, "ReachingParams: replay_size must be >= 1, got ", replay_size);
+  require(replay_passes >= 0, "ReachingParams: replay_passes must be >= 0, got ", replay_passes);
+  require(gb_replay_passes >= 0, "ReachingParams: gb_replay_passes must be >= 0, got ", gb_replay_passes);
+}
+
+ReachingExperiment::ReachingExperiment(const ReachingParams& params, std::uint64_t seed)
+    : p_((params.validate(), params)),
+      seed_(seed),
+      arm_(),
+      reward_(SceneRenderer(arm_), saliency_params(params)),
+      object_(object_params(params), derive_seed(seed, kStreamObject)),
+      lga_(lga_params(params, seed)),
+      gb_(gb_params(params, arm_, seed)),
+      noise_rng_(derive_seed(seed, kStreamNoise)),
+      replay_rng_(derive_seed(seed, kStreamReplay)) {
+  a_prev_ = gb_.home();
+  x_prev_ = arm_.hand(PlanarArm::Joints(a_prev_(0), a_prev_(1), a_prev_(2)));
+  goal_prev_ = Vector::Zero(p_.latent_dim);
+  const Index dc = 4 + p_.noise_dims;
+  buf_c_.resize(p_.replay_size, dc);
+  buf_a_.resize(p_.replay_size, 3);
+  buf_r_.resize(p_.replay_size);
+}
+
+Vector ReachingExperiment::context_for(const Eigen::Vector2d& o, const Eigen::Ref<const Vector>& noise) const {
+  require(noise.size() == 0 || noise.size() == p_.noise_dims, "context_for: noise must have ", p_.noise_dims,
+          " entries (or none), got ", noise.size());
+  Vector c(4 + p_.noise_dims);
+  c << o, x_prev_, (noise.size() ? Vector(noise) : Vector::Zero(p_.noise_dims));
+  return c;
+}
+
+EpochRecord ReachingExperiment::run_epoch() {
+  const Index N = p_.epoch_samples, n = p_.latent_dim, dc = 4 + p_.noise_dims;
+  EpochRecord rec;
+  rec.context.resize(N, dc);
+  rec.object.resize(N, 2);
+  rec.hand.resize(N, 2);
+  rec.action.resize(N, 3);
+  rec.outcome.resize(N, n);
+  rec.goal.resize(N, n);
+  rec.inverse_action.resize(N, 3);
+  rec.inverse_hand.resize(N, 2);
+  rec.reward.resize(N);
+  rec.error.resize(N);
+  rec.gb_weight.resize(N);
+  rec.hand_contact.assign(N, 0);
+  rec.arm_contact.assign(N, 0);
+
+  Vector c(dc), goal(n), xhat(n), xhat_now(n), xhat_prev(n);
+  for (Index i = 0; i < N; ++i) {
+    // o_t: the object moves on; c_t = (o_t; x_{t−1}; ε_t)
+    const Eigen::Vector2d o = object_.step();
+    c.head<2>() = o;
+    c.segment<2>(2) = x_prev_;
+    for (Index j = 0; j < p_.noise_dims; ++j) c(4 + j) = noise_rng_.normal(0.0, p_.noise_std);
+    // x̂*_t = ĥ(c_t), a_t = clip(g(x̂*_t) + E_t(x̂*_t))
+    lga_.goal_into(c, goal);
+    const Vector a = gb_.action(goal);
+    const PlanarArm::Joints q(a(0), a(1), a(2));
+    const Eigen::Vector2d x = arm_.hand(q);
+    // r_t = saliency of the after-action image
+    const double r = reward_.reward(q, o);
+    // evaluation: x̂_t = f̂(a_t) before the update; noise-free a⁰_t = clip(g(x̂*_t)) and its contacts
+    lga_.outcome_into(a, xhat);
+    const Vector a0 = gb_.inverse(goal);
+    const PlanarArm::Joints q0(a0(0), a0(1), a0(2));
+    rec.inverse_hand.row(i) = arm_.hand(q0).transpose();
+    rec.hand_contact[i] = arm_.hand_contact(q0, o) ? 1 : 0;
+    rec.arm_contact[i] = arm_.arm_contact(q0, o) ? 1 : 0;
+    // online LGA step
+    rec.error(i) = lga_.update(c, a, r);
+    // goal babbling on (x̂_t = f̂(a_t), a_t), x̂_{t−1} = f̂(a_{t−1}) with the current f̂
+    double w = 0.0;
+    if (has_prev_) {
+      lga_.outcome_into(a, xhat_now);
+      lga_.outcome_into(a_prev_, xhat_prev);
+      w = gb_.train(xhat_now, xhat_prev, goal, goal_prev_, a, a_prev_);
+    }
+    // replay buffer
+    buf_c_.row(head_) = c.transpose();
+    buf_a_.row(head_) = a.transpose();
+    buf_r_(head_) = r;
+    head_ = (head_ + 1) % p_.replay_size;
+    if (stored_ < p_.replay_size) ++stored_;
+
+    rec.context.row(i) = c.transpose();
+    rec.object.row(i) = o.transpose();
+    rec.hand.row(i) = x.transpose();
+    rec.action.row(i) = a.transpose();
+    rec.outcome.row(i) = xhat.transpose();
+    rec.goal.row(i) = goal.transpose();
+    rec.inverse_action.row(i) = a0.transpose();
+    rec.reward(i) = r;
+    rec.gb_weight(i) = w;
+
+    x_prev_ = x;
+    a_prev_ = a;
+    goal_prev_ = goal;
+    has_prev_ = true;
+    ++t_;
+  }
+  if (p_.consolidation) consolidate(rec);
+  ++epoch_;
+  rec.epoch = epoch_;
+  rec.samples = t_;
+  rec.models_h = lga_.h().size();
+  rec.models_f = lga_.f().size();
+  rec.models_ec = lga_.ec().size();
+  rec.models_ea = lga_.ea().size();
+  rec.models_g = gb_.model().size();
+  rec.gb_clipped = gb_.n_clipped();
+  return rec;
+}
+
+void ReachingExperiment::consolidate(EpochRecord& rec) {
+  // Replay the last min(stored, replay_size) samples replay_passes times, each pass in a fresh
+  // random order (Fisher–Yates with the replay stream), through the LGA update only. The replay
+  // memo reuses every sample's neighbour sets from its second visit on (bit-identical: no model is
+  // inserted during the replay, every sample was trained on before).
+  const Index m = stored_;
+  if (m > 0 && p_.replay_passes > 0)
+    rec.replay_mse =
+        lga_.replay(buf_c_.topRows(m), buf_a_.topRows(m), buf_r_.head(m), p_.replay_passes, replay_rng_, memo_, order_);
+  if (p_.gb_replay_passes > 0) consolidate_babbling(rec);
+}
+
+void ReachingExperiment::consolidate_babbling(EpochRecord& rec) {
+  // Every stored sample but the oldest has its time predecessor in the buffer: the ring's oldest
+  // row is head_ once full, row 0 before. Pairs in time order, recomputed with the current ĥ, f̂.
+  const Index m = stored_, size = p_.replay_size, n = p_.latent_dim;
+  if (m < 2) return;
+  const Index oldest = (m == size) ? head_ : 0;
+  const Index pairs = m - 1;
+  for (RowMatrix* X : {&gb_x_, &gb_xp_, &gb_g_, &gb_gp_}) X->resize(pairs, n);
+  gb_a_.resize(pairs, 3);
+  gb_ap_.resize(pairs, 3);
+  Vector x(n), xp(n), g(n), gp(n);
+  Index prev = oldest;
+  lga_.outcome_into(buf_a_.row(prev).transpose(), xp);  // x̂_{t−1} = f̂(a_{t−1})
+  lga_.goal_into(buf_c_.row(prev).transpose(), gp);     // x̂*_{t−1} = ĥ(c_{t−1})
+  for (Index k = 0; k < pairs; ++k) {
+    const Index j = (oldest + 1 + k) % size;
+    lga_.outcome_into(buf_a_.row(j).transpose(), x);
+    lga_.goal_into(buf_c_.row(j).transpose(), g);
+    gb_x_.row(k) = x.transpose();
+    gb_xp_.row(k) = xp.transpose();
+    gb_g_.row(k) = g.transpose();
+    gb_gp_.row(k) = gp.transpose();
+    gb_a_.row(k) = buf_a_.row(j);
+    gb_ap_.row(k) = buf_a_.row(prev);
+    xp = x;
+    gp = g;
+    prev = j;
+  }
+  rec.gb_replay_weight =
+      gb_.replay(gb_x_, gb_xp_, gb_g_, gb_gp_, gb_a_, gb_ap_, p_.gb_replay_passes, replay_rng_, order_);
+}
+
+// ---- state ----
+
+namespace {
+void put_params(ByteWriter& w, const ReachingParams& p) {
+  // Every field, in declaration order; load() compares them.
+  w.put(p.object_r_min);
+  w.put(p.object_r_max);
+  w.put(p.object_angle_min);
+  w.put(p.object_angle_max);
+  w.put(p.object_speed);
+  w.put<std::int64_t>(p.noise_dims);
+  w.put(p.noise_std);
+  w.put(p.reward_normaliser);
+  w.put(p.saliency_sigma);
+  w.put<std::int64_t>(p.latent_dim);
+  w.put(p.eta_d);
+  w.put(p.eta_c);
+  w.put(p.epsilon);
+  w.put(p.radius_h);
+  w.put(p.radius_f);
+  w.put(p.radius_ec);
+  w.put(p.radius_ea);
+  w.put(p.init_sd);
+  w.put(p.cutoff);
+  w.put(p.gb_eta);
+  w.put(p.gb_radius);
+  w.put(p.gb_sigma);
+  w.put(p.gb_sigma_delta_ratio);
+  w.put(p.home_q1);
+  w.put(p.home_q2);
+  w.put(p.home_q3);
+  w.put(p.home_probability);
+  w.put<std::int64_t>(p.home_interval);
+  w.put<std::int64_t>(p.epoch_samples);
+  w.put<std::uint8_t>(p.consolidation ? 1 : 0);
+  w.put<std::int64_t>(p.replay_size);
+  w.put<std::int64_t>(p.replay_passes);
+  w.put<std::int64_t>(p.gb_replay_passes);
+}
+std::string params_bytes(const ReachingParams& p) {
+  ByteWriter w;
+  put_params(w, p);
+  return w.take();
+}
+ReachingParams get_params(ByteReader& r, int format) {
+  ReachingParams p;
+  p.object_r_min = r.get<double>("object_r_min");
+  p.object_r_max = r.get<double>("object_r_max");
+  p.object_angle_min = r.get<double>("object_angle_min");
+  p.object_angle_max = r.get<double>("object_angle_max");
+  p.object_speed = r.get<double>("object_speed");
+  p.noise_dims = r.get<std::int64_t>("noise_dims");
+  p.noise_std = r.get<double>("noise_std");
+  p.reward_normaliser = r.get<double>("reward_normaliser");
+  p.saliency_sigma = r.get<double>("saliency_sigma");
+  p.latent_dim = r.get<std::int64_t>("latent_dim");
+  p.eta_d = r.get<double>("eta_d");
+  p.eta_c = r.get<double>("eta_c");
+  p.epsilon = r.get<double>("epsilon");
+  p.radius_h = r.get<double>("radius_h");
+  p.radius_f = r.get<double>("radius_f");
+  p.radius_ec = r.get<double>("radius_ec");
+  p.radius_ea = r.get<double>("radius_ea");
+  p.init_sd = r.get<double>("init_sd");
+  p.cutoff = r.get<double>("cutoff");
+  p.gb_eta = r.get<double>("gb_eta");
+  p.gb_radius = r.get<double>("gb_radius");
+  p.gb_sigma = r.get<double>("gb_sigma");
+  p.gb_sigma_delta_ratio = r.get<double>("gb_sigma_delta_ratio");
+  p.home_q1 = r.get<double>("home_q1");
+  p.home_q2 = r.get<double>("home_q2");
+  p.home_q3 = r.get<double>("home_q3");
+  p.home_probability = r.get<double>("home_probability");
+  p.home_interval = r.get<std::int64_t>("home_interval");
+  p.epoch_samples = r.get<std::int64_t>("epoch_samples");
+  p.consolidation = r.get<std::uint8_t>("consolidation") != 0;
+  p.replay_size = r.get<std::int64_t>("replay_size");
+  p.replay_passes = r.get<std::int64_t>("replay_passes");
+  p.gb_replay_passes = format >= 2 ? r.get<std::int64_t>("gb_replay_passes") : 0;
+  return p;
+}
+// The format of a state: 2 (current) or 1 (before gb_replay_passes).
+int read_tag(ByteReader& r) {
+  const std::string got = r.get_string("tag");
+  if (got == kTag) return 2;
+  if (got == kTagV1) return 1;
+  r.fail("tag", msg("expected '", kTag, "', got '", got.substr(0, 40), "'"));
+}
+}  // namespace
+
+void ReachingExperiment::write(ByteWriter& w) const {
+  w.put_tag(kTag);
+  put_params(w, p_);
+  w.put(seed_);
+  object_.save(w);
+  lga_.save(w);
+  gb_.save(w);
+  noise_rng_.save(w);
+  replay_rng_.save(w);
+  w.put(x_prev_.x());
+  w.put(x_prev_.y());
+  w.put_eigen(a_prev_);
+  w.put_eigen(goal_prev_);
+  w.put<std::uint8_t>(has_prev_ ? 1 : 0);
+  w.put(t_);
+  w.put<std::int64_t>(epoch_);
+  w.put<std::int64_t>(head_);
+  w.put<std::int64_t>(stored_);
+  // Only the stored rows of the ring buffer (all of it once full).
+  w.put_eigen(buf_c_.topRows(stored_));
+  w.put_eigen(buf_a_.topRows(stored_));
+  w.put_eigen(buf_r_.head(stored_));
+  w.put_tag("end");
+}
+
+void ReachingExperiment::read(ByteReader& r) {
+  const ReachingParams p = get_params(r, read_tag(r));
+  if (params_bytes(p) != params_bytes(p_)) r.fail("params", "the saved experiment has different ReachingParams");
+  const auto seed = r.get<std::uint64_t>("seed");
+  if (seed != seed_) r.fail("seed", msg("saved seed ", seed, " differs from this experiment's seed ", seed_));
+  ObjectMotion object = object_;
+  object.load(r);
+  OnlineLGA lga = lga_;
+  lga.load(r);
+  GoalBabbling gb = gb_;
+  gb.load(r);
+  RandomStream noise, replay;
+  noise.load(r);
+  replay.load(r);
+  Eigen::Vector2d xp;
+  xp.x() = r.get<double>("x_prev");
+  xp.y() = r.get<double>("x_prev");
+  const Matrix apm = r.get_eigen("a_prev");
+  const Matrix gpm = r.get_eigen("goal_prev");
+  if (apm.rows() != 3 || apm.cols() != 1 || gpm.rows() != p_.latent_dim || gpm.cols() != 1)
+    r.fail("a_prev/goal_prev", "wrong size");
+  const Vector ap = apm.col(0), gp = gpm.col(0);
+  const bool has_prev = r.get<std::uint8_t>("has_prev") != 0;
+  const auto t = r.get<std::int64_t>("samples");
+  const auto epoch = r.get<std::int64_t>("epoch");
+  const auto head = r.get<std::int64_t>("head");
+  const auto stored = r.get<std::int64_t>("stored");
+  if (stored < 0 || stored > p_.replay_size || head < 0 || head >= p_.replay_size || t < 0 || epoch < 0)
+    r.fail("replay", "inconsistent replay-buffer counters");
+  const Matrix bc = r.get_eigen("replay_c");
+  const Matrix ba = r.get_eigen("replay_a");
+  const Matrix br = r.get_eigen("replay_r");
+  if (bc.rows() != stored || bc.cols() != buf_c_.cols() || ba.rows() != stored || ba.cols() != 3 ||
+      br.rows() != stored || (stored > 0 && br.cols() != 1))
+    r.fail("replay", "replay-buffer shapes do not match");
+  r.expect_tag("end");
+  if (!r.at_end()) r.fail("end", "trailing bytes after the state");
+  // Commit (nothing above modified *this).
+  object_ = std::move(object);
+  lga_ = std::move(lga);
+  gb_ = std::move(gb);
+  noise_rng_ = noise;
+  replay_rng_ = replay;
+  x_prev_ = xp;
+  a_prev_ = ap;
+  goal_prev_ = gp;
+  has_prev_ = has_prev;
+  t_ = t;
+  epoch_ = epoch;
+  head_ = head;
+  stored_ = stored;
+  if (stored > 0) {
+    buf_c_.topRows(stored) = bc;
+    buf_a_.topRows(stored) = ba;
+    buf_r_.head(stored) = br.col(0);
+  }
+}
+
+std::string ReachingExperiment::save() const {
+  ByteWriter w;
+  write(w);
+  return w.take();
+}
+
+void ReachingExperiment::load(const std::string& data) {
+  ByteReader r(data, "ReachingExperiment");
+  read(r);
+}
+
+ReachingExperiment ReachingExperiment::from_bytes(const std::string& data) {
+  // Read the params and seed first to construct a matching experiment, then load the full state.
+  ByteReader r(data, "ReachingExperiment");
+  const ReachingParams p = get_params(r, read_tag(r));
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail("params", e.what());
+  }
+  const auto seed = r.get<std::uint64_t>("seed");
+  ReachingExperiment e(p, seed);
+  e.load(data);
+  return e;
+}
+
+bool ReachingExperiment::operator==(const ReachingExperiment& o) const { return save() == o.save(); }
+
+}  // namespace lga

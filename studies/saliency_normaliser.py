@@ -1,0 +1,50 @@
+"""Measure the saliency normaliser C of SaliencyReward (the constant kSaliencyNormaliser).
+
+Procedure (docs/saliency.md): objects uniform by area in the upper half-annulus 0.4 <= |o| <= 0.9,
+postures uniform within the joint limits; C is the 99th percentile of max Ŝ (the unnormalised
+reward) over the scenes with hand contact (‖hand − o‖ <= 0.1 + 2.5/24), so that hand-contact
+rewards lie in [0, 1] up to the top percent. Also prints the overall maximum of max Ŝ / C.
+
+    PYTHONPATH=python python3 studies/saliency_normaliser.py [--objects 100] [--postures 2000] [--seed 0]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from lga_cpp import PlanarArm, SaliencyReward
+from lga_cpp.reaching.perception import sample_objects
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--objects", type=int, default=100)
+    ap.add_argument("--postures", type=int, default=2000)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--percentile", type=float, default=99.0)
+    args = ap.parse_args()
+    rng = np.random.default_rng(args.seed)
+    arm = PlanarArm()
+    raw = SaliencyReward(normaliser=1.0)  # rewards = max Ŝ
+    objs = sample_objects(args.objects, rng)
+    sal_contact, sal_all = [], []
+    for o in objs:
+        Q = rng.uniform(arm.lower, arm.upper, size=(args.postures, 3))
+        s = raw.rewards(Q, o)
+        c = arm.hand_contact(Q, o)
+        sal_contact.append(s[c])
+        sal_all.append(s)
+    sc = np.concatenate(sal_contact)
+    sa = np.concatenate(sal_all)
+    C = float(np.percentile(sc, args.percentile))
+    print(f"scenes {sa.size}, with hand contact {sc.size}")
+    print(
+        f"max-saliency with hand contact: median {np.median(sc):.4f}, p{args.percentile:g} {C:.4f}, max {sc.max():.4f}"
+    )
+    print(f"C = {C:.4f}; overall max reward max(Ŝ)/C = {sa.max() / C:.4f}, min = {sa.min() / C:.4f}")
+
+
+if __name__ == "__main__":
+    main()
