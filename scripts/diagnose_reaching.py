@@ -33,28 +33,37 @@ def diagnose(trial_dir: Path, epochs: int):
     except ValueError as exc:  # no valid checkpoint: say so, go on with the other trials
         print(exc)
         return None
-    cat = lambda k: np.concatenate([r[k] for r in recs])  # noqa: E731
+
+    def cat(k):
+        return np.concatenate([r[k] for r in recs])
+
     o, hc, ih, c, goal = cat("object"), cat("hand_contact"), cat("inverse_hand"), cat("context"), cat("goal")
     outcome, hand = cat("outcome"), cat("hand")
     goal_res, self_res = linear_fit_residuals(goal, o), linear_fit_residuals(outcome, hand)
-    print(f"{trial_dir.name}: epochs {ck.epoch + 1}-{ck.epoch + epochs}, hand contact {hc.mean():.3f}, "
-          f"goal NRMSE from o {linear_fit_nrmse(goal, o):.3f}, from x_(t-1) alone {linear_fit_nrmse(goal, c[:, 2:4]):.3f}"
-          f" (x_(t-1) -> o NRMSE {linear_fit_nrmse(c[:, 2:4], o):.3f}); models {exp.model_counts()}")
+    print(
+        f"{trial_dir.name}: epochs {ck.epoch + 1}-{ck.epoch + epochs}, hand contact {hc.mean():.3f}, "
+        f"goal NRMSE from o {linear_fit_nrmse(goal, o):.3f}, from x_(t-1) alone {linear_fit_nrmse(goal, c[:, 2:4]):.3f}"
+        f" (x_(t-1) -> o NRMSE {linear_fit_nrmse(c[:, 2:4], o):.3f}); models {exp.model_counts()}"
+    )
     print("   object angle   samples  hand contact  |hand(g(h(c))) - o|  goal |L(x*) - o|  self |L_f(x^) - x|")
     sector = object_sectors(o, 6)
     rows = contact_by_sector(o, hc, ih, n_sectors=6)
     for k, r in enumerate(rows):
         m = sector == k
         r["goal_residual"], r["self_residual"] = float(goal_res[m].mean()), float(self_res[m].mean())
-        print(f"   {r['from_deg']:5.0f}-{r['to_deg']:3.0f} deg  {r['n']:8d}  {r['hand_contact']:12.3f}  {r['hand_error']:18.3f}"
-              f"  {goal_res[m].mean():16.3f}  {self_res[m].mean():18.3f}")
+        print(
+            f"   {r['from_deg']:5.0f}-{r['to_deg']:3.0f} deg  {r['n']:8d}  {r['hand_contact']:12.3f}  {r['hand_error']:18.3f}"
+            f"  {goal_res[m].mean():16.3f}  {self_res[m].mean():18.3f}"
+        )
     rad = np.hypot(o[:, 0], o[:, 1])
     print("   object radius  samples  hand contact  mean |hand(g(h(c)))|")
     for lo in np.arange(0.4, 0.9, 0.1):
         m = (rad >= lo) & (rad < lo + 0.1)
         if m.any():
-            print(f"   {lo:.1f}-{lo + 0.1:.1f}        {m.sum():8d}  {hc[m].mean():12.3f}  {np.linalg.norm(ih[m], axis=1).mean():10.3f}"
-                  f" (|o| {rad[m].mean():.3f})")
+            print(
+                f"   {lo:.1f}-{lo + 0.1:.1f}        {m.sum():8d}  {hc[m].mean():12.3f}  {np.linalg.norm(ih[m], axis=1).mean():10.3f}"
+                f" (|o| {rad[m].mean():.3f})"
+            )
     return {"trial": trial_dir.name, "epoch": ck.epoch, "rows": rows}
 
 
@@ -68,7 +77,7 @@ def plot(results: list, path: Path) -> None:
     for res in results:
         mid = [0.5 * (r["from_deg"] + r["to_deg"]) for r in res["rows"]]
         axes[0].plot(mid, [r["hand_contact"] for r in res["rows"]], "-o", label=res["trial"])
-        line, = axes[1].plot(mid, [r["self_residual"] for r in res["rows"]], "-o", label=f"{res['trial']} self")
+        (line,) = axes[1].plot(mid, [r["self_residual"] for r in res["rows"]], "-o", label=f"{res['trial']} self")
         axes[1].plot(mid, [r["goal_residual"] for r in res["rows"]], "--", color=line.get_color(), alpha=0.6)
     axes[0].set_ylabel("hand contact of g(ĥ(c))")
     axes[1].set_ylabel("residual of the linear fit")

@@ -31,7 +31,7 @@ def consistency(trial_dir: Path, pool_q: np.ndarray, pool_hand: np.ndarray, per_
     exp, (rec,), ck = continue_trial(trial_dir)
     goal, o = rec["goal"], rec["object"]
     x_inv = exp.lga.outcomes(rec["inverse_action"])  # f̂(g(ĥ(c)))
-    x_pool = exp.lga.outcomes(pool_q)                 # f̂(a) over the pool
+    x_pool = exp.lga.outcomes(pool_q)  # f̂(a) over the pool
     spread = float(np.sqrt(((goal - goal.mean(0)) ** 2).sum(1).mean()))
     sector = object_sectors(o, N_SECTORS)
     rows = []
@@ -46,9 +46,16 @@ def consistency(trial_dir: Path, pool_q: np.ndarray, pool_hand: np.ndarray, per_
             near = np.linalg.norm(pool_hand - o[i], axis=1) < 0.05
             d_true.append(dist[near].min() if near.any() else np.nan)
             d_any.append(dist.min())
-        rows.append({"sector": k, "n": len(idx), "d_inv": float(np.linalg.norm(x_inv[idx] - goal[idx], axis=1).mean()),
-                     "d_true": float(np.nanmean(d_true)), "d_any": float(np.mean(d_any)),
-                     "hand": float(rec["hand_contact"][idx].mean())})
+        rows.append(
+            {
+                "sector": k,
+                "n": len(idx),
+                "d_inv": float(np.linalg.norm(x_inv[idx] - goal[idx], axis=1).mean()),
+                "d_true": float(np.nanmean(d_true)),
+                "d_any": float(np.mean(d_any)),
+                "hand": float(rec["hand_contact"][idx].mean()),
+            }
+        )
     return ck.epoch, spread, rows
 
 
@@ -75,8 +82,10 @@ def main(argv=None) -> int:
             print("   object angle  contexts  hand contact   d_inv  d_true   d_any")
             for r in rows:
                 lo = r["sector"] * width
-                print(f"   {lo:4d}-{lo + width:3d} deg  {r['n']:8d}  {r['hand']:12.2f}  {r['d_inv']:6.3f}"
-                      f"  {r['d_true']:6.3f}  {r['d_any']:6.3f}")
+                print(
+                    f"   {lo:4d}-{lo + width:3d} deg  {r['n']:8d}  {r['hand']:12.2f}  {r['d_inv']:6.3f}"
+                    f"  {r['d_true']:6.3f}  {r['d_any']:6.3f}"
+                )
     return 0
 
 

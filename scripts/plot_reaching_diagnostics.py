@@ -33,10 +33,17 @@ def main(argv=None) -> int:
     except ValueError as exc:  # no valid checkpoint
         raise SystemExit(str(exc)) from None
     tag = f"seed {args.seed}, epoch {rec['epoch']}"
-    paths = [plot_reward_landscape(rec, fig_dir / f"fig_reward_landscape_seed-{args.seed}.png",
-                                   exp.params.reward_normaliser, exp.params.saliency_sigma,
-                                   n_postures=args.postures, title=f"reward landscape, {tag}"),
-             plot_goal_map(rec, fig_dir / f"fig_goal_map_seed-{args.seed}.png", title=tag)]
+    paths = [
+        plot_reward_landscape(
+            rec,
+            fig_dir / f"fig_reward_landscape_seed-{args.seed}.png",
+            exp.params.reward_normaliser,
+            exp.params.saliency_sigma,
+            n_postures=args.postures,
+            title=f"reward landscape, {tag}",
+        ),
+        plot_goal_map(rec, fig_dir / f"fig_goal_map_seed-{args.seed}.png", title=tag),
+    ]
     res = args.out / "results.json"
     if res.exists():
         data = json.loads(res.read_text())

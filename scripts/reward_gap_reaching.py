@@ -42,8 +42,16 @@ def reward_gap(trial_dir: Path, pool_q: np.ndarray, pool_hand: np.ndarray, per_s
             near = np.flatnonzero(np.linalg.norm(pool_hand - o[i], axis=1) < 0.05)
             if len(near):
                 best[j] = sal.rewards(pool_q[near], np.repeat(o[i][None], len(near), axis=0)).max()
-        rows.append({"sector": k, "n": len(idx), "hand": hc[idx].mean(), "arm_only": (ac & ~hc)[idx].mean(),
-                     "r_reach": r_reach.mean(), "gap": np.nanmean(best - r_reach)})
+        rows.append(
+            {
+                "sector": k,
+                "n": len(idx),
+                "hand": hc[idx].mean(),
+                "arm_only": (ac & ~hc)[idx].mean(),
+                "r_reach": r_reach.mean(),
+                "gap": np.nanmean(best - r_reach),
+            }
+        )
     return rows
 
 
@@ -65,8 +73,10 @@ def main(argv=None) -> int:
             print("   object angle   reaches  hand contact  arm only  reward(reach)  best - reward(reach)")
             for r in rows:
                 lo = r["sector"] * width
-                print(f"   {lo:4d}-{lo + width:3d} deg   {r['n']:7d}  {r['hand']:12.2f}  {r['arm_only']:8.2f}"
-                      f"  {r['r_reach']:13.3f}  {r['gap']:19.3f}")
+                print(
+                    f"   {lo:4d}-{lo + width:3d} deg   {r['n']:7d}  {r['hand']:12.2f}  {r['arm_only']:8.2f}"
+                    f"  {r['r_reach']:13.3f}  {r['gap']:19.3f}"
+                )
     return 0
 
 

@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Command 2 of README.md (and .ci/run): set up what is missing, then run the C++ tests with
-# ctest (a Release build and an AddressSanitizer + UBSan build) and the Python tests with pytest.
+# Command 2 of README.md (and .ci/run): set up what is missing (scripts/install.sh, with the test
+# extras and clang-format), then the lint and format checks, the C++ tests with ctest (a Release
+# build and an AddressSanitizer + UBSan build) and the Python tests with pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-LGA_EXTRAS="[test]" bash scripts/install.sh
+LGA_EXTRAS="[test]" LGA_DEB_EXTRA="clang-format" source scripts/install.sh
+
+bash scripts/lint.sh
 
 JOBS=${JOBS:-2}
 echo "[test] C++ tests (Release)"
@@ -19,4 +22,4 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 
 echo "[test] Python tests"
 # Run from tests/ so that the installed package, not the source tree, is imported.
-cd tests && python3 -m pytest -q -p no:cacheprovider "$@"
+cd tests && "$LGA_PYTHON" -m pytest -q -p no:cacheprovider "$@"
