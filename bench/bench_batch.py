@@ -1,4 +1,4 @@
-"""Benchmark of the batch reward regression (issue 2, item 7: the statistics + solve half).
+"""Benchmark of the batch reward regression (the statistics + solve half of the pipeline).
 
 Generated data of R6B size: 1,607,525 events, p' = 117 context features (column 0 the constant, 116
 sparse binary user features, ~15 active per logged-in visit, ~62% logged in, the others only the
@@ -16,7 +16,6 @@ and prints the ratio. Run: ``PYTHONPATH=python python3 bench/bench_batch.py [n_e
 
 from __future__ import annotations
 
-import os
 import resource
 import sys
 import time
@@ -145,7 +144,6 @@ def run(
     out["ratio_total_cpu"] = (out["numpy_accumulate_cpu_s"] + out["numpy_solve_cpu_s"]) / (
         out["lga_accumulate_cpu_s"] + out["lga_solve_cpu_s"]
     )
-    out["load_average_1min"] = os.getloadavg()[0]
     del q
     return out
 

@@ -9,7 +9,6 @@ peak memory. Prints the figures and the ratios; never a timed test.
 
 from __future__ import annotations
 
-import os
 import resource
 import sys
 import time
@@ -47,7 +46,6 @@ def run(n_events: int = bench_batch.R6B_EVENTS, max_components: int = 20, seed: 
     out["pipeline_total_s"] = out["lga_total_s"] + out["lga_all_n_s"]
     out["pipeline_ratio_vs_numpy"] = (out["numpy_total_s"] + out["lga_all_n_s"]) / out["pipeline_total_s"]
     out["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    out["load_average_1min"] = os.getloadavg()[0]
     return out
 
 
@@ -56,7 +54,7 @@ def main() -> None:
     res = run(n)
     print(
         f"events {res['n_events']:,}, {res['nnz_per_event']:.1f} active features/event, "
-        f"{res['n_parameters']:,} parameters (load average {res['load_average_1min']:.1f})"
+        f"{res['n_parameters']:,} parameters"
     )
     print(
         f"  statistics    {res['lga_accumulate_s']:8.2f} s   NumPy/SciPy (scaled) {res['numpy_accumulate_s']:9.1f} s"

@@ -7,7 +7,7 @@ saliency-like surrogate reward (0.6 + 0.35 exp(-|hand - o|^2 / (2 * 0.1^2))). Af
 consolidation replay (10,000 stored samples in random order, 10 passes = 100,000 updates) is timed.
 
 Peers measured in the same run, on copies of the same grown model:
-  * the same C++ update with brute-force neighbour search (what the spec's prototype did, ~33 us
+  * the same C++ update with brute-force neighbour search (what a prototype of the loop did, ~33 us
     per replay update in numba with ~1,700 e^_c models);
   * each grid variant ('occupied_cells', 'neighbour_cells') separately;
   * a NumPy implementation of the same update (vectorised over all models; a Python prototype);

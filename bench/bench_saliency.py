@@ -3,7 +3,7 @@ in opencv-python (rendering included on both sides), measured in the same run.
 
     PYTHONPATH=python python3 bench/bench_saliency.py [--n 20000] [--repeat 3]
 
-Target (issue 4): >= 20,000 rewards/s (<= 50 µs each) for lga_cpp. The process is pinned to one
+Target: >= 20,000 rewards/s (<= 50 µs each) for lga_cpp. The process is pinned to one
 CPU and both OpenCV's are single-threaded; CPU time (process_time) is printed beside wall time
 because the build machine is shared (wall time inflates under load, CPU time much less).
 """
@@ -29,7 +29,7 @@ def _fp(p):
 
 
 class Cv2Reward:
-    """The spec's renderer and saliency reward in opencv-python (buffers reused where cv2 allows)."""
+    """The renderer and saliency reward in opencv-python (buffers reused where cv2 allows)."""
 
     def __init__(self, arm: PlanarArm, C: float = SALIENCY_NORMALISER):
         self.arm, self.C = arm, C

@@ -1,5 +1,5 @@
 """Vowpal Wabbit, the peer a practitioner would pick, against LGA and BLR-SVD on the same simulated
-file and the same time-ordered held-out split (spec recommender.md; ``pip install lga_cpp[peers]``).
+file and the same time-ordered held-out split (docs/design/recommender.md; ``pip install lga_cpp[peers]``).
 
 VW models, trained by VW's own file parser (one ``-d`` pass, C++) on the fit part:
   * regression ``-q ua``:       one line per logged event ``"{r} |u u1 u9 ... |a id-NNN"``;

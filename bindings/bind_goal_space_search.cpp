@@ -35,7 +35,7 @@ py::dict solution_to_dict(const lga::GoalSpaceSolution& s) {
 void bind_goal_space_search(py::module_& m) {
   using P = lga::GoalSpaceProblem;
   py::class_<P>(m, "GoalSpaceProblem",
-                "The n-dim problem of choosing X = v s^2 v^T (spec lga_batch.md §3):\n"
+                "The n-dim problem of choosing X = v s^2 v^T (docs/design/lga_batch.md §3):\n"
                 "E(X) = N(A + D X^-1 D) + N(B + X), D = diag(d), N = squared Frobenius or Frobenius norm\n"
                 "(offset_c/offset_a add the constant parts of the full Rc, Ra norms).")
       .def(py::init([](const DoubleArray& A, const DoubleArray& B, const DoubleArray& d, const std::string& norm,

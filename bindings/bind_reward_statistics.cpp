@@ -24,7 +24,7 @@ py::array view_of(const lga::Vector& v, py::handle owner) {
 void bind_reward_statistics(py::module_& m) {
   using S = lga::RewardStatistics;
   py::class_<S>(m, "RewardStatistics", R"doc(
-Sufficient statistics of a reward regression (spec lga_batch.md §4): G = ZᵀZ, b = Zᵀr, Σr², N.
+Sufficient statistics of a reward regression (docs/design/lga_batch.md §4): G = ZᵀZ, b = Zᵀr, Σr², N.
 
 design "quadratic": r = φᵀKφ, θ = upper triangle of K (z_ij = φiφj, ×2 off the diagonal; with one-hot
 actions only the Kaa diagonal). design "bilinear": r = ψcᵀBψa, θ = vec(B). Accumulate batches with

@@ -6,7 +6,7 @@ ending at the variant's last epoch of hand contact, self NRMSE and goal NRMSE is
 reference's mean over the same epochs (a results.json, by default the committed reproduction).
 
 Usage: python3 scripts/compare_reaching_runs.py OUT_DIR [OUT_DIR ...]
-           [--reference docs/results/reaching/results.json] [--window 20]
+           [--reference docs/results/reaching/reference/results.json] [--window 20]
 """
 
 from __future__ import annotations
@@ -46,7 +46,7 @@ def window_mean(epochs: list, last: int, window: int) -> tuple:
 def main(argv: list | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out_dirs", nargs="+", type=Path)
-    ap.add_argument("--reference", type=Path, default=Path("docs/results/reaching/results.json"))
+    ap.add_argument("--reference", type=Path, default=Path("docs/results/reaching/reference/results.json"))
     ap.add_argument("--window", type=int, default=20)
     args = ap.parse_args(argv)
     if args.window < 1:

@@ -3,7 +3,7 @@ checkpoint for a few epochs (nothing is written back) and report where reaching 
 
   * hand contact of the noise-free g(ĥ(c)) and the mean distance ‖hand(g(ĥ(c))) − o‖ per
     object-angle sector (lga_cpp.reaching.metrics.contact_by_sector) and per object radius;
-  * per sector also the residuals of the epochs' best linear fits (the NRMSE fits of the spec):
+  * per sector also the residuals of the epochs' best linear fits (the NRMSE fits of docs/design/reaching.md §7):
     goal detection ‖L(x̂*) − o‖ and self detection ‖L_f(x̂) − x‖ (x̂ = f̂(a_t) of the executed
     action, x its true hand position): which of the two representations is off where reaching fails;
   * the goal-detection NRMSE of those epochs, and how much of x̂* = ĥ(c) the previous hand

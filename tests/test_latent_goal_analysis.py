@@ -1,4 +1,4 @@
-"""LatentGoalAnalysis and the constrained gradient search (spec lga_batch.md §1–3, §5)."""
+"""LatentGoalAnalysis and the constrained gradient search (docs/design/lga_batch.md §1–3, §5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Evaluation metrics of the reaching experiment (spec reaching.md "Evaluation, every epoch")."""
+"""Evaluation metrics of the reaching experiment (docs/design/reaching.md §7)."""
 
 from __future__ import annotations
 

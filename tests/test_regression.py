@@ -1,4 +1,4 @@
-"""Reward regressions from sufficient statistics (spec lga_batch.md §4-5): RewardStatistics,
+"""Reward regressions from sufficient statistics (docs/design/lga_batch.md §4-5): RewardStatistics,
 QuadraticRewardRegressor, BilinearRewardRegressor, against plain NumPy references."""
 
 from __future__ import annotations

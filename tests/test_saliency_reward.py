@@ -1,4 +1,4 @@
-"""SaliencyReward: the spec's acceptance tests (reaching.md "Saliency reward"), agreement with the
+"""SaliencyReward: the acceptance tests (docs/design/reaching.md §3), agreement with the
 same pipeline in opencv-python, degenerate scenes, bad inputs."""
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from lga_cpp.reaching.perception import SALIENCY_NORMALISER
 
 
 def cv2_reward(img: np.ndarray, C: float = SALIENCY_NORMALISER) -> tuple[float, np.ndarray]:
-    """The spec's pipeline written directly in opencv-python."""
+    """The renderer and saliency pipeline written directly in opencv-python."""
     L = [img.astype(np.float32)]
     for _ in range(4):
         L.append(cv2.pyrDown(L[-1]))

@@ -1,4 +1,4 @@
-"""The R6B simulator: each statistic of the spec (shared/spec/recommender.md, "The simulator")
+"""The R6B simulator: each statistic of the design (docs/design/recommender.md §2)
 asserted on a generated day of 200k events; nCTR bounds from the true probabilities of the sidecar."""
 
 from __future__ import annotations

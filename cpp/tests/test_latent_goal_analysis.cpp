@@ -1,4 +1,4 @@
-// Tests of LatentGoalAnalysis and the constrained gradient search (spec lga_batch.md §1–3, §5).
+// Tests of LatentGoalAnalysis and the constrained gradient search (docs/design/lga_batch.md §1–3, §5).
 #include <gtest/gtest.h>
 
 #include <cstdio>

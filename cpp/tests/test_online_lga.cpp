@@ -1,5 +1,5 @@
 // OnlineLGA: the update with eps = 0 is a gradient step on e^2/2 (finite differences over every
-// parameter), the eps terms as the spec writes them, prediction identity, batching, save/load.
+// parameter), the eps terms as docs/design/reaching.md §4 writes them, prediction identity, batching, save/load.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -319,7 +319,7 @@ TEST(OnlineLGA, ReplayMemoDetectsReplacedCentres) {
   EXPECT_EQ(memo.filled(), 1);
 }
 
-// replay() is the spec's consolidation loop: the same updates in the same shuffled orders as a
+// replay() is the consolidation loop: the same updates in the same shuffled orders as a
 // hand-written loop of plain updates with the same random stream, bit for bit, and the mean e^2.
 TEST(OnlineLGA, ReplayIsTheShuffledLoopOfPlainUpdates) {
   OnlineLGA fast = trained(0.05), plain = fast;

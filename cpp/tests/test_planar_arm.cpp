@@ -104,7 +104,7 @@ TEST(PlanarArm, HandContact) {
   EXPECT_FALSE(arm.hand_contact(q, PlanarArm::Point(1 + reach + 1e-9, 0)));
   EXPECT_TRUE(arm.hand_contact(q, PlanarArm::Point(1, 0.15), 0.1, 0.05));
   EXPECT_FALSE(arm.hand_contact(q, PlanarArm::Point(1, 0.15), 0.1, 0.04));
-  // The spec's "hand inside the object": radius 0 for the hand.
+  // "Hand inside the object": radius 0 for the hand.
   EXPECT_TRUE(arm.hand_contact(q, PlanarArm::Point(1.09, 0), 0.1, 0.0));
 }
 

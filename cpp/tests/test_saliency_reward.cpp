@@ -195,9 +195,9 @@ TEST(SaliencyReward, BatchedRewardsAgreeAndValidate) {
   EXPECT_THROW(s.rewards(bad, O), std::invalid_argument);
 }
 
-// The spec's acceptance in miniature (the full 50 × 5000 version runs in pytest): the best of
+// The acceptance test in miniature (the full 50 × 5000 version runs in pytest): the best of
 // 1000 random postures has the hand inside the object for at least 8 of 10 objects (47 of 50 in
-// a Python run with 1000 postures; 50 of 50 with the spec's 5000), and
+// a Python run with 1000 postures; 50 of 50 with 5000), and
 // hand contact scores above arm-only contact above no contact.
 TEST(SaliencyReward, MaximumSitsAtTheHand) {
   SaliencyReward s;

@@ -135,7 +135,7 @@ class GoalBabbling:
         ...
 class GoalSpaceProblem:
     """
-    The n-dim problem of choosing X = v s^2 v^T (spec lga_batch.md §3):
+    The n-dim problem of choosing X = v s^2 v^T (docs/design/lga_batch.md §3):
     E(X) = N(A + D X^-1 D) + N(B + X), D = diag(d), N = squared Frobenius or Frobenius norm
     (offset_c/offset_a add the constant parts of the full Rc, Ra norms).
     """
@@ -1154,7 +1154,7 @@ class BilinearRewardModel:
         ...
 class RewardStatistics:
     """
-    Sufficient statistics of a reward regression (spec lga_batch.md §4): G = ZᵀZ, b = Zᵀr, Σr², N.
+    Sufficient statistics of a reward regression (docs/design/lga_batch.md §4): G = ZᵀZ, b = Zᵀr, Σr², N.
     
     design "quadratic": r = φᵀKφ, θ = upper triangle of K (z_ij = φiφj, ×2 off the diagonal; with one-hot
     actions only the Kaa diagonal). design "bilinear": r = ψcᵀBψa, θ = vec(B). Accumulate batches with

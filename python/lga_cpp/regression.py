@@ -1,4 +1,4 @@
-"""Reward regressions of batch LGA from sufficient statistics (paper Sec. III, spec lga_batch.md §4-5).
+"""Reward regressions of batch LGA from sufficient statistics (paper Sec. III, docs/design/lga_batch.md §4-5).
 
 ``QuadraticRewardRegressor`` fits r = φᵀKφ (φ = [ψc; ψa]) and ``BilinearRewardRegressor`` fits
 r = ψcᵀBψa. Both accumulate the sufficient statistics (G = ZᵀZ, b = Zᵀr, Σr², N) of the data in one pass

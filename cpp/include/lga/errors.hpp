@@ -1,4 +1,4 @@
-// Error conventions of the core (see docs/CONTRIBUTING.md):
+// Error conventions of the core (see CONTRIBUTING.md):
 //   std::invalid_argument  bad shapes, values, parameters      -> Python ValueError
 //   std::out_of_range      bad indices                         -> Python IndexError
 //   std::runtime_error     numerical breakdown, I/O            -> Python RuntimeError

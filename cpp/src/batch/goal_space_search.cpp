@@ -1,4 +1,4 @@
-// The constrained gradient search for v and s (paper Sec. III-C; spec lga_batch.md §3).
+// The constrained gradient search for v and s (paper Sec. III-C; docs/design/lga_batch.md §3).
 #include "lga/batch/goal_space_search.hpp"
 
 #include <Eigen/Cholesky>

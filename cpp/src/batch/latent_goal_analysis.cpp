@@ -1,4 +1,4 @@
-// Latent Goal Analysis: SVD decomposition of Kca and the choice of v, s (spec lga_batch.md §1–3).
+// Latent Goal Analysis: SVD decomposition of Kca and the choice of v, s (docs/design/lga_batch.md §1–3).
 #include "lga/batch/latent_goal_analysis.hpp"
 
 #include <Eigen/Eigenvalues>

@@ -1,4 +1,4 @@
-"""Crash-safe checkpoints of a reaching trial (issue 4 item 5).
+"""Crash-safe checkpoints of a reaching trial.
 
 A checkpoint file is
 

@@ -17,7 +17,7 @@ __all__ = ["ADDED_FIELDS", "ReachingConfig", "config_key", "make_params", "with_
 @dataclass
 class ReachingConfig:
     """Every parameter of the reaching experiment. Defaults: the paper's values (Sec. V) or, where
-    the paper leaves a choice open or contains a typo, the spec's (shared/spec/reaching.md).
+    the paper leaves a choice open or contains a typo, the design's (docs/design/reaching.md).
 
     The C++ loop takes the same names (``lga_cpp.ReachingParams``); ``samples`` and ``trials`` are
     the driver's. The paper ran 5 trials x 10**6 samples.
@@ -25,7 +25,7 @@ class ReachingConfig:
 
     samples: int = 1_000_000  # samples per trial (paper 10**6)
     trials: int = 5  # independent trials (paper 5)
-    # world: object on a continuous path in the upper half-annulus (spec)
+    # world: object on a continuous path in the upper half-annulus (docs/design/reaching.md §1)
     object_r_min: float = 0.4
     object_r_max: float = 0.9
     object_angle_min: float = 0.0
@@ -62,7 +62,7 @@ class ReachingConfig:
     consolidation: bool = True
     replay_size: int = 10_000
     replay_passes: int = 10
-    gb_replay_passes: int = 0  # consolidate g as well (spec's alternative; 0 = off, the paper's)
+    gb_replay_passes: int = 0  # consolidate g as well (0 = off, the paper's; docs/design/reaching.md §6)
 
     @property
     def n_epochs(self) -> int:

@@ -1,4 +1,4 @@
-"""Evaluation of the reaching experiment, every epoch (paper Sec. V "Results"; spec reaching.md
+"""Evaluation of the reaching experiment, every epoch (paper Sec. V "Results"; docs/design/reaching.md
 "Evaluation, every epoch").
 
 * Self-detection: the best linear fit L (with bias, least squares) from the internal outcome

@@ -1,4 +1,4 @@
-"""The perception of the reaching experiment (spec reaching.md): the planar arm, the 48×48 renderer
+"""The perception of the reaching experiment (docs/design/reaching.md): the planar arm, the 48×48 renderer
 and the visual-saliency reward, all in C++ (``lga_cpp._core``), plus the object sampler the
 acceptance tests and the normaliser measurement share.
 """
@@ -38,7 +38,7 @@ def sample_objects(
     angle_max: float = np.pi,
 ) -> np.ndarray:
     """n object positions uniform by area in the annulus sector r_min <= |o| <= r_max,
-    angle_min <= angle <= angle_max (default: the upper half-annulus of the spec). Returns (n, 2)."""
+    angle_min <= angle <= angle_max (default: the upper half-annulus). Returns (n, 2)."""
     if n < 0:
         raise ValueError(f"n must be >= 0, got {n}")
     if not (0.0 <= r_min < r_max) or not np.isfinite(r_max):

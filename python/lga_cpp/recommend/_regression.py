@@ -1,5 +1,5 @@
 """The one place where the news experiment calls the reward regressions and LGA of the core
-(branches `batch` and `lga`): statistics, exact/paper solves, gauges, the decomposition."""
+(the batch regressions and the decomposition): statistics, exact/paper solves, gauges, the decomposition."""
 
 from __future__ import annotations
 
@@ -61,7 +61,7 @@ def fit_quadratic(stats, solver: str = "exact", gauge: str = DEFAULT_GAUGE, ridg
 def regauge_quadratic(fitted, gauge: str):
     """A copy of a fitted QuadraticRewardRegressor in another gauge, without solving again: every
     gauge of the quadratic model is a re-parametrisation of one solution θ with identical
-    predictions (spec lga_batch.md §4). "ranking" is applied to the "minimum-norm" K; the way back
+    predictions (docs/design/lga_batch.md §4). "ranking" is applied to the "minimum-norm" K; the way back
     is not unique, so a "ranking" fit cannot be re-gauged to "minimum-norm" (ValueError)."""
     import copy
 

@@ -1,4 +1,4 @@
-"""Dask scale-out of the regression fits (spec lga_batch.md §4): the sufficient statistics of
+"""Dask scale-out of the regression fits (docs/design/lga_batch.md §4): the sufficient statistics of
 shards add up exactly, so workers accumulate the C++ statistics of their shard (a file, or a slice
 of an in-memory log), the statistics are merged in a binary tree on the cluster, and the client
 solves. Three ways to run:

@@ -1,4 +1,4 @@
-"""Offline evaluation of recommendation policies by replay (paper Sec. IV; spec recommender.md).
+"""Offline evaluation of recommendation policies by replay (paper Sec. IV; docs/design/recommender.md).
 
 Under uniform logging (a_t drawn uniformly from the pool A(t)) the replay estimator is unbiased.
 The figure of the paper is the click lift over the random policy,

@@ -6,7 +6,7 @@ an argmax). That is what makes serving cheap and what :func:`model_recommend` ev
 without forming an N×m score matrix.
 
 - ``lga``: quadratic regression K = [[Kcc, Kca], [Kcaᵀ, Kaa]] fitted once, then LGA with n
-  components; policy π(c) = argmax_a r̂_n(c, a). For one-hot actions (spec lga_batch.md §2, fact 2)
+  components; policy π(c) = argmax_a r̂_n(c, a). For one-hot actions (docs/design/lga_batch.md §2, fact 2)
   r̂_n = ψcᵀKccψc + 2ψcᵀHᵀM e_a − ‖M e_a‖² + Ra[a,a] = const + 2ψcᵀU'S'V'ᵀe_a + Kaa[a,a]:
   W = 2HᵀM, bias = diag(Ra) − ‖M e_a‖² (= diag Kaa; independent of v, s).
 - ``lga-no-cost``: drop the action cost ê_a = ψaᵀRaψa, i.e. π(c) = argmax −‖ĥ(c) − f̂(a)‖²
@@ -396,7 +396,7 @@ def pca_covariance_eigh(X, n_components: int, gram) -> tuple[np.ndarray, np.ndar
 
 
 def min_norm_solve(G: np.ndarray, b: np.ndarray, rtol: float = 1e-10, refinements: int = 4) -> np.ndarray:
-    """Minimum-norm least-squares θ from the statistics (G = ZᵀZ, b = Zᵀr), spec lga_batch.md §4:
+    """Minimum-norm least-squares θ from the statistics (G = ZᵀZ, b = Zᵀr), docs/design/lga_batch.md §4:
     ridge λ = rtol·trace(G) (≥ rtol·λ_max) by Cholesky, then iterated Tikhonov refinement
     θ ← θ + (G + λI)⁻¹(b − Gθ), which removes the ridge bias from every direction G sees and stays
     in its row space. Parameters with G_tt = 0 (invisible to the data) are 0."""

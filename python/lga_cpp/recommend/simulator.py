@@ -1,11 +1,11 @@
-"""A click-log simulator that writes the Yahoo! R6B format (spec: shared/spec/recommender.md).
+"""A click-log simulator that writes the Yahoo! R6B format (docs/design/recommender.md §2).
 
 ``simulate_r6b(path, n_events, seed)`` writes one simulated day (plain or gzip) and a sidecar JSON
 ``<path>.json`` (e.g. ``day1.txt.gz.json``) with the true parameters and the seed;
 ``SimulatorTruth.load(sidecar)`` gives back the click model so that the oracle policy and the best
 context-free policy can be scored. Everything is deterministic per seed.
 
-The model (symbols of the spec):
+The model (symbols of docs/design/recommender.md §2):
   users     62% logged in; a logged-in visitor draws a latent segment s (10 segments) and switches
             the common features on with segment-specific probabilities P[s, j] (weighted mean = the
             feature's marginal m_j in 12..60% of logged-in lines); 13 = 14 and 21 = 22 always;

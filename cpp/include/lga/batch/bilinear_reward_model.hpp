@@ -1,4 +1,4 @@
-// The bilinear reward model (baseline of paper Sec. IV, spec lga_batch.md §5): r(c, a) = ψcᵀBψa,
+// The bilinear reward model (baseline of paper Sec. IV, docs/design/lga_batch.md §5): r(c, a) = ψcᵀBψa,
 // B p'×m', fitted from RewardStatistics of design "bilinear" (z = vec(ψcψaᵀ)) by solver "exact"
 // (minimum-norm least squares) or "paper" (the same batch GD schedule as the quadratic model, the
 // whitened phase mapped back by ΔB = −η TcᵀTc Γ_B).

@@ -1,4 +1,4 @@
-// The constrained gradient search of LGA (paper Sec. III-C; spec lga_batch.md §3): choose the
+// The constrained gradient search of LGA (paper Sec. III-C; docs/design/lga_batch.md §3): choose the
 // latent-space factors v (orthonormal n×n) and s (positive diagonal) that minimise the size of the
 // cost matrices Rc⁽ⁿ⁾, Ra⁽ⁿ⁾.
 //

@@ -1,4 +1,4 @@
-// Latent Goal Analysis (paper Sec. III; spec lga_batch.md §1–3, §5): decompose a quadratic reward
+// Latent Goal Analysis (paper Sec. III; docs/design/lga_batch.md §1–3, §5): decompose a quadratic reward
 // r(c, a) = φᵀKφ, φ = [ψ_c; ψ_a], into goal detection and self detection,
 //   r̂ = −‖Hψ_c − Mψ_a‖² + ψ_cᵀRcψ_c + ψ_aᵀRaψ_a,
 // with the goal ĥ(c) = Hψ_c, the outcome f̂(a) = Mψ_a and the cost terms ê_c, ê_a.

@@ -1,4 +1,4 @@
-// The quadratic reward model of batch LGA (paper Sec. III, spec lga_batch.md §1, §4):
+// The quadratic reward model of batch LGA (paper Sec. III, docs/design/lga_batch.md §1, §4):
 //   r(c, a) = φᵀKφ = ψcᵀKccψc + 2ψcᵀKcaψa + ψaᵀKaaψa,   φ = [ψc; ψa],  K symmetric (d×d, d = p' + m'),
 // fitted from RewardStatistics (design "quadratic") by solver "exact" (minimum-norm least squares) or
 // "paper" (10000 epochs of batch GD, step 0.01, from 0; whitened contexts; 1000 epochs, step 0.0001).

@@ -1,4 +1,4 @@
-// Solvers of the reward regressions on sufficient statistics (spec lga_batch.md §4): the minimum-norm
+// Solvers of the reward regressions on sufficient statistics (docs/design/lga_batch.md §4): the minimum-norm
 // least-squares solve (solver="exact") and the paper's batch gradient descent (solver="paper").
 // Both act on (G, b, N) only: an epoch of gradient descent costs O(q²), never O(events).
 #pragma once

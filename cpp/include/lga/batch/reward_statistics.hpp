@@ -1,4 +1,4 @@
-// Sufficient statistics of the reward regressions of batch LGA (paper Sec. III, spec lga_batch.md §4-5).
+// Sufficient statistics of the reward regressions of batch LGA (paper Sec. III, docs/design/lga_batch.md §4-5).
 //
 // The reward model is linear in a parameter vector θ: r ≈ z·θ. Two designs:
 //  * Quadratic r = φᵀKφ, φ = [ψc; ψa]: θ = the upper triangle of K, z_ij = φiφj (i = j) or 2φiφj (i < j).

@@ -1,4 +1,4 @@
-// Goal babbling: the inverse model g: x^* -> a of the reaching experiment (spec reaching.md,
+// Goal babbling: the inverse model g: x^* -> a of the reaching experiment (docs/design/reaching.md §6,
 // "Goal babbling"; paper Sec. V, after Rolf, Steil & Gienger 2010).
 //
 //   inverse model    g: a LocalLinearMap latent -> action, eta = 0.02, starting as g = a_home
@@ -15,7 +15,7 @@
 //                    g <- g + eta w (a_t - g(x^_t)) at x^_t (skipped when w = 0, so no model is inserted).
 //
 // Radius. The paper's "local model distance 0.15" is in latent units whose scale the method does
-// not fix; in the spec's prototype the latent space came out at ~0.4 x world units, so 0.15 latent
+// not fix; in a prototype of the loop the latent space came out at ~0.4 x world units, so 0.15 latent
 // ~ 0.37 world was far too coarse (1-3 models for 50 epochs) and 0.06 latent (~0.15 world) improved
 // every metric. Default radius = 0.06 (kDefaultRadius); the paper's value is kPaperRadius = 0.15.
 //

@@ -1,5 +1,5 @@
 // Local linear map (LLM), the function approximator of all five online learners of the reaching
-// experiment (spec reaching.md, "Local linear map"; paper Sec. V).
+// experiment (docs/design/reaching.md §5; paper Sec. V).
 //
 //   local model k:   centre c_k (fixed), offset o_k, matrix M_k (output_dim x input_dim)
 //   kernel:          b_k(x) = exp(-||x - c_k||^2 / r^2)

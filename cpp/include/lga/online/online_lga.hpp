@@ -1,4 +1,4 @@
-// Online Latent Goal Analysis (paper Sec. V "Online learning algorithm"; spec reaching.md, "Online LGA").
+// Online Latent Goal Analysis (paper Sec. V "Online learning algorithm"; docs/design/reaching.md §4).
 //
 //   reward model     r^(c, a) = -||h^(c) - f^(a)||^2 + e^_c(c) + e^_a(a) + k
 //                    h^: context -> latent (goal detection, x^* = h^(c)), f^: action -> latent
@@ -14,8 +14,8 @@
 //
 // All four functions are LocalLinearMaps (radii 2.0, 0.25, 0.5, 0.5 by default). h^ and f^ start
 // with small random parameters N(0, init_sd^2) (symmetry breaking: with h^ = f^ = 0 the gradient
-// vanishes); e^_c, e^_a and k start at 0. Insertion (spec) happens in update(), before the step, at
-// c_t in h^ and e^_c and at a_t in f^ and e^_a; it leaves r^ unchanged.
+// vanishes); e^_c, e^_a and k start at 0. Insertion (docs/design/reaching.md §5) happens in update(), before the step,
+// at c_t in h^ and e^_c and at a_t in f^ and e^_a; it leaves r^ unchanged.
 //
 // Cost: one update = four gathers + four LLM steps; a replayed update (replay(), ReplayMemo) skips
 // the gathers from its second visit on; see bench/bench_online_lga.py.

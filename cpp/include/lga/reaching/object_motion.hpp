@@ -1,5 +1,5 @@
 // The moving object of the reaching experiment (paper Sec. V "Procedure": "a continuous movement of
-// the object in the visual scene"; spec reaching.md "World, arm, object").
+// the object in the visual scene"; docs/design/reaching.md §1).
 //
 // The object o_t moves on straight segments at constant speed (default 0.02 world units per step)
 // between random targets. Targets are drawn uniformly by area in the annulus sector

@@ -1,6 +1,5 @@
-// The planar 3-joint arm of the reaching experiment (paper Sec. V; spec reaching.md "World, arm,
-// object"): forward kinematics, joint limits and clipping, segment geometry and the contact tests
-// of the evaluation.
+// The planar 3-joint arm of the reaching experiment (paper Sec. V; docs/design/reaching.md §1): forward kinematics,
+// joint limits and clipping, segment geometry and the contact tests of the evaluation.
 //
 // Shoulder at the world origin, y up. Segment k (k = 1, 2, 3) has the absolute angle
 // θ_k = q1 + ... + qk, so the hand is x = Σ_k l_k (cos θ_k, sin θ_k). With the default lengths 1/3

@@ -1,4 +1,4 @@
-// The reaching experiment of the paper (Sec. V, Fig. 5; spec reaching.md): the complete per-sample
+// The reaching experiment of the paper (Sec. V, Fig. 5; docs/design/reaching.md): the complete per-sample
 // closed loop in C++, run one epoch at a time.
 //
 // Per sample t (all in run_epoch):
@@ -17,12 +17,12 @@
 // After every epoch (epoch_samples samples), consolidation: the last min(stored, replay_size)
 // samples are replayed replay_passes times, each pass in a fresh random order (own RandomStream
 // "replay"), through the LGA update only (not goal babbling). Optionally (gb_replay_passes > 0, off
-// by default: the spec's prototype found it destabilises f̂) g is consolidated as well: every stored
+// by default: a prototype of the loop found it destabilises f̂) g is consolidated as well: every stored
 // sample with its stored predecessor becomes a goal-babbling pair (f̂(a_t), f̂(a_{t−1}), ĥ(c_t),
 // ĥ(c_{t−1}), a_t, a_{t−1}) recomputed with the consolidated learners, replayed gb_replay_passes
 // times in random order through GoalBabbling::replay (same weights and clip as online).
 //
-// Every value of the spec is a named field of ReachingParams with the paper's (or the spec's)
+// Every value of docs/design/reaching.md is a named field of ReachingParams with the paper's (or the design's)
 // default. The RNG streams (object, noise dims, babbling noise, replay, h^/f^ initialisation) are
 // seeded from one seed by a fixed derivation, so an experiment is a function of (params, seed);
 // save() captures the complete state (learners, streams, replay buffer, noise process, counters),

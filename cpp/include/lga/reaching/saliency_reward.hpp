@@ -1,4 +1,4 @@
-// The visual-saliency reward of the reaching experiment (paper Sec. V; spec reaching.md "Saliency
+// The visual-saliency reward of the reaching experiment (paper Sec. V; docs/design/reaching.md §3 "Saliency
 // reward"): a centre-surround saliency over a Gaussian pyramid of the camera image, smoothed by a
 // wide Gaussian "visual field", whose maximum is the reward.
 //
@@ -29,8 +29,8 @@
 namespace lga {
 
 // C: the default normaliser of the reward, measured once for SceneRenderer's default geometry (see
-// docs/saliency.md and bench/measure_saliency_normaliser.py for the procedure and the number).
-// Measured with bench/measure_saliency_normaliser.py --objects 400 --postures 2000 --seed 0: the 99th
+// docs/saliency.md and studies/saliency_normaliser.py for the procedure and the number).
+// Measured with studies/saliency_normaliser.py --objects 400 --postures 2000 --seed 0: the 99th
 // percentile of max Ŝ over the 33,067 of 800,000 random scenes with hand contact was 0.6440
 // (median 0.588); the largest reward over all 800,000 scenes is then 1.049.
 inline constexpr double kSaliencyNormaliser = 0.644;

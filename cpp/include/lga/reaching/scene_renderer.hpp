@@ -1,4 +1,4 @@
-// The camera image of the reaching experiment (spec reaching.md "Rendering"): a 48×48 float image of
+// The camera image of the reaching experiment (docs/design/reaching.md §2): a 48×48 float image of
 // the planar arm and the object, background 0.
 //
 //   world → pixel: col = c0 + s·x, row = c0 − s·y   (c0 = size/2 = 24, s = 24 px per world unit)

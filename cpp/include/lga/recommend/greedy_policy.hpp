@@ -1,4 +1,4 @@
-// The greedy recommendation policy of the news experiment (paper Sec. IV; spec lga_batch.md §5):
+// The greedy recommendation policy of the news experiment (paper Sec. IV; docs/design/lga_batch.md §5):
 //   π(c_t) = argmax_{a ∈ A(t)} score(c_t, a),
 // batched over visits. A(t) (the pool of visit t) is row t of a CSR matrix of article indices
 // (indptr of length N+1, indices into the columns of the score matrix). Ties go to the lowest
