@@ -9,6 +9,7 @@ set(LGA_BIND_SOURCES
   # batch
   bind_reward_statistics.cpp
   bind_reward_models.cpp
+  bind_reward_solver.cpp
   bind_goal_space_search.cpp
   bind_latent_goal_analysis.cpp
   # online

@@ -17,6 +17,7 @@ void bind_r6b_writer(py::module_& m);
 void bind_reaching_experiment(py::module_& m);
 void bind_greedy_policy(py::module_& m);
 void bind_reward_models(py::module_& m);
+void bind_reward_solver(py::module_& m);
 void bind_reward_statistics(py::module_& m);
 void bind_saliency_reward(py::module_& m);
 void bind_scene_renderer(py::module_& m);
@@ -39,6 +40,7 @@ PYBIND11_MODULE(_core, m) {
   bind_reaching_experiment(m);
   bind_greedy_policy(m);
   bind_reward_models(m);
+  bind_reward_solver(m);
   bind_reward_statistics(m);
   bind_saliency_reward(m);
   bind_scene_renderer(m);

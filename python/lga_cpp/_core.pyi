@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_matches', 'solve_goal_space_lbfgs', 'solve_goal_space_paper']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_matches', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -1378,6 +1378,11 @@ class SceneRenderer:
     @property
     def size(self) -> int:
         ...
+def numerical_rank(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> int:
+    """
+    number of singular values of A above rtol·σ₁ (0 for a zero or empty A): the rank check of
+    LatentGoalAnalysis on Kca (n_components may not exceed it)
+    """
 def recommend_from_scores(scores: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int64]:
     """
     Greedy policy π(c_t) = argmax over the pool A(t) of scores[t, a], for every visit t.
@@ -1422,6 +1427,13 @@ def solve_goal_space_lbfgs(problem: GoalSpaceProblem, gradient_tol: typing.Suppo
 def solve_goal_space_paper(problem: GoalSpaceProblem, step: typing.SupportsFloat | typing.SupportsIndex = 0.001, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-12, max_iter: typing.SupportsInt | typing.SupportsIndex = 1000000) -> dict:
     """
     The paper's solver: v = s = I, fixed step on (v, s), polar re-orthonormalisation of v; divergence is reported in the dict (diverged, message), never as NaNs
+    """
+def solve_min_norm(G: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    θ minimising ½θᵀGθ − bᵀθ + (ridge/2)‖θ‖² for symmetric PSD G (e.g. G = ZᵀZ, b = Zᵀr): with ridge
+    below 1e-8·λmax(G) the minimum-norm least-squares solution (docs/design/lga_batch.md §4), the solve of
+    solver='exact'. Parameters with G_tt = 0 are 0. ValueError for bad shapes or non-finite input,
+    RuntimeError if the factorisation breaks down.
     """
 HAND_RADIUS: float = 0.10416666666666667
 OBJECT_RADIUS: float = 0.1

@@ -12,6 +12,7 @@
 #include <omp.h>
 #endif
 
+#include "lga/batch/reward_solver.hpp"
 #include "lga/errors.hpp"
 
 namespace lga {
@@ -111,9 +112,7 @@ void LatentGoalAnalysis::fit_impl(const Eigen::Ref<const Matrix>& K, Index n_con
     Vfull = svd.matrixV();
   }
   const double s1 = kmin > 0 ? sigma_(0) : 0.0;
-  rank_ = 0;
-  for (Index i = 0; i < kmin; ++i)
-    if (s1 > 0 && sigma_(i) > 1e-10 * s1) ++rank_;  // numerical rank: σ_i > 1e-10·σ₁
+  rank_ = rank_of_singular_values(sigma_, 1e-10);  // numerical rank: σ_i > 1e-10·σ₁
   require(n <= rank_, "n_components = ", n, " exceeds the numerical rank of Kca (", rank_,
           " singular values above 1e-10 * sigma_1 = ", 1e-10 * s1, ")");
   U_ = Ufull.leftCols(n);          // U'

@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -134,33 +135,26 @@ struct BlockFactor {
 
 }  // namespace
 
-MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge) {
+MinNormSolution solve_min_norm(const Matrix& G, const Vector& b, double ridge,
+                               const std::vector<std::vector<Index>>& blocks) {
+  require(G.rows() == G.cols(), "G must be square, got ", G.rows(), "x", G.cols());
+  require(b.size() == G.rows(), "b must have one entry per row of G (", G.rows(), "), got ", b.size());
   require(std::isfinite(ridge) && ridge >= 0.0, "ridge must be a finite number >= 0, got ", ridge);
-  require(stats.n_events() > 0, "cannot fit: the statistics are empty (no events accumulated)");
-  const Matrix& G = stats.gram();
-  const Vector& b = stats.moment();
-  const Index q = stats.n_parameters(), p = stats.n_context_features(), m = stats.n_action_features();
-  const double N = static_cast<double>(stats.n_events());
+  const Index q = G.rows();
   auto active = [&](Index t) { return G(t, t) > 0.0; };
 
   BlockFactor f;
-  if (stats.one_hot_actions()) {
-    // With ψa = e_a, parameters of different actions never appear in the same event: G is block-diagonal
-    // across actions on them (Kca column a and Kaa[a,a]; bilinear: B column a).
-    f.blocks.resize(m);
-    for (Index a = 0; a < m; ++a) {
-      for (Index i = 0; i < p; ++i)
-        if (active(stats.ca_index(i, a))) f.blocks[a].push_back(stats.ca_index(i, a));
-      if (stats.design() == RewardDesign::Quadratic && active(stats.aa_index(a, a)))
-        f.blocks[a].push_back(stats.aa_index(a, a));
+  std::vector<char> in_block(static_cast<std::size_t>(q), 0);
+  f.blocks.resize(blocks.size());
+  for (std::size_t a = 0; a < blocks.size(); ++a)
+    for (Index t : blocks[a]) {
+      require(t >= 0 && t < q, "blocks must hold parameter indices in [0, ", q, "), got ", t);
+      require(!in_block[static_cast<std::size_t>(t)], "blocks must be disjoint: parameter ", t, " is in two");
+      in_block[static_cast<std::size_t>(t)] = 1;
+      if (active(t)) f.blocks[a].push_back(t);
     }
-    if (stats.design() == RewardDesign::Quadratic)
-      for (Index t = 0; t < stats.ca_offset(); ++t)
-        if (active(t)) f.rest.push_back(t);
-  } else {
-    for (Index t = 0; t < q; ++t)
-      if (active(t)) f.rest.push_back(t);
-  }
+  for (Index t = 0; t < q; ++t)
+    if (!in_block[static_cast<std::size_t>(t)] && active(t)) f.rest.push_back(t);
   MinNormSolution out;
   out.n_active = static_cast<Index>(f.rest.size());
   for (const auto& B : f.blocks) out.n_active += static_cast<Index>(B.size());
@@ -169,8 +163,8 @@ MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge) {
     return out;
   }
   const double floor = 1e-8 * estimate_lambda_max(G, 8);
-  double lam = std::max(ridge * N, floor);
-  const bool min_norm = ridge * N < floor;
+  double lam = std::max(ridge, floor);
+  const bool min_norm = ridge < floor;
   bool ok = false;
   for (int attempt = 0; attempt < 4 && !ok; ++attempt) {
     ok = f.factorise(G, lam);
@@ -195,6 +189,43 @@ MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge) {
   if (!out.theta.allFinite())
     throw std::runtime_error("solver='exact': the solution is not finite (numerical breakdown)");
   return out;
+}
+
+MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge) {
+  require(std::isfinite(ridge) && ridge >= 0.0, "ridge must be a finite number >= 0, got ", ridge);
+  require(stats.n_events() > 0, "cannot fit: the statistics are empty (no events accumulated)");
+  const Index p = stats.n_context_features(), m = stats.n_action_features();
+  const double N = static_cast<double>(stats.n_events());
+  std::vector<std::vector<Index>> blocks;
+  if (stats.one_hot_actions()) {
+    // With ψa = e_a, parameters of different actions never appear in the same event: G is block-diagonal
+    // across actions on them (Kca column a and Kaa[a,a]; bilinear: B column a). The rest (Kcc) is dense.
+    blocks.resize(m);
+    for (Index a = 0; a < m; ++a) {
+      for (Index i = 0; i < p; ++i) blocks[a].push_back(stats.ca_index(i, a));
+      if (stats.design() == RewardDesign::Quadratic) blocks[a].push_back(stats.aa_index(a, a));
+    }
+  }
+  return solve_min_norm(stats.gram(), stats.moment(), ridge * N, blocks);
+}
+
+Index rank_of_singular_values(const Vector& sigma, double rtol) {
+  require(std::isfinite(rtol) && rtol >= 0.0, "rtol must be a finite number >= 0, got ", rtol);
+  const double s1 = sigma.size() > 0 ? sigma(0) : 0.0;
+  Index rank = 0;
+  for (Index i = 0; i < sigma.size(); ++i)
+    if (s1 > 0 && sigma(i) > rtol * s1) ++rank;  // numerical rank: σ_i > rtol·σ₁
+  return rank;
+}
+
+Index numerical_rank(const Matrix& A, double rtol) {
+  require(std::isfinite(rtol) && rtol >= 0.0, "rtol must be a finite number >= 0, got ", rtol);
+  if (std::min(A.rows(), A.cols()) == 0) return 0;
+  require_finite(A, "A");
+  // The SVD LatentGoalAnalysis computes of Kca (thin U and V too: the same singular values).
+  Eigen::BDCSVD<Matrix> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  require(svd.info() == Eigen::Success, "the SVD of A failed");
+  return rank_of_singular_values(svd.singularValues(), rtol);
 }
 
 Vector gradient_descent(const RewardStatistics& stats, Vector theta, double step, long epochs, double ridge,

@@ -32,6 +32,19 @@ struct MinNormSolution {
 // on the Kcc block is factorised densely. std::runtime_error if a factorisation breaks down.
 MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge);
 
+// The same solve on dense statistics: minimises ½θᵀGθ − bᵀθ + (ridge/2)‖θ‖² for a symmetric PSD G (the
+// statistics path passes G = ZᵀZ, b = Zᵀr and ridge·N). ridge below the floor 1e-8·λmax(G): the
+// minimum-norm solution. blocks (optional): groups of parameter indices with G[I_a, I_b] = 0 for a ≠ b,
+// eliminated first; the other active parameters form the Schur complement, factorised densely.
+// std::invalid_argument for mismatched shapes, a bad ridge or an index out of range.
+MinNormSolution solve_min_norm(const Matrix& G, const Vector& b, double ridge,
+                               const std::vector<std::vector<Index>>& blocks = {});
+
+// Numerical rank: the number of singular values σ_i > rtol·σ₁ (0 if σ₁ = 0), the rank check of
+// LatentGoalAnalysis on Kca. rank_of_singular_values takes σ in decreasing order.
+Index rank_of_singular_values(const Vector& sigma, double rtol = 1e-10);
+Index numerical_rank(const Matrix& A, double rtol = 1e-10);
+
 // Batch gradient descent θ ← θ − η·P(∇θ), ∇θ = (Gθ − b)/N + ridge·θ, for `epochs` epochs. P maps the
 // gradient to the update direction (identity if empty). Divergence (a non-finite or growing loss)
 // throws std::runtime_error naming the step and the stability bound 2/λmax(G/N). losses (if given)
