@@ -295,6 +295,16 @@ def test_sklearn_contract_and_pickle(rng):
     np.testing.assert_allclose(est2.H_, est.H_, rtol=1e-12)
 
 
+def test_n_features_in_is_the_number_of_context_features(rng):
+    p, m = 6, 4
+    est = LatentGoalAnalysis(n_components=2)
+    assert not hasattr(est, "n_features_in_")
+    est.fit(random_K(rng, p, m), p)
+    assert est.n_features_in_ == est.n_context_features_ == p
+    assert est.goals(sp.csr_matrix(rng.standard_normal((3, p)))).shape == (3, 2)
+    assert pickle.loads(pickle.dumps(est)).n_features_in_ == p
+
+
 # ----------------------------------------------------------------------------- errors
 def test_bad_inputs_raise_named_errors(rng):
     p, m = 5, 4

@@ -157,12 +157,13 @@ def test_second_gauge_is_a_regauge_of_one_solve(data):
     stats = reg.statistics("quadratic", log.contexts[:, cols], log.displayed, log.clicks, log.n_articles)
     mn = reg.fit_quadratic(stats, gauge="minimum-norm")
     direct = reg.fit_quadratic(stats, gauge="ranking")
-    re = reg.regauge_quadratic(mn, "ranking")
+    re = mn.with_gauge("ranking")
     assert re.gauge_ == "ranking" and mn.gauge_ == "minimum-norm"  # the source is not modified
     np.testing.assert_allclose(re.K_, direct.K_, rtol=0, atol=1e-12 * np.abs(direct.K_).max())
-    assert reg.regauge_quadratic(mn, "minimum-norm") is mn
+    same = mn.with_gauge("minimum-norm")  # the same gauge: K unchanged (an equal new estimator)
+    assert same is not mn and same.gauge_ == "minimum-norm" and np.array_equal(same.K_, mn.K_)
     with pytest.raises(ValueError, match="cannot re-gauge a 'ranking' fit"):
-        reg.regauge_quadratic(direct, "minimum-norm")
+        direct.with_gauge("minimum-norm")
     # RecommenderMethods with both gauges: one solve, both policies as with one gauge each
     both = RecommenderMethods(n_components=2, methods=("lga",), gauges=("ranking", "minimum-norm")).fit(log)
     for g in ("ranking", "minimum-norm"):
@@ -192,3 +193,35 @@ def test_pca_from_the_statistics_gram_is_sklearns_pca_bit_for_bit(data):
     for key, pol in alone.policies_.items():
         np.testing.assert_array_equal(pol.W_, with_stats.policies_[key].W_)
         np.testing.assert_array_equal(pol.bias_, with_stats.policies_[key].bias_)
+
+
+def test_statistics_and_active_columns_computed_once_give_the_fit_on_the_log(data):
+    from lga_cpp.recommend.distributed import methods_statistics
+    from lga_cpp.recommend.methods import statistics_kinds
+
+    log, _ = data
+    methods = ("lga", "blr-svd")
+    assert statistics_kinds(methods) == ("quadratic", "bilinear") and statistics_kinds(("pca-qr",)) == ()
+    columns, stats = methods_statistics(log, methods, n_shards=3)
+    np.testing.assert_array_equal(columns, active_columns(log.contexts))
+    assert set(stats) == {"quadratic", "bilinear"}
+    given = RecommenderMethods(n_components=2, methods=methods, gauges=("ranking",))
+    given.fit(log, statistics=stats, active_columns=columns)
+    alone = RecommenderMethods(n_components=2, methods=methods, gauges=("ranking",)).fit(log)
+    assert given.statistics_ is stats
+    np.testing.assert_array_equal(given.active_columns_, alone.active_columns_)
+    assert given.policies_.keys() == alone.policies_.keys() and given.ranks_ == alone.ranks_
+    for key, pol in alone.policies_.items():
+        np.testing.assert_array_equal(_choices(given.policies_[key], log), _choices(pol, log))
+    assert given.n_features_in_ == alone.n_features_in_ == log.n_features
+    from sklearn.utils import get_tags
+
+    assert get_tags(given).input_tags.sparse is True  # the contexts of a ClickLog are CSR
+    assert methods_statistics(log, ("pca-qr",))[1] is None
+    model = RecommenderMethods(n_components=1, methods=("lga",))
+    with pytest.raises(ValueError, match=r"active_columns must be sorted distinct column indices in \[0, 10\)"):
+        model.fit(log, active_columns=[0, 3, 2])
+    with pytest.raises(ValueError, match="active_columns must include the constant feature 0"):
+        model.fit(log, active_columns=[1, 2])
+    with pytest.raises(ValueError, match="quadratic statistics have 10 context features"):
+        model.fit(log, statistics={"quadratic": stats["quadratic"]}, active_columns=columns[:-1])

@@ -468,3 +468,101 @@ def test_bilinear_part_of_quadratic_statistics(rng, values):
     np.testing.assert_array_equal(part.context_gram, direct.context_gram)
     with pytest.raises(ValueError, match="bilinear_part needs quadratic statistics"):
         direct.bilinear_part()
+
+
+# ---- re-gauging, the dense solve, scikit-learn conventions --------------------------------------------
+def test_with_gauge_is_a_fresh_ranking_fit_and_leaves_the_original(rng):
+    X, A, r = click_log(rng)
+    mn = QuadraticRewardRegressor().fit(X, A, r)
+    K_before = np.array(mn.K_)
+    rk = mn.with_gauge("ranking")
+    fresh = QuadraticRewardRegressor(gauge="ranking").fit(X, A, r)
+    assert rk is not mn and rk.gauge == rk.gauge_ == "ranking"
+    np.testing.assert_allclose(rk.K_, fresh.K_, rtol=0, atol=1e-12 * np.abs(fresh.K_).max())
+    np.testing.assert_array_equal(rk.Kca_, rk.K_[:6, 6:])
+    np.testing.assert_allclose(rk.predict(X, A), mn.predict(X, A), rtol=0, atol=1e-9)
+    assert rk.statistics_ is mn.statistics_ and rk.train_rmse_ == mn.train_rmse_
+    # the original is unchanged
+    assert mn.gauge == mn.gauge_ == "minimum-norm"
+    np.testing.assert_array_equal(mn.K_, K_before)
+    with pytest.raises(ValueError, match="cannot re-gauge a 'ranking' fit to 'minimum-norm'"):
+        fresh.with_gauge("minimum-norm")
+    with pytest.raises(ValueError, match="gauge must be 'minimum-norm' or 'ranking', got 'centred'"):
+        mn.with_gauge("centred")
+    with pytest.raises(NotFittedError):
+        QuadraticRewardRegressor().with_gauge("ranking")
+    no_constant = QuadraticRewardRegressor().fit(X[:, 1:], A, r)
+    with pytest.raises(ValueError, match="needs a constant context feature"):
+        no_constant.with_gauge("ranking")
+
+
+def test_dense_min_norm_solve_equals_the_statistics_solve(rng):
+    X, A, r = click_log(rng)
+    reg = QuadraticRewardRegressor().fit(X, A, r)
+    s = reg.statistics_
+    G, b = np.asarray(s.gram), np.asarray(s.moment)
+    theta = _core.solve_min_norm(G, b)  # dense: no block elimination of the actions
+    ref = K_to_theta(reg.K_, 6, 4)
+    # (G + λI with λ = 1e-8·λmax has condition ~1e8: the two factorisations agree to ~1e-8)
+    np.testing.assert_allclose(theta, ref, rtol=0, atol=1e-7 * np.abs(ref).max())
+    lstsq = np.linalg.lstsq(design(X, A, 4), r, rcond=None)[0]
+    np.testing.assert_allclose(theta, lstsq, rtol=0, atol=1e-7 * np.abs(lstsq).max())
+    # a ridge in units of G (the statistics path passes ridge·N)
+    ridge = QuadraticRewardRegressor(ridge=0.1).fit(X, A, r)
+    np.testing.assert_allclose(
+        _core.solve_min_norm(G, b, 0.1 * len(r)), K_to_theta(ridge.K_, 6, 4), rtol=1e-9, atol=1e-12
+    )
+    # parameters invisible to the data (G_tt = 0) are 0
+    G0, b0 = np.zeros((3, 3)), np.zeros(3)
+    G0[0, 0], b0[0] = 2.0, 4.0
+    np.testing.assert_allclose(_core.solve_min_norm(G0, b0), [2.0, 0.0, 0.0], rtol=1e-7)
+
+
+def test_dense_min_norm_solve_names_bad_arguments():
+    G, b = np.eye(3), np.ones(3)
+    with pytest.raises(ValueError, match="G must be a 2-D array"):
+        _core.solve_min_norm(np.ones(3), b)
+    with pytest.raises(ValueError, match="G must be square, got 3x2"):
+        _core.solve_min_norm(np.ones((3, 2)), b)
+    with pytest.raises(ValueError, match=r"b must have one entry per row of G \(3\), got 2"):
+        _core.solve_min_norm(G, np.ones(2))
+    with pytest.raises(ValueError, match="ridge must be a finite number >= 0, got -1"):
+        _core.solve_min_norm(G, b, -1.0)
+    with pytest.raises(ValueError, match="G contains a non-finite value"):
+        _core.solve_min_norm(np.diag([1.0, np.nan, 1.0]), b)
+    with pytest.raises(ValueError, match="b contains a non-finite value"):
+        _core.solve_min_norm(G, np.array([1.0, np.inf, 0.0]))
+    with pytest.raises(ValueError, match="G must be symmetric"):
+        _core.solve_min_norm(np.triu(np.ones((3, 3))) + np.eye(3), b)
+
+
+def test_numerical_rank_is_the_rank_latent_goal_analysis_checks(rng):
+    from lga_cpp import LatentGoalAnalysis, numerical_rank
+
+    X, A, r = click_log(rng)
+    K = QuadraticRewardRegressor(gauge="ranking").fit(X, A, r).K_
+    lga = LatentGoalAnalysis(n_components=0).fit(K, 6)
+    assert numerical_rank(K[:6, 6:]) == lga.rank_ == 3  # ranking gauge: Kca's rows centred over 4 actions
+    low = rng.normal(size=(8, 2)) @ rng.normal(size=(2, 5))
+    assert numerical_rank(low) == 2 == np.linalg.matrix_rank(low)
+    assert numerical_rank(np.zeros((3, 4))) == 0 and numerical_rank(np.zeros((0, 4))) == 0
+    assert numerical_rank(np.diag([1.0, 1e-11])) == 1 and numerical_rank(np.diag([1.0, 1e-11]), rtol=1e-12) == 2
+    with pytest.raises(ValueError, match="A must be a 2-D array"):
+        numerical_rank(np.ones(3))
+    with pytest.raises(ValueError, match="rtol must be a finite number >= 0, got -1"):
+        numerical_rank(np.eye(2), rtol=-1.0)
+    with pytest.raises(ValueError, match="A contains a non-finite value"):
+        numerical_rank(np.array([[1.0, np.nan]]))
+
+
+@pytest.mark.parametrize("cls", [QuadraticRewardRegressor, BilinearRewardRegressor])
+def test_n_features_in_and_sparse_input_tag(rng, cls):
+    from sklearn.utils import get_tags
+
+    X, A, r = click_log(rng)
+    dense = cls().fit(X, A, r)
+    sparse = cls().fit(sp.csr_matrix(X), A, r)
+    assert dense.n_features_in_ == sparse.n_features_in_ == X.shape[1] == dense.n_context_features_
+    np.testing.assert_allclose(sparse.predict(sp.csr_matrix(X), A), dense.predict(X, A), rtol=1e-12, atol=1e-12)
+    assert not hasattr(cls(), "n_features_in_")
+    assert get_tags(cls()).input_tags.sparse is True

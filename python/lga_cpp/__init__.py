@@ -15,7 +15,13 @@ from .reaching.perception import PlanarArm, SaliencyReward, SceneRenderer, sampl
 from .recommend import ClickLog, RecommenderMethods, model_recommend, model_recommend_many, nctr
 from .recommend.r6b import R6BBatch, R6BReader, n_features, read_r6b
 from .recommend.simulator import SimulatorConfig, SimulatorTruth, simulate_r6b
-from .regression import BilinearRewardRegressor, QuadraticRewardRegressor, RewardStatistics
+from .regression import (
+    BilinearRewardRegressor,
+    QuadraticRewardRegressor,
+    RewardStatistics,
+    numerical_rank,
+    solve_min_norm,
+)
 
 __version__ = _core.__version__
 

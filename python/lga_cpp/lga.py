@@ -177,6 +177,7 @@ class LatentGoalAnalysis(BaseEstimator):
         self.Kca_ = c.Kca
         self.Kaa_ = c.Kaa
         self.n_context_features_ = c.n_context_features
+        self.n_features_in_ = c.n_context_features  # the columns of ψc that goals/predict take
         self.n_action_features_ = c.n_action_features
         self.singular_values_ = c.singular_values
         self.U_ = c.U

@@ -14,14 +14,22 @@ of click logs) with one-hot actions takes the fast path. Actions: integer indice
 from __future__ import annotations
 
 import numpy as np
-from sklearn.base import BaseEstimator
+from sklearn.base import BaseEstimator, clone
 
 from . import _core
 from .exceptions import NotFittedError
 
 RewardStatistics = _core.RewardStatistics
+solve_min_norm = _core.solve_min_norm  # the solve of solver="exact" on dense (G, b)
+numerical_rank = _core.numerical_rank  # σ_i > rtol·σ₁: LatentGoalAnalysis's check on Kca
 
-__all__ = ["BilinearRewardRegressor", "QuadraticRewardRegressor", "RewardStatistics"]
+__all__ = [
+    "BilinearRewardRegressor",
+    "QuadraticRewardRegressor",
+    "RewardStatistics",
+    "numerical_rank",
+    "solve_min_norm",
+]
 
 
 def _as_contexts(contexts):
@@ -83,7 +91,20 @@ def _as_rewards(rewards):
     return r
 
 
-class _RewardRegressor(BaseEstimator):
+class SparseInputEstimator(BaseEstimator):
+    """A scikit-learn estimator whose data (the contexts) may be a scipy.sparse CSR matrix, as its
+    input tags say."""
+
+    def __sklearn_tags__(self):  # scikit-learn >= 1.6
+        tags = super().__sklearn_tags__()
+        tags.input_tags.sparse = True
+        return tags
+
+    def _more_tags(self):  # scikit-learn < 1.6
+        return {"X_types": ["2darray", "sparse"]}
+
+
+class _RewardRegressor(SparseInputEstimator):
     _design = ""
     _model_class = None
 
@@ -140,6 +161,7 @@ class _RewardRegressor(BaseEstimator):
         self.statistics_ = statistics
         self._set_attributes(model)
         self.n_context_features_ = model.n_context_features
+        self.n_features_in_ = model.n_context_features  # the columns of the contexts (ψc)
         self.n_action_features_ = model.n_action_features
         self.n_actions_ = model.n_action_features if model.one_hot_actions else None
         self.one_hot_actions_ = model.one_hot_actions
@@ -197,9 +219,10 @@ class QuadraticRewardRegressor(_RewardRegressor):
 
     Attributes
     ----------
-    K_, Kcc_, Kca_, Kaa_, n_context_features_, n_actions_ (None for dense actions), n_action_features_,
-    gauge_, solver_, statistics_, train_rmse_, constant_feature_, loss_history_ (solver="paper"),
-    whitening_ (solver="paper": T with ψc' = Tψc).
+    K_, Kcc_, Kca_, Kaa_, n_context_features_ (= n_features_in_), n_actions_ (None for dense actions),
+    n_action_features_, gauge_, solver_, statistics_, train_rmse_, constant_feature_, loss_history_
+    (solver="paper"), whitening_ (solver="paper": T with ψc' = Tψc). ``with_gauge(g)``: the same fit in
+    another gauge.
     """
 
     _design = "quadratic"
@@ -244,14 +267,47 @@ class QuadraticRewardRegressor(_RewardRegressor):
             self.K_, self.n_context_features_, self.one_hot_actions_, self.solver_, self.gauge_
         )
 
+    def with_gauge(self, gauge):
+        """A new fitted estimator in ``gauge``, without solving again: the same statistics and solution θ,
+        K re-parametrised (every gauge has the same predictions, docs/design/lga_batch.md §4).
+
+        "minimum-norm" → "ranking" applies the ranking gauge to K; the way back is not unique, so a
+        "ranking" fit cannot be re-gauged to "minimum-norm" (ValueError). The same gauge gives an equal
+        copy. This estimator is not modified; the new one shares its ``statistics_`` (a later
+        ``partial_fit`` of either adds to both).
+        """
+        self._check_fitted("with_gauge")
+        if gauge not in ("minimum-norm", "ranking"):
+            raise ValueError(f"gauge must be 'minimum-norm' or 'ranking', got {gauge!r}")
+        K = np.asarray(self.K_)
+        if gauge != self.gauge_:
+            if self.gauge_ != "minimum-norm":
+                raise ValueError(f"cannot re-gauge a {self.gauge_!r} fit to {gauge!r}: fit 'minimum-norm' first")
+            if not self.one_hot_actions_:
+                raise ValueError("gauge='ranking' needs one-hot actions (integer action indices)")
+            if self.constant_feature_ is None:
+                raise ValueError(
+                    "gauge='ranking' needs a constant context feature (a column equal to 1 in every event); "
+                    "none was found"
+                )
+            K = np.asarray(
+                _core.QuadraticRewardModel.apply_ranking_gauge(K, self.n_context_features_, int(self.constant_feature_))
+            )
+        out = clone(self).set_params(gauge=gauge)
+        out.__dict__.update({k: v for k, v in vars(self).items() if k.endswith("_") and not k.startswith("_")})
+        p = self.n_context_features_
+        out.K_, out.Kcc_, out.Kca_, out.Kaa_ = K, K[:p, :p], K[:p, p:], K[p:, p:]
+        out.gauge_ = gauge
+        return out
+
 
 class BilinearRewardRegressor(_RewardRegressor):
     """r(c, a) = ψcᵀBψa fitted by least squares on sufficient statistics (baseline of spec §5).
 
     Same parameters as QuadraticRewardRegressor except ``gauge`` (only the minimum-norm solution: the
     bilinear model has no context-only term that could absorb a re-gauging of B). Attributes: ``B_`` and
-    the common ones (``n_context_features_``, ``n_actions_``, ``solver_``, ``statistics_``, ``train_rmse_``,
-    ``gauge_`` = "minimum-norm").
+    the common ones (``n_context_features_`` = ``n_features_in_``, ``n_actions_``, ``solver_``,
+    ``statistics_``, ``train_rmse_``, ``gauge_`` = "minimum-norm").
     """
 
     _design = "bilinear"

@@ -27,6 +27,7 @@ __all__ = [
     "object_sectors",
     "contact_by_sector",
     "EPOCH_KEYS",
+    "METRIC_KEYS",
 ]
 
 #: The keys of one epoch record of results.json, in order.
@@ -42,6 +43,9 @@ EPOCH_KEYS = (
     "mean_reward",
     "models",
 )
+
+#: The scalar metrics among them (what a trial summary reports), in the same order.
+METRIC_KEYS = tuple(k for k in EPOCH_KEYS if k not in ("epoch", "samples", "models"))
 
 
 def _as_2d(a, name: str) -> np.ndarray:

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .config import with_added_fields
+from .metrics import METRIC_KEYS
 
 __all__ = ["merge_results", "summarise_trial", "trial_table"]
 
@@ -33,15 +34,7 @@ def summarise_trial(trial: dict) -> dict:
     epochs at which hand contact exceeded 50% and 90% (arm contact likewise)."""
     ep = trial["epochs"]
     tail = ep[-min(10, len(ep)) :]
-    keys = (
-        "self_nrmse",
-        "goal_nrmse",
-        "self_pc1_nrmse",
-        "goal_pc1_nrmse",
-        "hand_contact",
-        "arm_contact",
-        "mean_reward",
-    )
+    keys = METRIC_KEYS
     return {
         "seed": trial["seed"],
         "epochs": len(ep),

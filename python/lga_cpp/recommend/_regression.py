@@ -1,10 +1,13 @@
 """The one place where the news experiment calls the reward regressions and LGA of the core
-(the batch regressions and the decomposition): statistics, exact/paper solves, gauges, the decomposition."""
+(the batch regressions and the decomposition): statistics, exact/paper solves (also on dense (G, b):
+``solve_min_norm``), gauges, the decomposition and the rank check of Kca (``numerical_rank``).
+A second gauge of a fitted quadratic regression is ``fitted.with_gauge(gauge)`` (no second solve)."""
 
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
+
+from ..regression import numerical_rank, solve_min_norm  # noqa: F401  (re-exported for the methods)
 
 SOLVERS = ("exact", "paper")
 GAUGES = ("ranking", "minimum-norm")
@@ -26,15 +29,9 @@ def check_gauge(gauge: str) -> str:
 def statistics(kind: str, contexts, actions, rewards, n_actions: int):
     """Sufficient statistics (C++ RewardStatistics) of the `kind` ("quadratic" or "bilinear")
     regression of the rewards on (ψc = contexts (CSR or dense), ψa = e_actions)."""
-    from ..regression import RewardStatistics
+    from ..regression import RewardStatistics, _as_contexts
 
-    if sp.issparse(contexts):
-        contexts = sp.csr_matrix(contexts)
-        if not contexts.has_sorted_indices:
-            contexts = contexts.copy()
-            contexts.sort_indices()
-    else:
-        contexts = np.ascontiguousarray(contexts, dtype=np.float64)
+    contexts = _as_contexts(contexts)
     s = RewardStatistics(kind, int(contexts.shape[1]), int(n_actions), True)
     s.accumulate(
         contexts, np.ascontiguousarray(actions, dtype=np.int64), np.ascontiguousarray(rewards, dtype=np.float64)
@@ -56,34 +53,6 @@ def fit_quadratic(stats, solver: str = "exact", gauge: str = DEFAULT_GAUGE, ridg
 
     kw = {} if ridge is None else {"ridge": float(ridge)}
     return QuadraticRewardRegressor(solver=solver, gauge=gauge, **kw).fit_statistics(stats)
-
-
-def regauge_quadratic(fitted, gauge: str):
-    """A copy of a fitted QuadraticRewardRegressor in another gauge, without solving again: every
-    gauge of the quadratic model is a re-parametrisation of one solution θ with identical
-    predictions (docs/design/lga_batch.md §4). "ranking" is applied to the "minimum-norm" K; the way back
-    is not unique, so a "ranking" fit cannot be re-gauged to "minimum-norm" (ValueError)."""
-    import copy
-
-    from .. import _core
-
-    check_gauge(gauge)
-    if fitted.gauge_ == gauge:
-        return fitted
-    if fitted.gauge_ != "minimum-norm" or gauge != "ranking":
-        raise ValueError(f"cannot re-gauge a {fitted.gauge_!r} fit to {gauge!r}: fit 'minimum-norm' first")
-    c0 = fitted.constant_feature_
-    if c0 is None:
-        raise ValueError(
-            "gauge='ranking' needs a constant context feature (a column equal to 1 in every event); none was found"
-        )
-    p = fitted.n_context_features_
-    K = np.asarray(_core.QuadraticRewardModel.apply_ranking_gauge(np.asarray(fitted.K_), p, int(c0)))
-    out = copy.copy(fitted)
-    out.gauge = gauge
-    out.K_, out.Kcc_, out.Kca_, out.Kaa_ = K, K[:p, :p], K[:p, p:], K[p:, p:]
-    out.gauge_ = gauge
-    return out
 
 
 def fit_bilinear(stats, solver: str = "exact", ridge=None):

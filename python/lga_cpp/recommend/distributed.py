@@ -17,6 +17,7 @@ import numpy as np
 
 from . import _regression as reg
 from .log import ClickLog
+from .methods import active_columns, statistics_kinds
 
 
 @contextlib.contextmanager
@@ -130,6 +131,20 @@ def statistics_from_log(log: ClickLog, kind: str = "quadratic", n_shards: int = 
         fut = client.scatter([c, d, r])
         futures.append(client.submit(_shard_statistics, *fut, kind, log.n_articles, pure=False))
     return _tree_reduce(client, futures).result()
+
+
+def methods_statistics(log: ClickLog, methods, n_shards: int = 1, client=None, constant_feature: int = 0):
+    """(columns, statistics) for ``RecommenderMethods(methods=...).fit(log, statistics=statistics,
+    active_columns=columns)``: the active context columns of `log` and, on them, the statistics of
+    every regression `methods` fit (:func:`~lga_cpp.recommend.methods.statistics_kinds`), each
+    accumulated in `n_shards` shards (on `client`, or in-process). statistics is None when no method
+    needs any."""
+    cols = active_columns(log.contexts, constant_feature)
+    kinds = statistics_kinds(methods)
+    if not kinds:
+        return cols, None
+    X = log.contexts[:, cols].tocsr()
+    return cols, {kind: statistics_from_log(log, kind, n_shards, client, contexts=X) for kind in kinds}
 
 
 def split_r6b_file(path: str, n_shards: int, out_dir: str) -> list[str]:

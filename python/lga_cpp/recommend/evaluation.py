@@ -79,12 +79,17 @@ def log_nctr(log: ClickLog, chosen) -> NCTR:
     return nctr(chosen, log.displayed, log.clicks, log.pool_sizes)
 
 
+def check_protocol(protocol: str) -> str:
+    if protocol not in PROTOCOLS:
+        raise ValueError(f"unknown protocol {protocol!r}: the protocol must be one of {PROTOCOLS}")
+    return protocol
+
+
 def split_log(log: ClickLog, protocol: str = "held-out", fit_fraction: float = 2.0 / 3.0) -> tuple[ClickLog, ClickLog]:
     """(fit part, evaluation part) of a protocol. "in-sample": both are the whole log.
     "held-out": the log ordered by time (stable), the first `fit_fraction` of the visits to fit,
     the rest to evaluate."""
-    if protocol not in PROTOCOLS:
-        raise ValueError(f"protocol must be one of {PROTOCOLS}, got {protocol!r}")
+    check_protocol(protocol)
     if protocol == "in-sample":
         return log, log
     if not 0.0 < fit_fraction < 1.0:

@@ -33,8 +33,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-from sklearn.base import BaseEstimator
 
+from ..regression import SparseInputEstimator
 from . import _regression as reg
 from .evaluation import model_recommend
 from .log import ClickLog
@@ -136,7 +136,15 @@ def popularity_affine(log: ClickLog) -> tuple[np.ndarray, np.ndarray]:
     return np.zeros((log.n_features, m)), ctr
 
 
-class RecommenderMethods(BaseEstimator):
+def statistics_kinds(methods: Iterable[str]) -> tuple[str, ...]:
+    """The regression statistics that `methods` fit on: "quadratic" (K, for the LGA methods) and/or
+    "bilinear" (B, for blr-svd). The PCA methods accumulate their own (of the reduced contexts)."""
+    methods = tuple(methods)
+    kinds = ("quadratic",) if any(m in LGA_METHODS for m in methods) else ()
+    return kinds + (("bilinear",) if "blr-svd" in methods else ())
+
+
+class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are CSR
     """Fit every method of Fig. 3 for every n on one click log (fit K once, reuse it for all n).
 
     Parameters: n_components (N: n = 0..N, or a list of n), methods, solvers (regression solvers,
@@ -144,10 +152,15 @@ class RecommenderMethods(BaseEstimator):
     other methods' predictions do not depend on it), ridge, lga_norm / lga_solver (LGA's search for
     v, s), constant_feature (the context column that is 1 on every visit), random_state.
 
+    ``fit(log, statistics=None, active_columns=None)``: `statistics` ({kind: RewardStatistics}, see
+    :func:`statistics_kinds`) accumulated elsewhere (e.g. sharded on a cluster) on the context columns
+    `active_columns` (default: :func:`active_columns` of the log).
+
     After fit: ``policies_`` {(method, gauge, solver, n): AffinePolicy}, ``popularity_``,
     ``ranks_`` {(gauge, solver): rank of Kca}, ``skipped_`` (n beyond a rank, with the reason),
     ``warnings_`` (messages of the LGA search, recorded instead of raised), ``active_columns_`` (the
-    context columns fitted), ``statistics_``, ``models_`` (the fitted regressors), ``timings_``.
+    context columns fitted), ``statistics_``, ``models_`` (the fitted regressors), ``timings_``,
+    ``n_features_in_`` (context columns of the log), ``n_articles_``.
     """
 
     def __init__(
@@ -174,63 +187,84 @@ class RecommenderMethods(BaseEstimator):
         self.random_state = random_state
         self.progress = progress
 
-    def fit(self, log: ClickLog, statistics=None):
-        # The BLAS calls of the fit are small (Cholesky of the PCA prefixes, q ≤ ~1.3k; SVDs of
-        # p'×m' matrices): one BLAS thread is faster than OpenBLAS's pool, whose busy-waiting threads
-        # compete with the OpenMP threads of the C++ core on a shared machine (a 1.3k Cholesky took
-        # 0.25 s instead of 8 ms, 2 cores under load). The large solves are the C++ core's (OpenMP).
+    def fit(self, log: ClickLog, statistics=None, active_columns=None):
+        # The BLAS calls of the fit are small (SVDs of p'×m' matrices, the PCA of the contexts): one
+        # BLAS thread is faster than OpenBLAS's pool, whose busy-waiting threads compete with the
+        # OpenMP threads of the C++ core on a shared machine (a BLAS Cholesky of 1.3k took 0.25 s instead of
+        # 8 ms, 2 cores under load). The large solves are the C++ core's (OpenMP).
         from threadpoolctl import threadpool_limits
 
         with threadpool_limits(limits=1, user_api="blas"):
-            return self._fit(log, statistics)
+            return self._fit(log, statistics, active_columns)
 
-    def _fit(self, log: ClickLog, statistics=None):
-        methods = check_methods(self.methods)
-        ns = _components(self.n_components)
-        solvers = tuple(self.solvers)
-        for s in solvers:
-            reg.check_solver(s)
-        gauges = tuple(self.gauges) if self.gauges is not None else reg.GAUGES
-        for g in gauges:
-            reg.check_gauge(g)
-        if len(log) == 0:
-            raise ValueError("cannot fit on an empty log")
-        constant_column(log.contexts, self.constant_feature)
-        p, m = log.n_features, log.n_articles
-        # Features never active in the fit part carry no information (their parameters are 0 in
-        # the minimum-norm solution): fit on the active columns only, serve with zero rows.
-        cols = active_columns(log.contexts, self.constant_feature)
-        X = log.contexts[:, cols].tocsr()
-        c0 = int(np.searchsorted(cols, self.constant_feature))  # the constant feature among them
-        pa = cols.shape[0]
-        self.active_columns_ = cols
-
-        def expand(W):
-            return _expand_rows(W, cols, p)
-
-        timings: dict[str, float] = {}
+    def _fit(self, log: ClickLog, statistics, columns):
+        methods, ns, solvers, gauges = self._check_params()
+        X, c0 = self._context_design(log, columns)
+        self.timings_: dict[str, float] = {}
         self.policies_: dict[tuple, AffinePolicy] = {}
         self.ranks_: dict[tuple, int] = {}
         self.skipped_: list[tuple] = []
         self.warnings_: list[str] = []
         self.models_: dict[tuple, object] = {}
         bar = _bar(self.progress, total=self._n_steps(methods, ns, solvers, gauges), desc="fitting")
+        self.popularity_ = AffinePolicy("popularity", 0, *popularity_affine(log))
+        kinds = statistics_kinds(methods)
+        self.statistics_ = self._statistics(log, X, kinds, statistics)
+        if "quadratic" in kinds:
+            self._fit_lga(methods, ns, solvers, gauges, bar)
+        if "bilinear" in kinds:
+            self._fit_blr_svd(ns, solvers, c0, bar)
+        pca_methods = [mm for mm in ("pca-qr", "pca-blr") if mm in methods]
+        if pca_methods:
+            self._fit_pca(log, X, c0, ns, solvers, pca_methods, bar)
+        bar.close()
+        return self
 
-        W0, b0 = popularity_affine(log)
-        self.popularity_ = AffinePolicy("popularity", 0, W0, b0)
+    def _check_params(self):
+        """(methods, the n, solvers, gauges), each checked."""
+        methods = check_methods(self.methods)
+        ns = _components(self.n_components)
+        solvers = tuple(reg.check_solver(s) for s in self.solvers)
+        gauges = tuple(reg.check_gauge(g) for g in (self.gauges if self.gauges is not None else reg.GAUGES))
+        return methods, ns, solvers, gauges
 
-        need_q = any(mm in LGA_METHODS for mm in methods)
-        need_b = "blr-svd" in methods
+    def _context_design(self, log: ClickLog, columns):
+        """(X, c0): the contexts restricted to the fitted columns (``active_columns_``) and the
+        position of the constant feature among them. Features never active in the fit part carry no
+        information (their parameters are 0 in the minimum-norm solution): fit on the active columns
+        only, serve with zero rows."""
+        if len(log) == 0:
+            raise ValueError("cannot fit on an empty log")
+        constant_column(log.contexts, self.constant_feature)
+        if columns is None:
+            cols = active_columns(log.contexts, self.constant_feature)
+        else:
+            cols = _check_columns(columns, log.n_features, self.constant_feature)
+        self.active_columns_ = cols
+        self.n_features_in_ = log.n_features
+        self.n_articles_ = log.n_articles
+        c0 = int(np.searchsorted(cols, self.constant_feature))  # the constant feature among them
+        return log.contexts[:, cols].tocsr(), c0
+
+    def _expand(self, W: np.ndarray) -> np.ndarray:
+        """Rows of the fitted columns -> rows of every context column (zero where not fitted)."""
+        out = np.zeros((self.n_features_in_, W.shape[1]))
+        out[self.active_columns_] = W
+        return out
+
+    def _statistics(self, log: ClickLog, X, kinds, statistics):
+        """The given statistics (checked against X) or those of `kinds` accumulated on X."""
         t0 = time.perf_counter()
-        if (need_q or need_b) and statistics is None:
+        m, pa = log.n_articles, X.shape[1]
+        if kinds and statistics is None:
             statistics = {}
-            if need_q:
+            if "quadratic" in kinds:
                 statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
-            if need_b and need_q and X.nnz and np.all(X.data == 1.0):
+            if "bilinear" in kinds and "quadratic" in kinds and X.nnz and np.all(X.data == 1.0):
                 # binary contexts: the bilinear statistics are a scaled sub-block of the quadratic
                 # ones (bit-identical to accumulating them, one pass over the events less)
                 statistics["bilinear"] = statistics["quadratic"].bilinear_part()
-            elif need_b:
+            elif "bilinear" in kinds:
                 statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
         for kind, st in (statistics or {}).items():
             if st.n_context_features != pa or st.n_action_features != m:
@@ -238,74 +272,67 @@ class RecommenderMethods(BaseEstimator):
                     f"{kind} statistics have {st.n_context_features} context features and "
                     f"{st.n_action_features} actions; this log needs {pa} (its active columns) and {m}"
                 )
-        self.statistics_ = statistics
-        timings["statistics"] = time.perf_counter() - t0
+        self.timings_["statistics"] = time.perf_counter() - t0
+        return statistics
 
-        if need_q:
-            for solver in solvers:
-                # One solve per solver; every gauge re-parametrises it (with several gauges the
-                # minimum-norm one is solved and "ranking" is applied to its K, never a second solve).
-                solved = None
-                for gauge in gauges:
-                    t0 = time.perf_counter()
-                    if solved is None:
-                        solved = reg.fit_quadratic(
-                            statistics["quadratic"],
-                            solver=solver,
-                            gauge=gauge if len(set(gauges)) == 1 else "minimum-norm",
-                            ridge=self.ridge,
-                        )
-                    q = reg.regauge_quadratic(solved, gauge)
-                    timings[f"quadratic[{solver},{gauge}]"] = time.perf_counter() - t0
-                    self.models_[("quadratic", gauge, solver)] = q
-                    K = np.asarray(q.K_)
-                    Kaa_diag = np.diag(K)[pa:]
-                    rank = _rank(K[:pa, pa:])
-                    self.ranks_[(gauge, solver)] = rank
-                    t0 = time.perf_counter()
-                    for n in ns:
-                        if n > rank:
-                            self.skipped_.append(("lga", gauge, solver, n, f"n > rank(Kca) = {rank}"))
-                            bar.update(1)
-                            continue
-                        with warnings.catch_warnings(record=True) as caught:
-                            warnings.simplefilter("always")
-                            lga = reg.fit_lga(
-                                K, pa, n, norm=self.lga_norm, solver=self.lga_solver, seed=self.random_state
-                            )
-                        for w in caught:  # e.g. "E is flat to machine precision": recorded, not raised
-                            self.warnings_.append(f"lga[{gauge},{solver},n={n}]: {w.message}")
-                        for mm in LGA_METHODS:
-                            if mm in methods:
-                                W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
-                                self.policies_[(mm, gauge, solver, n)] = AffinePolicy(
-                                    mm, n, expand(W), b, gauge, solver
-                                )
-                        bar.update(1)
-                    timings[f"lga[{solver},{gauge}]"] = time.perf_counter() - t0
-
-        if need_b:
-            for solver in solvers:
+    def _fit_lga(self, methods, ns, solvers, gauges, bar) -> None:
+        """The quadratic regression (one solve per solver, every gauge a re-parametrisation of it),
+        then LGA for every n up to the rank of Kca: the policies of lga and lga-no-cost."""
+        pa = self.active_columns_.shape[0]
+        for solver in solvers:
+            # With several gauges the minimum-norm one is solved and "ranking" is applied to its K
+            # (with_gauge), never a second solve.
+            solved = None
+            for gauge in gauges:
                 t0 = time.perf_counter()
-                bl = reg.fit_bilinear(statistics["bilinear"], solver=solver, ridge=self.ridge)
-                self.models_[("bilinear", None, solver)] = bl
-                B = np.asarray(bl.B_)
-                for n in ns:
-                    W, b = blr_svd_affine(B, n, c0)
-                    self.policies_[("blr-svd", None, solver, n)] = AffinePolicy(
-                        "blr-svd", n, expand(W), b, None, solver
+                if solved is None:
+                    solved = reg.fit_quadratic(
+                        self.statistics_["quadratic"],
+                        solver=solver,
+                        gauge=gauge if len(set(gauges)) == 1 else "minimum-norm",
+                        ridge=self.ridge,
                     )
+                q = solved.with_gauge(gauge)
+                self.timings_[f"quadratic[{solver},{gauge}]"] = time.perf_counter() - t0
+                self.models_[("quadratic", gauge, solver)] = q
+                K = np.asarray(q.K_)
+                rank = reg.numerical_rank(K[:pa, pa:])  # the rank LatentGoalAnalysis checks n against
+                self.ranks_[(gauge, solver)] = rank
+                t0 = time.perf_counter()
+                for n in ns:
+                    if n > rank:
+                        self.skipped_.append(("lga", gauge, solver, n, f"n > rank(Kca) = {rank}"))
+                    else:
+                        self._fit_lga_n(K, pa, n, gauge, solver, methods)
                     bar.update(1)
-                timings[f"blr-svd[{solver}]"] = time.perf_counter() - t0
+                self.timings_[f"lga[{solver},{gauge}]"] = time.perf_counter() - t0
 
-        pca_methods = [mm for mm in ("pca-qr", "pca-blr") if mm in methods]
-        if pca_methods:
-            self._fit_pca(log, X, c0, expand, ns, solvers, pca_methods, timings, bar)
-        bar.close()
-        self.timings_ = timings
-        self.n_features_in_ = p
-        self.n_articles_ = m
-        return self
+    def _fit_lga_n(self, K, pa, n, gauge, solver, methods) -> None:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            lga = reg.fit_lga(K, pa, n, norm=self.lga_norm, solver=self.lga_solver, seed=self.random_state)
+        for w in caught:  # e.g. "E is flat to machine precision": recorded, not raised
+            self.warnings_.append(f"lga[{gauge},{solver},n={n}]: {w.message}")
+        Kaa_diag = np.diag(K)[pa:]
+        for mm in LGA_METHODS:
+            if mm in methods:
+                W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
+                self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, self._expand(W), b, gauge, solver)
+
+    def _fit_blr_svd(self, ns, solvers, c0, bar) -> None:
+        """The bilinear regression B once per solver, truncated to every n."""
+        for solver in solvers:
+            t0 = time.perf_counter()
+            bl = reg.fit_bilinear(self.statistics_["bilinear"], solver=solver, ridge=self.ridge)
+            self.models_[("bilinear", None, solver)] = bl
+            B = np.asarray(bl.B_)
+            for n in ns:
+                W, b = blr_svd_affine(B, n, c0)
+                self.policies_[("blr-svd", None, solver, n)] = AffinePolicy(
+                    "blr-svd", n, self._expand(W), b, None, solver
+                )
+                bar.update(1)
+            self.timings_[f"blr-svd[{solver}]"] = time.perf_counter() - t0
 
     def _n_steps(self, methods, ns, solvers, gauges) -> int:
         k = 0
@@ -314,7 +341,9 @@ class RecommenderMethods(BaseEstimator):
         k += len(ns) * len(solvers) * sum(mm in methods for mm in ("blr-svd", "pca-qr", "pca-blr"))
         return k
 
-    def _fit_pca(self, log: ClickLog, X, c, expand, ns, solvers, pca_methods, timings, bar) -> None:
+    def _fit_pca(self, log: ClickLog, X, c, ns, solvers, pca_methods, bar) -> None:
+        """PCA of the contexts (constant feature set aside), then the quadratic (pca-qr) or bilinear
+        (pca-blr) regression on the first n principal coordinates, for every n."""
         from sklearn.decomposition import PCA
 
         p, m = X.shape[1], log.n_articles
@@ -340,7 +369,7 @@ class RecommenderMethods(BaseEstimator):
         x_max[:, 0] = 1.0
         x_max[:, 1:] = centred
         del centred
-        timings["pca"] = time.perf_counter() - t0
+        self.timings_["pca"] = time.perf_counter() - t0
         for mm in pca_methods:
             kind = "quadratic" if mm == "pca-qr" else "bilinear"
             t0 = time.perf_counter()
@@ -371,9 +400,9 @@ class RecommenderMethods(BaseEstimator):
                     W = np.zeros((p, m))
                     W[rest] = Wn @ lin[1:]
                     bias = b + lin[0] - mu @ W[rest]
-                    self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, expand(W), bias, None, solver)
+                    self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, self._expand(W), bias, None, solver)
                     bar.update(1)
-            timings[mm] = time.perf_counter() - t0
+            self.timings_[mm] = time.perf_counter() - t0
 
 
 def pca_covariance_eigh(X, n_components: int, gram) -> tuple[np.ndarray, np.ndarray]:
@@ -395,30 +424,6 @@ def pca_covariance_eigh(X, n_components: int, gram) -> tuple[np.ndarray, np.ndar
     return np.asarray(Vt[:n_components, :], copy=True).T, mean
 
 
-def min_norm_solve(G: np.ndarray, b: np.ndarray, rtol: float = 1e-10, refinements: int = 4) -> np.ndarray:
-    """Minimum-norm least-squares θ from the statistics (G = ZᵀZ, b = Zᵀr), docs/design/lga_batch.md §4:
-    ridge λ = rtol·trace(G) (≥ rtol·λ_max) by Cholesky, then iterated Tikhonov refinement
-    θ ← θ + (G + λI)⁻¹(b − Gθ), which removes the ridge bias from every direction G sees and stays
-    in its row space. Parameters with G_tt = 0 (invisible to the data) are 0."""
-    from scipy.linalg import cho_factor, cho_solve
-
-    theta = np.zeros(b.shape[0])
-    act = np.flatnonzero(np.diag(G) > 0)
-    if act.size == 0:
-        return theta
-    Ga, ba = G[np.ix_(act, act)], b[act]
-    lam = rtol * float(np.trace(Ga))
-    try:
-        c = cho_factor(Ga + lam * np.eye(act.size), lower=True, check_finite=False)
-    except np.linalg.LinAlgError as e:
-        raise RuntimeError(f"min_norm_solve: the Cholesky factorisation of G + λI broke down ({e})") from None
-    t = cho_solve(c, ba, check_finite=False)
-    for _ in range(refinements):
-        t = t + cho_solve(c, ba - Ga @ t, check_finite=False)
-    theta[act] = t
-    return theta
-
-
 def _prefix_solve(stats, kind: str, k: int, m: int):
     """Exact (minimum-norm) fit on the first k context features of `stats`; returns (lin, bias)
     with the score xᵀ lin[:, a] + bias[a]: quadratic 2xᵀKca e_a + Kaa[a,a], bilinear xᵀB e_a."""
@@ -432,7 +437,7 @@ def _prefix_solve(stats, kind: str, k: int, m: int):
     G = np.asarray(stats.gram)[np.ix_(idx, idx)]
     b = np.asarray(stats.moment)[idx]
     theta = np.zeros(np.asarray(stats.moment).shape[0])
-    theta[idx] = min_norm_solve(G, b)
+    theta[idx] = reg.solve_min_norm(G, b)  # minimum-norm least squares (docs/design/lga_batch.md §4)
     if kind == "quadratic":
         return 2.0 * theta[ca], theta[aa]  # θ of Kca, Kaa entries (z_ij = 2φiφj off the diagonal)
     return theta[ca], np.zeros(m)
@@ -447,18 +452,19 @@ def active_columns(contexts, constant_feature: int = 0) -> np.ndarray:
     return np.flatnonzero(nz)
 
 
-def _expand_rows(W: np.ndarray, cols: np.ndarray, p: int) -> np.ndarray:
-    out = np.zeros((p, W.shape[1]))
-    out[cols] = W
-    return out
-
-
-def _rank(Kca: np.ndarray, rtol: float = 1e-10) -> int:
-    """Numerical rank of Kca (σ_i > rtol·σ₁), as LGA's check."""
-    s = np.linalg.svd(Kca, compute_uv=False)
-    if s.size == 0 or s[0] == 0:
-        return 0
-    return int(np.sum(s > rtol * s[0]))
+def _check_columns(columns, p: int, constant_feature: int) -> np.ndarray:
+    """`columns` as sorted distinct int64 column indices in [0, p) that include the constant feature."""
+    cols = np.asarray(columns)
+    if cols.ndim != 1 or (cols.size and cols.dtype.kind not in "iu"):
+        raise ValueError(
+            f"active_columns must be a 1-D array of column indices, got {cols.dtype} of shape {cols.shape}"
+        )
+    cols = cols.astype(np.int64)
+    if cols.size and (cols[0] < 0 or cols[-1] >= p or np.any(np.diff(cols) <= 0)):
+        raise ValueError(f"active_columns must be sorted distinct column indices in [0, {p})")
+    if constant_feature not in cols:
+        raise ValueError(f"active_columns must include the constant feature {constant_feature}")
+    return cols
 
 
 class _NoBar:
