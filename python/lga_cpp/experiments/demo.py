@@ -9,13 +9,13 @@ term -||h(c) - f(a)||^2 and the cost terms e_c(c), e_a(a), and the self-check re
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 
 import numpy as np
 import scipy.sparse as sp
+
+from .result import ExperimentResult
 
 CLI_ORDER = 90  # after the experiments in `lga --help`
 
@@ -37,7 +37,13 @@ class DemoConfig:
 
 
 @dataclass
-class DemoResult:
+class DemoResult(ExperimentResult):
+    """The singular values of Kca, the fit of K and, per n, the cost split and the self-checks.
+    ``write(out)``: demo.json."""
+
+    json_name = "demo.json"
+    json_indent = 2
+
     config: DemoConfig
     singular_values: list[float]
     fit_rmse: float
@@ -45,8 +51,11 @@ class DemoResult:
     timings: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
-        d = asdict(self)
-        return d
+        return asdict(self)
+
+    def report(self) -> str:
+        """The text ``lga demo`` prints."""
+        return format_result(self)
 
 
 def generate_log(config: DemoConfig, rng: np.random.Generator):
@@ -86,7 +95,7 @@ def run_demo(config: DemoConfig | None = None, progress: bool = False) -> DemoRe
     probe_a = np.eye(config.n_actions)[actions[:2000]]
     full = LatentGoalAnalysis(n_components=0).fit(reg.K_, p)
     sv = np.asarray(full.singular_values_)
-    rank = int(np.sum(sv > 1e-10 * sv[0])) if sv.size else 0
+    rank = int(full.rank_)  # numerical rank of Kca (σ_i > 1e-10·σ₁)
     result = DemoResult(config=config, singular_values=sv.tolist(), fit_rmse=fit_rmse)
     for n in range(rank + 1):
         lga = LatentGoalAnalysis(n_components=n).fit(reg.K_, p)
@@ -135,12 +144,9 @@ def format_result(result: DemoResult) -> str:
 def _run(args: argparse.Namespace) -> int:
     config = DemoConfig(n_events=args.events, seed=args.seed, solver=args.solver, gauge=args.gauge)
     result = run_demo(config)
-    print(format_result(result))
+    print(result.report())
     if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "demo.json").write_text(json.dumps(result.to_dict(), indent=2))
-        print(f"wrote {out / 'demo.json'}")
+        print(f"wrote {result.write(args.out)['results']}")
     return 0
 
 

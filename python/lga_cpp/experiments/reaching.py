@@ -3,7 +3,7 @@
 ``run_reaching(config, seed, ...)`` runs ``trials`` independent trials (seeds ``seed, seed+1, ...``)
 of the closed loop ``lga_cpp.ReachingExperiment`` one epoch (1,000 samples) at a time, evaluates
 every epoch (``lga_cpp.reaching.metrics``), optionally checkpoints every K epochs (crash-safe,
-``lga_cpp.reaching.checkpoint``) and returns a :class:`ReachingResult`; ``write_outputs`` writes
+``lga_cpp.reaching.checkpoint``) and returns a :class:`ReachingResult`; ``result.write(out)`` writes
 ``results.json`` and the figures. Trials run in parallel processes (``workers``) or on a Dask
 cluster (``scheduler``). The CLI and the tests call the same functions.
 """
@@ -12,9 +12,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import os
-import platform
 import sys
 import time
 from collections.abc import Sequence
@@ -22,32 +20,32 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from ..reaching.config import ReachingConfig, config_key, make_params, with_added_fields
 from ..reaching.results import summarise_trial
+from .result import ExperimentResult, versions
 
 CLI_ORDER = 30
 
-__all__ = ["ReachingResult", "add_parser", "run_reaching", "run_trial", "write_outputs"]
+__all__ = ["ReachingResult", "add_parser", "run_reaching", "run_trial"]
 
 
 @dataclass
-class ReachingResult:
+class ReachingResult(ExperimentResult):
+    """The trials of one run (per trial the metrics of every epoch, the Fig. 5a snapshots, timings).
+    ``write(out)``: results.json, fig5_curves.png and fig5_arm_{early,middle,late}.png."""
+
     config: ReachingConfig
     seed: int
     trials: list = field(default_factory=list)  # per trial: {"seed", "epochs": [...], "snapshots", "timings"}
     timings: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
-        from .. import __version__
-
         return {
             "experiment": "reaching",
             "config": asdict(self.config),
             "seed": self.seed,
             "timings": self.timings,
-            "versions": _versions(__version__),
+            "versions": versions(),
             "summary": [summarise_trial(t) for t in self.trials],
             "trials": [
                 {
@@ -60,18 +58,24 @@ class ReachingResult:
             ],
         }
 
+    def write_figures(self, data: dict, out: Path) -> dict[str, Path]:
+        from ..reaching.figures import plot_arm_snapshots, plot_curves
 
-def _versions(lga_version: str) -> dict:
-    import sklearn
+        paths = {"curves": plot_curves(data, out / "fig5_curves.png")}
+        paths.update(plot_arm_snapshots(data, out, config=self.config))
+        return paths
 
-    v = {
-        "lga_cpp": lga_version,
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "scikit-learn": sklearn.__version__,
-        "platform": platform.platform(),
-    }
-    return v
+    def report(self) -> str:
+        """One line per trial: the final errors and contacts, and when hand contact passed 50% and 90%."""
+        lines = []
+        for s in self.to_dict()["summary"]:
+            f = s["final"]
+            lines.append(
+                f"seed {s['seed']}: epochs {s['epochs']}  self NRMSE {f['self_nrmse']:.3f}  goal NRMSE "
+                f"{f['goal_nrmse']:.3f}  hand contact {f['hand_contact']:.2f}  arm contact {f['arm_contact']:.2f}  "
+                f"hand>50% @ {s['hand_contact_first_above_50']}  hand>90% @ {s['hand_contact_first_above_90']}"
+            )
+        return "\n".join(lines)
 
 
 def _snapshot_epochs(n_epochs: int) -> dict:
@@ -251,25 +255,6 @@ def run_reaching(
     )
 
 
-def write_outputs(result: ReachingResult, out: str | os.PathLike, figures: bool = True) -> dict:
-    """Write results.json (atomically) and, with ``figures``, fig5_curves.png and
-    fig5_arm_{early,middle,late}.png into ``out``; returns the paths."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {}
-    data = result.to_dict()
-    tmp = out / "results.json.tmp"
-    tmp.write_text(json.dumps(data, indent=1, allow_nan=True))
-    os.replace(tmp, out / "results.json")
-    paths["results"] = out / "results.json"
-    if figures:
-        from ..reaching.figures import plot_arm_snapshots, plot_curves
-
-        paths["curves"] = plot_curves(data, out / "fig5_curves.png")
-        paths.update(plot_arm_snapshots(data, out, config=result.config))
-    return paths
-
-
 # ------------------------------------------------------------------ CLI
 
 
@@ -350,14 +335,8 @@ def _main(args: argparse.Namespace) -> int:
         resume=args.resume,
         quiet=args.quiet,
     )
-    paths = write_outputs(result, args.out, figures=not args.no_figures)
+    paths = result.write(args.out, figures=not args.no_figures)
     if not args.quiet:
-        for s in result.to_dict()["summary"]:
-            f = s["final"]
-            print(
-                f"seed {s['seed']}: epochs {s['epochs']}  self NRMSE {f['self_nrmse']:.3f}  goal NRMSE "
-                f"{f['goal_nrmse']:.3f}  hand contact {f['hand_contact']:.2f}  arm contact {f['arm_contact']:.2f}  "
-                f"hand>50% @ {s['hand_contact_first_above_50']}  hand>90% @ {s['hand_contact_first_above_90']}"
-            )
+        print(result.report())
         print(f"wall time {result.timings['wall_s']:.1f} s; wrote {', '.join(str(p) for p in paths.values())}")
     return 0

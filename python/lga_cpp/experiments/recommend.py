@@ -3,21 +3,25 @@
 With no arguments: simulate a quick seeded day of R6B-format events into the output directory, fit
 every method for n = 0..N, evaluate nCTR (in-sample and held-out), write ``results.json`` and
 ``fig3_nctr.png`` and print a table. ``--data FILE...`` runs on real R6B files instead.
+``run_recommend(config)`` returns a :class:`RecommendResult`; ``result.write(out)`` writes the files.
 """
 
 from __future__ import annotations
 
-import json
 import os
-import platform
 import sys
 import time
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 import numpy as np
 
+from .result import ExperimentResult, jsonable, versions
+
 CLI_ORDER = 10
+
+__all__ = ["RecommendConfig", "RecommendResult", "add_parser", "run_recommend"]
 
 
 @dataclass
@@ -43,18 +47,67 @@ class RecommendConfig:
     quiet: bool = False
 
 
+@dataclass
+class RecommendResult(ExperimentResult):
+    """One run: the nCTR rows of every (method, gauge, solver, n) and protocol, the references, the
+    ranks and skipped n of the fits, the data description and the timings."""
+
+    config: RecommendConfig
+    data: dict = field(default_factory=dict)  # the data source and its statistics
+    # one per (method, gauge, solver, n) and protocol: {"method", "protocol", "gauge", "solver", "n", "nctr",
+    # "ci_low", "ci_high"}
+    rows: list = field(default_factory=list)
+    references: dict = field(default_factory=dict)  # protocol -> {"random", "popularity", "oracle"}
+    fits: dict = field(default_factory=dict)  # protocol -> {"ranks", "skipped"}
+    timings: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        config = self.config
+        cfg = asdict(config)
+        cfg["protocols"], cfg["methods"] = list(config.protocols), list(config.methods)
+        cfg["solvers"], cfg["gauges"] = list(config.solvers), list(config.gauges)
+        return {
+            "experiment": "recommend",
+            "config": cfg,
+            "seed": config.seed,
+            "data": self.data,
+            "rows": self.rows,
+            "references": self.references,
+            "fits": self.fits,
+            "timings": self.timings,
+            "versions": versions(),
+            "nctr_definition": "matched clicks / sum_t r_t/|A(t)|; 95% CI by the delta method",
+        }
+
+    def write(self, out=None, figures: bool | None = None) -> dict[str, Path]:
+        """results.json and (with `figures`, default ``config.plot``) fig3_nctr.png into `out`
+        (default ``config.out``)."""
+        return super().write(self.config.out if out is None else out, self.config.plot if figures is None else figures)
+
+    def write_figures(self, data: dict, out: Path) -> dict[str, Path]:
+        from ..recommend.report import plot_nctr
+
+        path = out / "fig3_nctr.png"
+        plot_nctr(data, str(path))
+        return {"figure": path}
+
+    def report(self) -> str:
+        """The nCTR table per protocol (what ``lga recommend`` prints)."""
+        from ..recommend.report import format_table
+
+        return format_table(self.to_dict())
+
+
 def _validate(config: RecommendConfig) -> None:
-    from ..recommend import METHODS, PROTOCOLS
     from ..recommend import _regression as reg
+    from ..recommend.evaluation import check_protocol
+    from ..recommend.methods import check_methods
 
     if not config.protocols:
         raise ValueError("protocols must name at least one protocol")
     for p in config.protocols:
-        if p not in PROTOCOLS:
-            raise ValueError(f"unknown protocol {p!r}: choose from {PROTOCOLS}")
-    for m in config.methods:
-        if m not in METHODS:
-            raise ValueError(f"unknown method {m!r}: choose from {METHODS}")
+        check_protocol(p)
+    check_methods(config.methods)
     for s in config.solvers:
         reg.check_solver(s)
     for g in config.gauges:
@@ -63,22 +116,6 @@ def _validate(config: RecommendConfig) -> None:
         raise ValueError(f"components must be >= 0, got {config.components}")
     if config.data is None and config.events < 10:
         raise ValueError(f"events must be >= 10, got {config.events}")
-
-
-def _versions() -> dict:
-    import numpy
-    import scipy
-    import sklearn
-
-    from .. import __version__
-
-    return {
-        "lga_cpp": __version__,
-        "python": platform.python_version(),
-        "numpy": numpy.__version__,
-        "scipy": scipy.__version__,
-        "scikit-learn": sklearn.__version__,
-    }
 
 
 def _data_statistics(log) -> dict:
@@ -144,8 +181,9 @@ def _load(config: RecommendConfig, progress):
     )
 
 
-def run_recommend(config: RecommendConfig | None = None) -> dict:
-    """Run the experiment; returns the result dict (also written to ``<out>/results.json``)."""
+def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
+    """Run the experiment; returns the result (``result.write()`` writes ``<out>/results.json`` and
+    the figure). A simulated log is written into ``config.out``."""
     from ..recommend import (
         RecommenderMethods,
         log_nctr,
@@ -155,8 +193,7 @@ def run_recommend(config: RecommendConfig | None = None) -> dict:
         random_policy,
         split_log,
     )
-    from ..recommend.distributed import dask_client, statistics_from_log
-    from ..recommend.report import format_table, plot_nctr
+    from ..recommend.distributed import dask_client, methods_statistics
 
     config = config or RecommendConfig()
     _validate(config)
@@ -167,25 +204,13 @@ def run_recommend(config: RecommendConfig | None = None) -> dict:
         f"lga recommend: {'reading ' + str(len(config.data)) + ' file(s)' if config.data else f'simulating {config.events} events (seed {config.seed})'}"
     )
     log, prob_fn, data_info = _load(config, not config.quiet)
-    stats_info = _data_statistics(log)
-    rows, references, timings, fits = [], {}, {"load": data_info}, {}
+    result = RecommendResult(config=config, data={**data_info, **_data_statistics(log)}, timings={"load": data_info})
     with dask_client(config.scheduler, config.workers) as client:
         n_shards = config.n_shards or (2 * len(client.scheduler_info()["workers"]) if client is not None else 1)
         for protocol in config.protocols:
             fit_log, eval_log = split_log(log, protocol, config.fit_fraction)
             t0 = time.perf_counter()
-            statistics = None
-            need_q = any(m in ("lga", "lga-no-cost") for m in config.methods)
-            need_b = "blr-svd" in config.methods
-            if need_q or need_b:
-                from ..recommend.methods import active_columns
-
-                Xa = fit_log.contexts[:, active_columns(fit_log.contexts)].tocsr()
-                statistics = {}
-                if need_q:
-                    statistics["quadratic"] = statistics_from_log(fit_log, "quadratic", n_shards, client, contexts=Xa)
-                if need_b:
-                    statistics["bilinear"] = statistics_from_log(fit_log, "bilinear", n_shards, client, contexts=Xa)
+            columns, statistics = methods_statistics(fit_log, config.methods, n_shards, client)
             t_stats = time.perf_counter() - t0
             model = RecommenderMethods(
                 n_components=config.components,
@@ -197,7 +222,7 @@ def run_recommend(config: RecommendConfig | None = None) -> dict:
                 progress=not config.quiet,
             )
             t0 = time.perf_counter()
-            model.fit(fit_log, statistics=statistics)
+            model.fit(fit_log, statistics=statistics, active_columns=columns)
             t_fit = time.perf_counter() - t0
             t0 = time.perf_counter()
             items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
@@ -214,7 +239,7 @@ def run_recommend(config: RecommendConfig | None = None) -> dict:
             )
             for k, ((method, gauge, solver, n), _pol) in enumerate(items):
                 r = log_nctr(eval_log, all_chosen[k])
-                rows.append(
+                result.rows.append(
                     {
                         "method": method,
                         "protocol": protocol,
@@ -238,9 +263,9 @@ def run_recommend(config: RecommendConfig | None = None) -> dict:
             ref["popularity"] = _ref(log_nctr(eval_log, pop_chosen))
             del all_chosen
             ref["oracle"] = _ref(log_nctr(eval_log, oracle_policy(eval_log, prob_fn))) if prob_fn else None
-            references[protocol] = ref
+            result.references[protocol] = ref
             t_eval = time.perf_counter() - t0
-            timings[protocol] = {
+            result.timings[protocol] = {
                 "statistics_s": t_stats,
                 "fit_s": t_fit,
                 "evaluate_s": t_eval,
@@ -249,33 +274,12 @@ def run_recommend(config: RecommendConfig | None = None) -> dict:
                 "n_eval_events": len(eval_log),
                 "n_shards": n_shards,
             }
-            fits[protocol] = {
+            result.fits[protocol] = {
                 "ranks": {f"{g},{s}": int(k) for (g, s), k in model.ranks_.items()},
-                "skipped": [list(map(_jsonable, s)) for s in model.skipped_],
+                "skipped": [list(map(jsonable, s)) for s in model.skipped_],
             }
             say(f"  {protocol}: fit {t_fit + t_stats:.1f} s, evaluate {t_eval:.1f} s")
-    timings["total_s"] = time.perf_counter() - t_start
-    cfg = asdict(config)
-    cfg["protocols"], cfg["methods"] = list(config.protocols), list(config.methods)
-    cfg["solvers"], cfg["gauges"] = list(config.solvers), list(config.gauges)
-    result = {
-        "experiment": "recommend",
-        "config": cfg,
-        "seed": config.seed,
-        "data": {**data_info, **stats_info},
-        "rows": rows,
-        "references": references,
-        "fits": fits,
-        "timings": timings,
-        "versions": _versions(),
-        "nctr_definition": "matched clicks / sum_t r_t/|A(t)|; 95% CI by the delta method",
-    }
-    with open(os.path.join(config.out, "results.json"), "w") as f:
-        json.dump(result, f, indent=1, default=_jsonable)
-    if config.plot:
-        plot_nctr(result, os.path.join(config.out, "fig3_nctr.png"))
-    if not config.quiet:
-        print(format_table(result))
+    result.timings["total_s"] = time.perf_counter() - t_start
     return result
 
 
@@ -286,16 +290,6 @@ def _ref(r) -> dict:
 def _key(k):
     method, gauge, solver, n = k
     return (method, gauge or "", solver or "", n)
-
-
-def _jsonable(x):
-    if isinstance(x, (np.integer,)):
-        return int(x)
-    if isinstance(x, (np.floating,)):
-        return float(x)
-    if x is None or isinstance(x, (str, int, float)):
-        return x
-    return str(x)
 
 
 def add_parser(sub) -> None:
@@ -345,5 +339,8 @@ def _main(args) -> int:
         plot=not args.no_plot,
         quiet=args.quiet,
     )
-    run_recommend(config)  # bad input -> "lga recommend: error: ..." and exit 2 (lga_cpp.cli.main)
+    result = run_recommend(config)  # bad input -> "lga recommend: error: ..." and exit 2 (lga_cpp.cli.main)
+    result.write(config.out)
+    if not config.quiet:
+        print(result.report())
     return 0
