@@ -8,7 +8,7 @@ CLI_ORDER = 20
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..simulator import sidecar_path, simulate_r6b
+    from ..recommend.simulator import sidecar_path, simulate_r6b
 
     truth = simulate_r6b(args.out, n_events=args.events, seed=args.seed, gzip=True if args.gzip else None)
     print(f"wrote {args.events} events ({truth.n_articles} articles) to {args.out}; truth in {sidecar_path(args.out)}")
