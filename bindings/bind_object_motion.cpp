@@ -21,8 +21,8 @@ void bind_object_motion(py::module_& m) {
                  p.speed = speed;
                  return ObjectMotion(p, seed);
                }),
-           py::arg("r_min") = 0.4, py::arg("r_max") = 0.9, py::arg("angle_min") = 0.0,
-           py::arg("angle_max") = 3.14159265358979323846, py::arg("speed") = 0.02, py::arg("seed") = 0)
+           py::arg("r_min") = 0.4, py::arg("r_max") = 0.9, py::arg("angle_min") = 0.0, py::arg("angle_max") = lga::kPi,
+           py::arg("speed") = 0.02, py::arg("seed") = 0)
       .def_property_readonly("r_min", [](const ObjectMotion& o) { return o.params().r_min; })
       .def_property_readonly("r_max", [](const ObjectMotion& o) { return o.params().r_max; })
       .def_property_readonly("angle_min", [](const ObjectMotion& o) { return o.params().angle_min; })

@@ -52,7 +52,7 @@ void bind_planar_arm(py::module_& m) {
   m.attr("OBJECT_RADIUS") = lga::kObjectRadius;
   m.attr("HAND_RADIUS") = lga::kHandRadius;
   m.attr("SEGMENT_MARGIN") = lga::kSegmentHalfwidth;
-  const double pi = 3.14159265358979323846;
+  const double pi = lga::kPi;
   py::class_<PlanarArm>(m, "PlanarArm", R"doc(The planar 3-joint arm of the reaching experiment (paper Sec. V).
 
 Shoulder at the origin, y up; segment k has the absolute angle θ_k = q1 + … + qk and length l_k

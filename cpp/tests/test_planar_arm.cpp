@@ -7,7 +7,7 @@
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using lga::kPi;
 using lga::PlanarArm;
 
 TEST(PlanarArm, HandOfKnownPostures) {

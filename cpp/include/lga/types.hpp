@@ -13,4 +13,7 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 using IndexVector = Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>;
 using Index = Eigen::Index;
 
+// π in double precision (the joint limits, the object's angle range, a_home).
+inline constexpr double kPi = 3.14159265358979323846;
+
 }  // namespace lga

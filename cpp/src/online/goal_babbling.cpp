@@ -10,7 +10,6 @@ namespace lga {
 
 namespace {
 constexpr std::uint32_t kFormatVersion = 1;
-constexpr double kPi = 3.14159265358979323846;
 
 Vector default_home(Index action_dim) {
   if (action_dim == 3) return (Vector(3) << 0.0, kPi / 4, kPi / 4).finished();  // a_home = (0, pi/4, pi/4)

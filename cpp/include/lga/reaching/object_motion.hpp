@@ -22,6 +22,7 @@
 #include <string>
 
 #include "lga/random_stream.hpp"
+#include "lga/types.hpp"
 
 namespace lga {
 
@@ -29,11 +30,11 @@ class ByteReader;
 class ByteWriter;
 
 struct ObjectMotionParams {
-  double r_min = 0.4;                         // inner radius of the annulus (>= 0)
-  double r_max = 0.9;                         // outer radius (> r_min)
-  double angle_min = 0.0;                     // angular range [rad] (angle_min < angle_max,
-  double angle_max = 3.14159265358979323846;  //  angle_max - angle_min <= 2 pi)
-  double speed = 0.02;                        // path length per step (> 0)
+  double r_min = 0.4;      // inner radius of the annulus (>= 0)
+  double r_max = 0.9;      // outer radius (> r_min)
+  double angle_min = 0.0;  // angular range [rad] (angle_min < angle_max,
+  double angle_max = kPi;  //  angle_max - angle_min <= 2 pi)
+  double speed = 0.02;     // path length per step (> 0)
 
   // Throws std::invalid_argument naming the offending field.
   void validate() const;

@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <random>
 
+#include "lga/types.hpp"
+
 namespace lga {
 
 // Default geometry of the contact tests, taken from the rendering geometry (spec "Rendering" and
@@ -25,8 +27,8 @@ struct ArmParams {
   // Segment lengths l1, l2, l3 (> 0, finite).
   Eigen::Vector3d lengths{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
   // Joint limits: q1 ∈ [−π, π], q2, q3 ∈ [−π/2, π/2] (lower < upper, finite).
-  Eigen::Vector3d lower{-3.14159265358979323846, -1.57079632679489661923, -1.57079632679489661923};
-  Eigen::Vector3d upper{3.14159265358979323846, 1.57079632679489661923, 1.57079632679489661923};
+  Eigen::Vector3d lower{-kPi, -kPi / 2, -kPi / 2};
+  Eigen::Vector3d upper{kPi, kPi / 2, kPi / 2};
 
   // Throws std::invalid_argument naming the offending field.
   void validate() const;
