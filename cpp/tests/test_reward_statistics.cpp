@@ -1,10 +1,12 @@
 // RewardStatistics: fast subset-count path and generic path against an explicit z, merge, bytes, errors.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
 #include "lga/batch/reward_features.hpp"
 #include "lga/batch/reward_statistics.hpp"
+#include "lga/byte_stream.hpp"
 
 namespace {
 
@@ -142,4 +144,28 @@ TEST(RewardStatistics, BadInputsThrowTheNamedException) {
   EXPECT_THROW(lga::validate_rewards(r.data(), 1, 2), std::invalid_argument);
   EXPECT_THROW(lga::RewardStatistics(lga::RewardDesign::Quadratic, 0, 3, true), std::invalid_argument);
   EXPECT_THROW(lga::parse_reward_design("cubic"), std::invalid_argument);
+}
+
+TEST(RewardStatistics, BytesOfFixedStatisticsAreUnchanged) {
+  // Exact dyadic values (every sum exact, whatever the build): to_bytes of version 1 is fixed, so that
+  // statistics pickled before load the same. FNV-1a (lga::fnv1a64) and size of the whole buffer.
+  const double X[] = {1, 0.5, 0, 1, 0.25, 2, 1, 0, 1, 1, 1.5, 0.5, 1, 0, 0};
+  const std::int64_t a[] = {0, 1, 1, 0, 1};
+  const double r[] = {0.5, -1.0, 0.25, 2.0, 0.0};
+  lga::RewardStatistics s(lga::RewardDesign::Quadratic, 3, 2, true);
+  s.accumulate(lga::ContextBatch::dense(X, 5, 3), lga::ActionBatch::one_hot(a, 5, 2), r, 5, 1);
+  const std::string b = s.to_bytes();
+  EXPECT_EQ(b.size(), 1092u);
+  EXPECT_EQ(lga::fnv1a64(b.data(), b.size()), 0x17d11a7586e99a83ULL);
+  const double A[] = {1, 0.5, 0, 1, 2, 1, 0.5, 0.5, 1, 0};
+  lga::RewardStatistics t(lga::RewardDesign::Bilinear, 3, 2, false);
+  t.accumulate(lga::ContextBatch::dense(X, 5, 3), lga::ActionBatch::dense(A, 5, 2), r, 5, 1);
+  const std::string c = t.to_bytes();
+  EXPECT_EQ(c.size(), 356u);
+  EXPECT_EQ(lga::fnv1a64(c.data(), c.size()), 0xc525d793a096d225ULL);
+  EXPECT_EQ(lga::RewardStatistics::from_bytes(c).to_bytes(), c);
+  // The checksum is the last 8 bytes: FNV-1a of everything before.
+  std::uint64_t stored;
+  std::memcpy(&stored, b.data() + b.size() - 8, 8);
+  EXPECT_EQ(stored, lga::fnv1a64(b.data(), b.size() - 8));
 }

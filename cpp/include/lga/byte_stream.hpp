@@ -29,6 +29,22 @@ static_assert(
 #endif
     "ByteWriter/ByteReader write raw little-endian PODs");
 
+// FNV-1a over the 64-bit little-endian words of data[0, n), then over its trailing n mod 8 bytes one by
+// one, prime 1099511628211, offset basis 1469598103934665603 (the standard 14695981039346656037 without
+// its last digit; part of the format, do not change): the checksum of a serialised blob
+// (RewardStatistics::to_bytes) and a fast hash of int64 arrays (their words).
+inline std::uint64_t fnv1a64(const char* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ULL;
+  std::size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, data + k, 8);
+    h = (h ^ w) * 1099511628211ULL;
+  }
+  for (; k < n; ++k) h = (h ^ static_cast<unsigned char>(data[k])) * 1099511628211ULL;
+  return h;
+}
+
 class ByteWriter {
  public:
   template <class T>
@@ -46,6 +62,11 @@ class ByteWriter {
     buf_.append(reinterpret_cast<const char*>(data), n * sizeof(double));
   }
   void put_vector(const std::vector<double>& v) { put_doubles(v.data(), v.size()); }
+  // Raw bytes and doubles without a count (the reader knows n: a magic number, a payload of known shape).
+  void put_bytes(const char* data, std::size_t n) { buf_.append(data, n); }
+  void put_raw_doubles(const double* data, std::size_t n) {
+    buf_.append(reinterpret_cast<const char*>(data), n * sizeof(double));
+  }
   template <class Derived>
   void put_eigen(const Eigen::DenseBase<Derived>& m) {
     put<std::int64_t>(m.rows());
@@ -60,6 +81,7 @@ class ByteWriter {
   }
   // A tag that the reader checks: catches blobs of the wrong class or version early.
   void put_tag(const char* tag) { put_string(tag); }
+  void reserve(std::size_t n) { buf_.reserve(n); }
   const std::string& str() const noexcept { return buf_; }
   std::string take() { return std::move(buf_); }
 
@@ -96,6 +118,16 @@ class ByteReader {
     if (n) std::memcpy(v.data(), data_.data() + pos_, n * sizeof(double));
     pos_ += n * sizeof(double);
     return v;
+  }
+  // Counterparts of put_bytes / put_raw_doubles: n bytes skipped, n doubles read into data.
+  void skip(std::size_t n, const char* field) {
+    need(n, field);
+    pos_ += n;
+  }
+  void get_raw_doubles(double* data, std::size_t n, const char* field) {
+    need_count(n, sizeof(double), field);
+    if (n) std::memcpy(data, data_.data() + pos_, n * sizeof(double));
+    pos_ += n * sizeof(double);
   }
   Eigen::MatrixXd get_eigen(const char* field) {
     const auto r = get<std::int64_t>(field);

@@ -11,6 +11,7 @@
 #include <omp.h>
 #endif
 
+#include "lga/byte_stream.hpp"
 #include "lga/errors.hpp"
 
 namespace lga {
@@ -66,18 +67,6 @@ inline int merge_pairs(std::int64_t i, std::int64_t j, std::int64_t k, std::int6
     if (n == 0 || out[n - 1] != x) out[n++] = x;
   }
   return n;
-}
-
-std::uint64_t fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ULL;
-  std::size_t k = 0;
-  for (; k + 8 <= n; k += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, data + k, 8);
-    h = (h ^ w) * 1099511628211ULL;
-  }
-  for (; k < n; ++k) h = (h ^ static_cast<unsigned char>(data[k])) * 1099511628211ULL;
-  return h;
 }
 
 // G(j, i) = G(i, j) for i > j, j < n_cols: copies the lower part of the first n_cols columns of a
@@ -656,40 +645,12 @@ double RewardStatistics::loss(const Vector& theta) const {
 namespace {
 constexpr char kMagic[8] = {'L', 'G', 'A', 'R', 'S', 'T', 'A', 'T'};
 constexpr std::uint32_t kVersion = 1;
-
-struct Writer {
-  std::string out;
-  template <class T>
-  void put(const T& v) {
-    out.append(reinterpret_cast<const char*>(&v), sizeof(T));
-  }
-  void put_doubles(const double* d, std::size_t n) { out.append(reinterpret_cast<const char*>(d), n * sizeof(double)); }
-};
-
-struct Reader {
-  const std::string& in;
-  std::size_t pos = 0;
-  template <class T>
-  T get(const char* what) {
-    if (pos + sizeof(T) > in.size())
-      throw std::invalid_argument(
-          msg("RewardStatistics.from_bytes: buffer truncated while reading ", what, " (", in.size(), " bytes)"));
-    T v;
-    std::memcpy(&v, in.data() + pos, sizeof(T));
-    pos += sizeof(T);
-    return v;
-  }
-  void get_doubles(double* d, std::size_t n) {
-    std::memcpy(d, in.data() + pos, n * sizeof(double));
-    pos += n * sizeof(double);
-  }
-};
 }  // namespace
 
 std::string RewardStatistics::to_bytes() const {
-  Writer w;
-  w.out.reserve(64 + sizeof(double) * (q_ * (q_ + 1) / 2 + q_ + p_ * (p_ + 3) / 2 + 4));
-  w.out.append(kMagic, 8);
+  ByteWriter w;
+  w.reserve(64 + sizeof(double) * (q_ * (q_ + 1) / 2 + q_ + p_ * (p_ + 3) / 2 + 4));
+  w.put_bytes(kMagic, sizeof kMagic);
   w.put(kVersion);
   w.put(static_cast<std::uint32_t>(design_));
   w.put(static_cast<std::int64_t>(p_));
@@ -698,19 +659,20 @@ std::string RewardStatistics::to_bytes() const {
   w.put(static_cast<std::int64_t>(n_));
   w.put(sum_r2_);
   w.put(sum_r_);
-  w.put_doubles(b_.data(), q_);
-  for (Index j = 0; j < q_; ++j) w.put_doubles(G_.col(j).data(), j + 1);  // upper triangle, column by column
-  w.put_doubles(c_sum_.data(), p_);
-  for (Index j = 0; j < p_; ++j) w.put_doubles(c_gram_.col(j).data(), j + 1);
-  w.put(fnv1a(w.out.data(), w.out.size()));
-  return std::move(w.out);
+  w.put_raw_doubles(b_.data(), q_);
+  for (Index j = 0; j < q_; ++j) w.put_raw_doubles(G_.col(j).data(), j + 1);  // upper triangle, column by column
+  w.put_raw_doubles(c_sum_.data(), p_);
+  for (Index j = 0; j < p_; ++j) w.put_raw_doubles(c_gram_.col(j).data(), j + 1);
+  w.put(fnv1a64(w.str().data(), w.str().size()));
+  return w.take();
 }
 
 RewardStatistics RewardStatistics::from_bytes(const std::string& bytes) {
   const char* head = "RewardStatistics.from_bytes: ";
   require(bytes.size() >= 8 && std::memcmp(bytes.data(), kMagic, 8) == 0, head,
           "not a RewardStatistics buffer (bad magic, ", bytes.size(), " bytes)");
-  Reader r{bytes, 8};
+  ByteReader r(bytes, "RewardStatistics.from_bytes");
+  r.skip(sizeof kMagic, "the magic");
   const auto version = r.get<std::uint32_t>("the version");
   require(version == kVersion, head, "unsupported version ", version, " (this build reads version ", kVersion, ")");
   const auto design = r.get<std::uint32_t>("the design");
@@ -723,21 +685,21 @@ RewardStatistics RewardStatistics::from_bytes(const std::string& bytes) {
           "corrupt buffer: dimensions p' = ", p, ", m' = ", m, ", one-hot = ", one_hot, ", N = ", n);
   RewardStatistics s(static_cast<RewardDesign>(design), p, m, one_hot == 1);
   const std::size_t q = static_cast<std::size_t>(s.q_);
-  const std::size_t expected = r.pos + 16 + 8 * (q + q * (q + 1) / 2 + p + p * (p + 1) / 2) + 8;
+  const std::size_t expected = r.position() + 16 + 8 * (q + q * (q + 1) / 2 + p + p * (p + 1) / 2) + 8;
   require(bytes.size() == expected, head, "buffer truncated or corrupt: ", bytes.size(), " bytes, expected ", expected,
           " for p' = ", p, ", m' = ", m);
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
-  require(stored == fnv1a(bytes.data(), bytes.size() - 8), head, "checksum mismatch (corrupt buffer)");
+  require(stored == fnv1a64(bytes.data(), bytes.size() - 8), head, "checksum mismatch (corrupt buffer)");
   s.n_ = n;
   s.sum_r2_ = r.get<double>("sum of squared rewards");
   s.sum_r_ = r.get<double>("sum of rewards");
-  r.get_doubles(s.b_.data(), q);
-  for (Index j = 0; j < s.q_; ++j) r.get_doubles(s.G_.col(j).data(), j + 1);
+  r.get_raw_doubles(s.b_.data(), q, "b");
+  for (Index j = 0; j < s.q_; ++j) r.get_raw_doubles(s.G_.col(j).data(), j + 1, "G");
   for (Index j = 0; j < s.q_; ++j)
     for (Index i = j + 1; i < s.q_; ++i) s.G_(i, j) = s.G_(j, i);
-  r.get_doubles(s.c_sum_.data(), p);
-  for (Index j = 0; j < p; ++j) r.get_doubles(s.c_gram_.col(j).data(), j + 1);
+  r.get_raw_doubles(s.c_sum_.data(), p, "the context sum");
+  for (Index j = 0; j < p; ++j) r.get_raw_doubles(s.c_gram_.col(j).data(), j + 1, "the context Gram matrix");
   for (Index j = 0; j < p; ++j)
     for (Index i = j + 1; i < p; ++i) s.c_gram_(i, j) = s.c_gram_(j, i);
   return s;
