@@ -169,4 +169,20 @@ class ByteReader {
   std::size_t pos_ = 0;
 };
 
+// The bytes of x.save(w) alone: to_bytes() of a class with save(ByteWriter&) const.
+template <class T>
+std::string save_to_bytes(const T& x) {
+  ByteWriter w;
+  x.save(w);
+  return w.take();
+}
+
+// x.load(r) from exactly `data` (trailing bytes are an error); `what` names the blob in messages.
+template <class T>
+void load_from_bytes(T& x, const std::string& data, const char* what) {
+  ByteReader r(data, what);
+  x.load(r);
+  if (!r.at_end()) r.fail("end", "trailing bytes");
+}
+
 }  // namespace lga

@@ -102,11 +102,7 @@ Vector BilinearRewardModel::theta() const {
 Vector BilinearRewardModel::predict(const ContextBatch& C, const ActionBatch& A) const {
   require_fitted("predict");
   const Index p = B_.rows(), m = B_.cols();
-  require(C.cols() == p, "contexts must have ", p, " feature columns, got ", C.cols());
-  require(A.rows() == C.rows(), "actions must have one entry per event (", C.rows(), "), got ", A.rows());
-  require(A.is_one_hot() == one_hot_, "actions must be ",
-          one_hot_ ? "integer indices (one-hot)" : "a 2-D array of features", " as in fit");
-  require(A.dim() == m, "actions must have ", m, one_hot_ ? " actions" : " feature columns", ", got ", A.dim());
+  validate_model_inputs(C, A, p, m, one_hot_);
   const Index N = C.rows();
   Vector out(N);
 #pragma omp parallel

@@ -271,13 +271,7 @@ struct LForm {
 double relative_gradient(const GoalSpaceProblem& p, const Matrix& X, const Matrix& gradX) {
   const Matrix Rc = p.cost_matrices(X).first;
   const Matrix Xi = Eigen::LLT<Matrix>(X).solve(Matrix::Identity(X.rows(), X.cols()));
-  Matrix Gc;
-  if (p.norm() == CostNorm::SquaredFrobenius) {
-    Gc = 2.0 * Rc;
-  } else {
-    const double nv = std::sqrt(p.offset_c() + Rc.squaredNorm());
-    Gc = nv > 0 ? Matrix(Rc / nv) : Matrix::Zero(X.rows(), X.cols());
-  }
+  const Matrix Gc = p.norm_gradient(Rc, p.offset_c());
   const Matrix term_c = Xi * p.d().asDiagonal() * Gc * p.d().asDiagonal() * Xi;
   const Matrix term_a = gradX + term_c;  // = Ga
   const double den = term_a.norm() + term_c.norm();

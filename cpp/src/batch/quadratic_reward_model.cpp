@@ -191,11 +191,7 @@ Vector QuadraticRewardModel::theta(const RewardStatistics& layout) const {
 
 Vector QuadraticRewardModel::predict(const ContextBatch& C, const ActionBatch& A) const {
   require_fitted("predict");
-  require(C.cols() == p_, "contexts must have ", p_, " feature columns, got ", C.cols());
-  require(A.rows() == C.rows(), "actions must have one entry per event (", C.rows(), "), got ", A.rows());
-  require(A.is_one_hot() == one_hot_, "actions must be ",
-          one_hot_ ? "integer indices (one-hot)" : "a 2-D array of features", " as in fit");
-  require(A.dim() == m_, "actions must have ", m_, one_hot_ ? " actions" : " feature columns", ", got ", A.dim());
+  validate_model_inputs(C, A, p_, m_, one_hot_);
   const Index N = C.rows();
   Vector out(N);
 #pragma omp parallel

@@ -67,22 +67,27 @@ ContextBatch ContextBatch::csr(const std::int64_t* indptr, Index n_rows, const s
   return b;
 }
 
-Index ContextBatch::nonzeros(Index r, std::int64_t* idx, double* val) const {
-  Index n = 0;
-  if (indptr_) {
-    for (std::int64_t k = indptr_[r]; k < indptr_[r + 1]; ++k) {
-      const double v = data_ ? data_[k] : 1.0;
-      if (v == 0.0) continue;  // explicit zeros contribute nothing
-      idx[n] = indices_[k];
-      val[n++] = v;
+namespace {
+// The non-zero entries (column, value) of a dense row of n values; returns their number.
+inline Index dense_nonzeros(const double* row, Index n, std::int64_t* idx, double* val) {
+  Index k = 0;
+  for (Index c = 0; c < n; ++c)
+    if (row[c] != 0.0) {
+      idx[k] = c;
+      val[k++] = row[c];
     }
-  } else {
-    const double* row = dense_ + r * n_cols_;
-    for (Index c = 0; c < n_cols_; ++c)
-      if (row[c] != 0.0) {
-        idx[n] = c;
-        val[n++] = row[c];
-      }
+  return k;
+}
+}  // namespace
+
+Index ContextBatch::nonzeros(Index r, std::int64_t* idx, double* val) const {
+  if (!indptr_) return dense_nonzeros(dense_ + r * n_cols_, n_cols_, idx, val);
+  Index n = 0;
+  for (std::int64_t k = indptr_[r]; k < indptr_[r + 1]; ++k) {
+    const double v = data_ ? data_[k] : 1.0;
+    if (v == 0.0) continue;  // explicit zeros contribute nothing
+    idx[n] = indices_[k];
+    val[n++] = v;
   }
   return n;
 }
@@ -132,14 +137,7 @@ Index ActionBatch::nonzeros(Index r, std::int64_t* idx, double* val) const {
     val[0] = 1.0;
     return 1;
   }
-  Index n = 0;
-  const double* row = dense_ + r * dim_;
-  for (Index c = 0; c < dim_; ++c)
-    if (row[c] != 0.0) {
-      idx[n] = c;
-      val[n++] = row[c];
-    }
-  return n;
+  return dense_nonzeros(dense_ + r * dim_, dim_, idx, val);
 }
 
 Vector ActionBatch::dense_row(Index r) const {
@@ -156,6 +154,14 @@ void validate_rewards(const double* rewards, Index n, Index expected_rows, const
   for (Index i = 0; i < n; ++i)
     if (!std::isfinite(rewards[i]))
       throw std::invalid_argument(msg(name, " contains a non-finite value (", rewards[i], ") at [", i, "]"));
+}
+
+void validate_model_inputs(const ContextBatch& C, const ActionBatch& A, Index p, Index m, bool one_hot) {
+  require(C.cols() == p, "contexts must have ", p, " feature columns, got ", C.cols());
+  require(A.rows() == C.rows(), "actions must have one entry per event (", C.rows(), "), got ", A.rows());
+  require(A.is_one_hot() == one_hot, "actions must be ",
+          one_hot ? "integer indices (one-hot)" : "a 2-D array of features", " as in fit");
+  require(A.dim() == m, "actions must have ", m, one_hot ? " actions" : " feature columns", ", got ", A.dim());
 }
 
 }  // namespace lga

@@ -307,17 +307,11 @@ void GoalBabbling::load(ByteReader& r) {
   *this = std::move(m);
 }
 
-std::string GoalBabbling::to_bytes() const {
-  ByteWriter w;
-  save(w);
-  return w.take();
-}
+std::string GoalBabbling::to_bytes() const { return save_to_bytes(*this); }
 
 GoalBabbling GoalBabbling::from_bytes(const std::string& data) {
-  ByteReader r(data, "GoalBabbling.from_bytes");
   GoalBabbling m;
-  m.load(r);
-  if (!r.at_end()) r.fail("end", "trailing bytes");
+  load_from_bytes(m, data, "GoalBabbling.from_bytes");
   return m;
 }
 

@@ -907,17 +907,11 @@ void LocalLinearMap::load(ByteReader& r) {
   *this = std::move(m);
 }
 
-std::string LocalLinearMap::to_bytes() const {
-  ByteWriter w;
-  save(w);
-  return w.take();
-}
+std::string LocalLinearMap::to_bytes() const { return save_to_bytes(*this); }
 
 LocalLinearMap LocalLinearMap::from_bytes(const std::string& data) {
-  ByteReader r(data, "LocalLinearMap.from_bytes");
   LocalLinearMap m(1, 1, 1.0);
-  m.load(r);
-  if (!r.at_end()) r.fail("end", "trailing bytes");
+  load_from_bytes(m, data, "LocalLinearMap.from_bytes");
   return m;
 }
 

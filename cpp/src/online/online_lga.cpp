@@ -218,27 +218,13 @@ RowMatrix OnlineLGA::goals(const Eigen::Ref<const RowMatrix>& C) const {
   require(C.cols() == p_.context_dim, "OnlineLGA: C must have context_dim = ", p_.context_dim, " columns, got ",
           C.cols());
   require_finite(C, "C");
-  RowMatrix out(C.rows(), p_.latent_dim);
-  Vector c(p_.context_dim), y(p_.latent_dim);
-  for (Index i = 0; i < C.rows(); ++i) {
-    c = C.row(i).transpose();
-    h_.predict_into(c, y);
-    out.row(i) = y.transpose();
-  }
-  return out;
+  return h_.predict_many(C);  // x̂* = ĥ(c) per row
 }
 
 RowMatrix OnlineLGA::outcomes(const Eigen::Ref<const RowMatrix>& A) const {
   require(A.cols() == p_.action_dim, "OnlineLGA: A must have action_dim = ", p_.action_dim, " columns, got ", A.cols());
   require_finite(A, "A");
-  RowMatrix out(A.rows(), p_.latent_dim);
-  Vector a(p_.action_dim), y(p_.latent_dim);
-  for (Index i = 0; i < A.rows(); ++i) {
-    a = A.row(i).transpose();
-    f_.predict_into(a, y);
-    out.row(i) = y.transpose();
-  }
-  return out;
+  return f_.predict_many(A);  // x̂ = f̂(a) per row
 }
 
 Vector OnlineLGA::predict_many(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A) const {
@@ -309,17 +295,11 @@ void OnlineLGA::load(ByteReader& r) {
   *this = std::move(m);
 }
 
-std::string OnlineLGA::to_bytes() const {
-  ByteWriter w;
-  save(w);
-  return w.take();
-}
+std::string OnlineLGA::to_bytes() const { return save_to_bytes(*this); }
 
 OnlineLGA OnlineLGA::from_bytes(const std::string& data) {
-  ByteReader r(data, "OnlineLGA.from_bytes");
   OnlineLGA m;
-  m.load(r);
-  if (!r.at_end()) r.fail("end", "trailing bytes");
+  load_from_bytes(m, data, "OnlineLGA.from_bytes");
   return m;
 }
 

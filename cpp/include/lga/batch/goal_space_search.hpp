@@ -68,10 +68,12 @@ class GoalSpaceProblem {
   std::pair<Matrix, Vector> gradient_vs(const Matrix& v, const Vector& s) const;
   // The two sides of the stationarity condition X Ga X = D Gc D.
   std::pair<Matrix, Matrix> stationarity(const Matrix& X) const;
+  // ∂N/∂R of the cost norm N(R) (with its offset): 2R (squared Frobenius) or R / N(R) (Frobenius; 0 at
+  // N(R) = 0, a subgradient).
+  Matrix norm_gradient(const Matrix& R, double offset) const;
 
  private:
   double norm_value(const Matrix& R, double offset) const;
-  Matrix norm_gradient(const Matrix& R, double offset) const;
 
   Matrix A_, B_;
   Vector d_;

@@ -77,4 +77,8 @@ class ActionBatch {
 // Rewards r: length N, finite.
 void validate_rewards(const double* rewards, Index n, Index expected_rows, const std::string& name = "rewards");
 
+// The events a fitted reward model is applied to: p context feature columns, one action per event, of the
+// kind the model was fitted on (one-hot with m actions or m dense feature columns).
+void validate_model_inputs(const ContextBatch& contexts, const ActionBatch& actions, Index p, Index m, bool one_hot);
+
 }  // namespace lga
