@@ -20,12 +20,8 @@ lga::ArmParams make_arm_params(const py::object& lengths, const DoubleArray& low
     lga::require(v.size() == 3, "lengths must be a number or 3 numbers, got ", v.size());
     p.lengths = v;
   }
-  auto lo = as_vector(lower, "lower");
-  auto hi = as_vector(upper, "upper");
-  lga::require(lo.size() == 3, "lower must have 3 entries, got ", lo.size());
-  lga::require(hi.size() == 3, "upper must have 3 entries, got ", hi.size());
-  p.lower = lo;
-  p.upper = hi;
+  p.lower = as_sized_vector(lower, 3, "lower");
+  p.upper = as_sized_vector(upper, 3, "upper");
   return p;
 }
 
@@ -122,9 +118,7 @@ Posture arguments are (3,) arrays or (N, 3) batches; object positions (2,) or (N
       .def(
           "jacobian",
           [](const PlanarArm& a, const DoubleArray& q) {
-            auto v = as_vector(q, "q");
-            lga::require(v.size() == 3, "q must have 3 entries, got ", v.size());
-            const Eigen::Matrix<double, 2, 3, Eigen::RowMajor> J = a.jacobian(v);
+            const Eigen::Matrix<double, 2, 3, Eigen::RowMajor> J = a.jacobian(as_sized_vector(q, 3, "q"));
             return py::array_t<double>({2, 3}, J.data());
           },
           py::arg("q"), "∂hand/∂q (2, 3) at one posture.")

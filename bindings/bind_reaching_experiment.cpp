@@ -1,22 +1,11 @@
 // lga_cpp.ReachingParams / lga_cpp.ReachingExperiment: the closed loop of the reaching experiment
 // (conversions only; the loop is lga::ReachingExperiment).
-#include <opencv2/core.hpp>
-
-#include "common.hpp"
 #include "lga/reaching/reaching_experiment.hpp"
+#include "percept_arrays.hpp"
 
 namespace lga_py {
 
 namespace {
-
-py::array_t<double> mat_to_array(const cv::Mat& m) {
-  cv::Mat d;
-  m.convertTo(d, CV_64F);
-  py::array_t<double> out({d.rows, d.cols});
-  for (int i = 0; i < d.rows; ++i)
-    std::memcpy(out.mutable_data(i, 0), d.ptr<double>(i), sizeof(double) * static_cast<std::size_t>(d.cols));
-  return out;
-}
 
 py::array_t<bool> bool_array(const std::vector<std::uint8_t>& v) {
   py::array_t<bool> out(static_cast<py::ssize_t>(v.size()));
@@ -55,9 +44,9 @@ py::dict record_to_dict(lga::EpochRecord&& r) {
   return d;
 }
 
+// A finite 1-D array of exactly n entries.
 lga::Vector check_len(const DoubleArray& a, lga::Index n, const char* name) {
-  auto v = as_vector(a, name);
-  lga::require(v.size() == n, name, " must have ", n, " entries, got ", v.size());
+  auto v = as_sized_vector(a, n, name);
   lga::require_finite(v, name);
   return v;
 }
@@ -203,9 +192,9 @@ void bind_reaching_experiment(py::module_& m) {
             const double r = s.reward(lga::PlanarArm::Joints(v(0), v(1), v(2)), Eigen::Vector2d(ov(0), ov(1)));
             py::dict d;
             d["reward"] = r;
-            d["image"] = mat_to_array(s.renderer().image());
-            d["saliency"] = mat_to_array(s.saliency());
-            d["smoothed"] = mat_to_array(s.smoothed());
+            d["image"] = image_to_float64_array(s.renderer().image());
+            d["saliency"] = image_to_float64_array(s.saliency());
+            d["smoothed"] = image_to_float64_array(s.smoothed());
             d["argmax"] = py::make_tuple(s.argmax().x, s.argmax().y);
             return d;
           },

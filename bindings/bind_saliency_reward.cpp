@@ -62,13 +62,9 @@ The constructor calls cv::setNumThreads(1) when single_threaded (a process-wide 
       .def(
           "reward",
           [](SaliencyReward& s, const DoubleArray& q, const py::object& o) {
-            auto qv = as_vector(q, "q");
-            lga::require(qv.size() == 3, "q must have 3 entries (q1, q2, q3), got ", qv.size());
+            const Eigen::Vector3d qv = as_posture(q);
             if (o.is_none()) return s.reward(qv);
-            DoubleArray oa = o.cast<DoubleArray>();
-            auto ov = as_vector(oa, "o");
-            lga::require(ov.size() == 2, "o must have 2 entries (x, y), got ", ov.size());
-            return s.reward(qv, ov);
+            return s.reward(qv, as_point(o.cast<DoubleArray>(), "o"));
           },
           py::arg("q"), py::arg("o") = py::none(), "Render posture q with the object at o (None: absent) and score.")
       .def(
@@ -99,14 +95,14 @@ The constructor calls cv::setNumThreads(1) when single_threaded (a process-wide 
             py::dict d;
             py::list lv, up;
             for (int k = 0; k < s.params().levels; ++k) {
-              lv.append(mat_to_array(s.level(k)));
-              up.append(mat_to_array(s.upsampled(k)));
+              lv.append(image_to_float32_array(s.level(k)));
+              up.append(image_to_float32_array(s.upsampled(k)));
             }
-            d["image"] = mat_to_array(s.level(0));
+            d["image"] = image_to_float32_array(s.level(0));
             d["levels"] = lv;
             d["upsampled"] = up;
-            d["saliency"] = mat_to_array(s.saliency());
-            d["smoothed"] = mat_to_array(s.smoothed());
+            d["saliency"] = image_to_float32_array(s.saliency());
+            d["smoothed"] = image_to_float32_array(s.smoothed());
             d["argmax"] = py::make_tuple(s.argmax().x, s.argmax().y);
             d["max_saliency"] = s.max_saliency();
             d["reward"] = s.max_saliency() / s.params().normaliser;

@@ -4,22 +4,6 @@
 
 namespace lga_py {
 
-namespace {
-
-Eigen::Vector3d posture(const DoubleArray& q) {
-  auto v = as_vector(q, "q");
-  lga::require(v.size() == 3, "q must have 3 entries (q1, q2, q3), got ", v.size());
-  return v;
-}
-
-Eigen::Vector2d point(const DoubleArray& o, const char* name) {
-  auto v = as_vector(o, name);
-  lga::require(v.size() == 2, name, " must have 2 entries (x, y), got ", v.size());
-  return v;
-}
-
-}  // namespace
-
 lga::SceneRenderer make_scene_renderer(const lga::PlanarArm* arm, int size, double pixels_per_unit,
                                        double hand_radius_px, double object_radius_px, double arm_intensity,
                                        double object_intensity) {
@@ -53,27 +37,28 @@ image = arm layer + object layer (overlap reaches 1.5). render() returns a float
       .def(
           "to_pixel",
           [](const SceneRenderer& r, const DoubleArray& x) {
-            const Eigen::Vector2d p = r.to_pixel(point(x, "x"));
+            const Eigen::Vector2d p = r.to_pixel(as_point(x, "x"));
             return py::array_t<double>(2, p.data());
           },
           py::arg("x"), "(col, row) = (c0 + s·x, c0 − s·y) of a world point.")
       .def(
           "render",
           [](SceneRenderer& r, const DoubleArray& q, const py::object& o) {
-            const Eigen::Vector3d qq = posture(q);
-            if (o.is_none()) return mat_to_array(r.render(qq));
-            return mat_to_array(r.render(qq, point(o.cast<DoubleArray>(), "o")));
+            const Eigen::Vector3d qq = as_posture(q);
+            if (o.is_none()) return image_to_float32_array(r.render(qq));
+            return image_to_float32_array(r.render(qq, as_point(o.cast<DoubleArray>(), "o")));
           },
           py::arg("q"), py::arg("o") = py::none(),
           "Image (size, size) float32 of posture q and the object at o (None: no object).")
       .def_property_readonly(
-          "arm_layer", [](const SceneRenderer& r) { return mat_to_array(r.arm_layer()); },
+          "arm_layer", [](const SceneRenderer& r) { return image_to_float32_array(r.arm_layer()); },
           "Arm layer of the last render.")
       .def_property_readonly(
-          "object_layer", [](const SceneRenderer& r) { return mat_to_array(r.object_layer()); },
+          "object_layer", [](const SceneRenderer& r) { return image_to_float32_array(r.object_layer()); },
           "Object layer of the last render.")
       .def_property_readonly(
-          "image", [](const SceneRenderer& r) { return mat_to_array(r.image()); }, "Image of the last render.")
+          "image", [](const SceneRenderer& r) { return image_to_float32_array(r.image()); },
+          "Image of the last render.")
       .def("__repr__",
            [](const SceneRenderer& r) {
              return lga::msg("SceneRenderer(size=", r.size(), ", pixels_per_unit=", r.params().pixels_per_unit, ")");

@@ -34,6 +34,15 @@ inline Eigen::Map<const lga::Vector> as_vector(const DoubleArray& a, const char*
   return Eigen::Map<const lga::Vector>(a.data(), a.shape(0));
 }
 
+// A 1-D float64 array of exactly n entries; `entries` names them in the message (e.g. " (x, y)").
+inline Eigen::Map<const lga::Vector> as_sized_vector(const DoubleArray& a, Eigen::Index n, const char* name,
+                                                     const char* entries = "") {
+  auto v = as_vector(a, name);
+  if (v.size() != n)
+    throw std::invalid_argument(lga::msg(name, " must have ", n, " entries", entries, ", got ", v.size()));
+  return v;
+}
+
 inline Eigen::Map<const lga::IndexVector> as_index_vector(const Int64Array& a, const char* name) {
   if (a.ndim() != 1)
     throw std::invalid_argument(lga::msg(name, " must be a 1-D integer array, got ", a.ndim(), " dimension(s)"));

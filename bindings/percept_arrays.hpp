@@ -1,6 +1,6 @@
 // Helpers shared by the bindings of the reaching experiment's perception (bind_planar_arm.cpp,
 // bind_scene_renderer.cpp, bind_saliency_reward.cpp): postures/points as (3,) or (N, 3) / (2,) or
-// (N, 2) arrays, and cv::Mat → NumPy copies.
+// (N, 2) arrays, and cv::Mat → NumPy copies (also used by bind_reaching_experiment.cpp).
 #pragma once
 
 #include <cstring>
@@ -29,6 +29,12 @@ inline Eigen::Map<const lga::RowMatrix> as_rows(const DoubleArray& a, Eigen::Ind
   throw std::invalid_argument(lga::msg(name, " must be a 1-D or 2-D array, got ", a.ndim(), " dimensions"));
 }
 
+// One posture q = (q1, q2, q3) and one point (x, y).
+inline Eigen::Vector3d as_posture(const DoubleArray& q) { return as_sized_vector(q, 3, "q", " (q1, q2, q3)"); }
+inline Eigen::Vector2d as_point(const DoubleArray& o, const char* name) {
+  return as_sized_vector(o, 2, name, " (x, y)");
+}
+
 // Row i of O, broadcasting a single row.
 inline Eigen::Vector2d row_or_single(const Eigen::Map<const lga::RowMatrix>& O, Eigen::Index i) {
   return O.row(O.rows() == 1 ? 0 : i).transpose();
@@ -42,18 +48,25 @@ inline Eigen::Index broadcast_rows(Eigen::Index nq, Eigen::Index no, const char*
       lga::msg(qname, " and ", oname, " must have the same number of rows (or one of them 1), got ", nq, " and ", no));
 }
 
-// A copy of a single-channel CV_32F or CV_8U image as a float32 NumPy array.
-inline py::array_t<float> mat_to_array(const cv::Mat& m) {
+// A copy of a single-channel image (CV_8U, CV_32F, CV_64F) as a 2-D NumPy array of T, whose OpenCV
+// depth is `depth` (converted only when the image's depth differs).
+template <class T, int depth>
+py::array_t<T> image_to_array(const cv::Mat& m) {
   cv::Mat f;
-  if (m.type() == CV_32FC1)
+  if (m.type() == CV_MAKETYPE(depth, 1))
     f = m;
   else
-    m.convertTo(f, CV_32F);
-  py::array_t<float> out({static_cast<py::ssize_t>(f.rows), static_cast<py::ssize_t>(f.cols)});
+    m.convertTo(f, depth);
+  py::array_t<T> out({static_cast<py::ssize_t>(f.rows), static_cast<py::ssize_t>(f.cols)});
   auto* dst = out.mutable_data();
   for (int r = 0; r < f.rows; ++r)
-    std::memcpy(dst + static_cast<size_t>(r) * f.cols, f.ptr<float>(r), sizeof(float) * f.cols);
+    std::memcpy(dst + static_cast<std::size_t>(r) * f.cols, f.ptr<T>(r), sizeof(T) * static_cast<std::size_t>(f.cols));
   return out;
 }
+
+// The rendered images and saliency maps of SceneRenderer and SaliencyReward as float32 arrays.
+inline py::array_t<float> image_to_float32_array(const cv::Mat& m) { return image_to_array<float, CV_32F>(m); }
+// The same as float64 arrays (ReachingExperiment.scene).
+inline py::array_t<double> image_to_float64_array(const cv::Mat& m) { return image_to_array<double, CV_64F>(m); }
 
 }  // namespace lga_py
