@@ -59,76 +59,12 @@ void bind_reaching_experiment(py::module_& m) {
   auto P = py::class_<ReachingParams>(m, "ReachingParams",
                                       "Every parameter of the reaching experiment; defaults = paper/spec values.");
   P.def(py::init<>());
-#define LGA_FIELD(name) P.def_readwrite(#name, &ReachingParams::name)
-  LGA_FIELD(object_r_min);
-  LGA_FIELD(object_r_max);
-  LGA_FIELD(object_angle_min);
-  LGA_FIELD(object_angle_max);
-  LGA_FIELD(object_speed);
-  LGA_FIELD(noise_dims);
-  LGA_FIELD(noise_std);
-  LGA_FIELD(reward_normaliser);
-  LGA_FIELD(saliency_sigma);
-  LGA_FIELD(latent_dim);
-  LGA_FIELD(eta_d);
-  LGA_FIELD(eta_c);
-  LGA_FIELD(epsilon);
-  LGA_FIELD(radius_h);
-  LGA_FIELD(radius_f);
-  LGA_FIELD(radius_ec);
-  LGA_FIELD(radius_ea);
-  LGA_FIELD(init_sd);
-  LGA_FIELD(cutoff);
-  LGA_FIELD(gb_eta);
-  LGA_FIELD(gb_radius);
-  LGA_FIELD(gb_sigma);
-  LGA_FIELD(gb_sigma_delta_ratio);
-  LGA_FIELD(home_q1);
-  LGA_FIELD(home_q2);
-  LGA_FIELD(home_q3);
-  LGA_FIELD(home_probability);
-  LGA_FIELD(home_interval);
-  LGA_FIELD(epoch_samples);
-  LGA_FIELD(consolidation);
-  LGA_FIELD(replay_size);
-  LGA_FIELD(replay_passes);
-  LGA_FIELD(gb_replay_passes);
-#undef LGA_FIELD
+#define LGA_REACHING_PROPERTY(type, name, value, rule, since, doc) P.def_readwrite(#name, &ReachingParams::name, doc);
+  LGA_REACHING_PARAMS(LGA_REACHING_PROPERTY)
+#undef LGA_REACHING_PROPERTY
   P.def("validate", &ReachingParams::validate, "Raise ValueError naming the first bad field.");
   P.def_property_readonly_static("field_names", [](py::object) {
-    return std::vector<std::string>{"object_r_min",
-                                    "object_r_max",
-                                    "object_angle_min",
-                                    "object_angle_max",
-                                    "object_speed",
-                                    "noise_dims",
-                                    "noise_std",
-                                    "reward_normaliser",
-                                    "saliency_sigma",
-                                    "latent_dim",
-                                    "eta_d",
-                                    "eta_c",
-                                    "epsilon",
-                                    "radius_h",
-                                    "radius_f",
-                                    "radius_ec",
-                                    "radius_ea",
-                                    "init_sd",
-                                    "cutoff",
-                                    "gb_eta",
-                                    "gb_radius",
-                                    "gb_sigma",
-                                    "gb_sigma_delta_ratio",
-                                    "home_q1",
-                                    "home_q2",
-                                    "home_q3",
-                                    "home_probability",
-                                    "home_interval",
-                                    "epoch_samples",
-                                    "consolidation",
-                                    "replay_size",
-                                    "replay_passes",
-                                    "gb_replay_passes"};
+    return std::vector<std::string>(std::begin(ReachingParams::field_names), std::end(ReachingParams::field_names));
   });
 
   py::class_<ReachingExperiment>(m, "ReachingExperiment",

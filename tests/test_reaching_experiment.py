@@ -36,6 +36,17 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     assert cfg.gb_replay_passes == 0  # g is not consolidated (the paper; an option, see docs/reaching.md)
 
 
+def test_config_fields_are_the_cpp_fields_in_order_with_the_same_defaults():
+    # ReachingConfig mirrors lga_cpp.ReachingParams (generated from one list in C++): the same names in
+    # the same order (plus the driver's samples and trials), each default equal and of the same type.
+    fields = [f for f in dataclasses.fields(ReachingConfig) if f.name not in {"samples", "trials"}]
+    assert [f.name for f in fields] == list(lga_cpp.ReachingParams.field_names)
+    cpp = lga_cpp.ReachingParams()
+    for f in fields:
+        assert f.default == getattr(cpp, f.name), f.name
+        assert type(f.default) is type(getattr(cpp, f.name)), f.name
+
+
 def test_short_run_is_deterministic_and_goal_detection_improves():
     cfg = ReachingConfig(samples=30 * 500, trials=1, **FAST)
     a = run_reaching(cfg, seed=3)

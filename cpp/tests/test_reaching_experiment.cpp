@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "lga/byte_stream.hpp"
 #include "lga/reaching/reaching_experiment.hpp"
 
 using lga::EpochRecord;
@@ -199,4 +203,75 @@ TEST(ReachingExperiment, LoadsStatesOfFormat1WithoutGoalBabblingConsolidation) {
   EXPECT_TRUE(loaded == ReachingExperiment(small(), 4));
   v1[tag + 19] = '3';
   EXPECT_THROW(ReachingExperiment::from_bytes(v1), std::invalid_argument);
+}
+
+TEST(ReachingExperiment, SavedTagParamsAndSeedAreByteIdenticalToFormat2) {
+  // The leading part of save() (tag, every ReachingParams field, seed) written by the format-2 layout
+  // that checkpoints on disk have: its FNV-1a (lga::fnv1a64) and length are fixed. The rest of the state
+  // (learners, streams, buffer) depends on floating-point contraction of the build and is not compared.
+  auto prefix_of = [](const std::string& state) {
+    const std::size_t n = 28 + 25 * 8 + 7 * 8 + 1 + 8;  // tag "ReachingExperiment/2"; doubles, int64s, bool; seed
+    const std::string object_tag = state.substr(n + 8, 14);
+    EXPECT_EQ(object_tag, "ObjectMotion/1");  // the object's part follows the seed
+    return std::make_pair(n, lga::fnv1a64(state.data(), n));
+  };
+  const auto initial = prefix_of(ReachingExperiment().save());
+  EXPECT_EQ(initial.first, 293u);
+  EXPECT_EQ(initial.second, 0xe6d02d8d9ca616fcULL);
+  ReachingParams p;
+  p.epoch_samples = 50;
+  p.replay_size = 120;
+  ReachingExperiment e(p, 7);
+  for (int k = 0; k < 3; ++k) e.run_epoch();
+  EXPECT_EQ(prefix_of(e.save()).second, 0xaa716ab79ca616fcULL);
+}
+
+TEST(ReachingExperiment, FieldNamesFollowTheDeclarationOrder) {
+  const std::vector<std::string> names(std::begin(ReachingParams::field_names), std::end(ReachingParams::field_names));
+  ASSERT_EQ(names.size(), 33u);
+  EXPECT_EQ(names.front(), "object_r_min");
+  EXPECT_EQ(names[5], "noise_dims");
+  EXPECT_EQ(names[29], "consolidation");
+  EXPECT_EQ(names.back(), "gb_replay_passes");
+}
+
+TEST(ReachingExperiment, EachValidationRuleHasItsMessage) {
+  auto message = [](auto set) {
+    ReachingParams p;
+    set(p);
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_EQ(message([](ReachingParams& p) { p.object_speed = 0.0; }),
+            "ReachingParams: object_speed must be finite and > 0, got 0");
+  EXPECT_EQ(message([](ReachingParams& p) { p.init_sd = -1.0; }),
+            "ReachingParams: init_sd must be finite and >= 0, got -1");
+  EXPECT_EQ(message([](ReachingParams& p) { p.object_r_max = 0.3; }),
+            "ReachingParams: object_r_max must be > object_r_min (0.4), got 0.3");
+  EXPECT_EQ(message([](ReachingParams& p) { p.object_angle_min = 4.0; }),
+            "ReachingParams: object_angle_max must be > object_angle_min, got 4 .. 3.14159");
+  EXPECT_EQ(message([](ReachingParams& p) { p.noise_dims = 17; }),
+            "ReachingParams: noise_dims must be in [0, 16], got 17");
+  EXPECT_EQ(message([](ReachingParams& p) { p.epsilon = -0.5; }),
+            "ReachingParams: epsilon must be in [0, 1), got -0.5");
+  EXPECT_EQ(message([](ReachingParams& p) { p.cutoff = 1.0; }), "ReachingParams: cutoff must be > 1, got 1");
+  EXPECT_EQ(message([](ReachingParams& p) { p.home_q1 = INFINITY; }),
+            "ReachingParams: home_q1..3 must be finite, got (inf, 0.785398, 0.785398)");
+  EXPECT_EQ(message([](ReachingParams& p) { p.home_probability = 2.0; }),
+            "ReachingParams: home_probability must be in [0, 1], got 2");
+  EXPECT_EQ(message([](ReachingParams& p) { p.home_interval = 0; }),
+            "ReachingParams: home_interval must be >= 1, got 0");
+  EXPECT_EQ(message([](ReachingParams& p) { p.replay_passes = -2; }),
+            "ReachingParams: replay_passes must be >= 0, got -2");
+  EXPECT_EQ(message([](ReachingParams& p) { p.latent_dim = 1; }),
+            "ReachingParams: latent_dim must be 2 (the reaching experiment's latent space is the 2-D goal/outcome "
+            "plane; the evaluation and the inverse model assume n = 2), got 1");
+  // The first bad field in declaration order is reported.
+  EXPECT_EQ(message([](ReachingParams& p) { p.replay_size = 0, p.eta_d = -1.0; }),
+            "ReachingParams: eta_d must be finite and > 0, got -1");
+  EXPECT_EQ(message([](ReachingParams&) {}), "no exception");
 }

@@ -14,14 +14,60 @@ namespace {
 enum : std::uint64_t { kStreamObject = 1, kStreamNoise = 2, kStreamBabbling = 3, kStreamReplay = 4, kStreamLGA = 5 };
 
 // Format 2 added gb_replay_passes to the params; format 1 states (without it) load with 0.
+constexpr int kFormat = 2;
 constexpr const char* kTag = "ReachingExperiment/2";
 constexpr const char* kTagV1 = "ReachingExperiment/1";
+#define LGA_REACHING_SINCE(type, name, value, rule, since, doc) \
+  static_assert(since >= 1 && since <= kFormat, "ReachingParams::" #name ": since must be a known format");
+LGA_REACHING_PARAMS(LGA_REACHING_SINCE)
+#undef LGA_REACHING_SINCE
 
-void positive(double v, const char* name) {
+// ---- the rules of LGA_REACHING_PARAMS: check_<rule>(params, value, field name) ----
+void check_positive(const ReachingParams&, double v, const char* name) {
   require(std::isfinite(v) && v > 0.0, "ReachingParams: ", name, " must be finite and > 0, got ", v);
 }
-void non_negative(double v, const char* name) {
+void check_non_negative(const ReachingParams&, double v, const char* name) {
   require(std::isfinite(v) && v >= 0.0, "ReachingParams: ", name, " must be finite and >= 0, got ", v);
+}
+void check_probability(const ReachingParams&, double v, const char* name) {
+  require(std::isfinite(v) && v >= 0.0 && v <= 1.0, "ReachingParams: ", name, " must be in [0, 1], got ", v);
+}
+void check_fraction(const ReachingParams&, double v, const char* name) {
+  require(std::isfinite(v) && v >= 0.0 && v < 1.0, "ReachingParams: ", name, " must be in [0, 1), got ", v);
+}
+void check_count(const ReachingParams&, Index v, const char* name) {
+  require(v >= 1, "ReachingParams: ", name, " must be >= 1, got ", v);
+}
+void check_passes(const ReachingParams&, Index v, const char* name) {
+  require(v >= 0, "ReachingParams: ", name, " must be >= 0, got ", v);
+}
+void check_flag(const ReachingParams&, bool, const char*) {}
+// Object region (ObjectMotionParams::validate repeats these with its own names).
+void check_above_r_min(const ReachingParams& p, double v, const char* name) {
+  require(std::isfinite(v) && v > p.object_r_min, "ReachingParams: ", name, " must be > object_r_min (", p.object_r_min,
+          "), got ", v);
+}
+void check_angle_range_start(const ReachingParams&, double, const char*) {}  // checked with object_angle_max
+void check_angle_range(const ReachingParams& p, double v, const char* name) {
+  require(std::isfinite(p.object_angle_min) && std::isfinite(v) && v > p.object_angle_min, "ReachingParams: ", name,
+          " must be > object_angle_min, got ", p.object_angle_min, " .. ", v);
+}
+void check_noise_dims_range(const ReachingParams&, Index v, const char* name) {
+  require(v >= 0 && v <= 16, "ReachingParams: ", name, " must be in [0, 16], got ", v);
+}
+void check_latent_plane(const ReachingParams&, Index v, const char* name) {
+  require(v == 2, "ReachingParams: ", name,
+          " must be 2 (the reaching experiment's latent space is the 2-D "
+          "goal/outcome plane; the evaluation and the inverse model assume n = 2), got ",
+          v);
+}
+void check_above_one(const ReachingParams&, double v, const char* name) {
+  require(std::isfinite(v) && v > 1.0, "ReachingParams: ", name, " must be > 1, got ", v);
+}
+void check_home_joint(const ReachingParams&, double, const char*) {}  // checked with home_q3
+void check_home_posture(const ReachingParams& p, double, const char*) {
+  require(std::isfinite(p.home_q1) && std::isfinite(p.home_q2) && std::isfinite(p.home_q3),
+          "ReachingParams: home_q1..3 must be finite, got (", p.home_q1, ", ", p.home_q2, ", ", p.home_q3, ")");
 }
 
 ObjectMotionParams object_params(const ReachingParams& p) {
@@ -87,45 +133,9 @@ std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 }
 
 void ReachingParams::validate() const {
-  // Object region and speed (ObjectMotionParams::validate repeats these with its own names).
-  non_negative(object_r_min, "object_r_min");
-  require(std::isfinite(object_r_max) && object_r_max > object_r_min,
-          "ReachingParams: object_r_max must be > object_r_min (", object_r_min, "), got ", object_r_max);
-  require(std::isfinite(object_angle_min) && std::isfinite(object_angle_max) && object_angle_max > object_angle_min,
-          "ReachingParams: object_angle_max must be > object_angle_min, got ", object_angle_min, " .. ",
-          object_angle_max);
-  positive(object_speed, "object_speed");
-  require(noise_dims >= 0 && noise_dims <= 16, "ReachingParams: noise_dims must be in [0, 16], got ", noise_dims);
-  non_negative(noise_std, "noise_std");
-  positive(reward_normaliser, "reward_normaliser");
-  positive(saliency_sigma, "saliency_sigma");
-  require(latent_dim == 2,
-          "ReachingParams: latent_dim must be 2 (the reaching experiment's latent space is the 2-D "
-          "goal/outcome plane; the evaluation and the inverse model assume n = 2), got ",
-          latent_dim);
-  positive(eta_d, "eta_d");
-  positive(eta_c, "eta_c");
-  require(std::isfinite(epsilon) && epsilon >= 0.0 && epsilon < 1.0, "ReachingParams: epsilon must be in [0, 1), got ",
-          epsilon);
-  positive(radius_h, "radius_h");
-  positive(radius_f, "radius_f");
-  positive(radius_ec, "radius_ec");
-  positive(radius_ea, "radius_ea");
-  non_negative(init_sd, "init_sd");
-  require(std::isfinite(cutoff) && cutoff > 1.0, "ReachingParams: cutoff must be > 1, got ", cutoff);
-  positive(gb_eta, "gb_eta");
-  positive(gb_radius, "gb_radius");
-  non_negative(gb_sigma, "gb_sigma");
-  non_negative(gb_sigma_delta_ratio, "gb_sigma_delta_ratio");
-  require(std::isfinite(home_q1) && std::isfinite(home_q2) && std::isfinite(home_q3),
-          "ReachingParams: home_q1..3 must be finite, got (", home_q1, ", ", home_q2, ", ", home_q3, ")");
-  require(std::isfinite(home_probability) && home_probability >= 0.0 && home_probability <= 1.0,
-          "ReachingParams: home_probability must be in [0, 1], got ", home_probability);
-  require(home_interval >= 1, "ReachingParams: home_interval must be >= 1, got ", home_interval);
-  require(epoch_samples >= 1, "ReachingParams: epoch_samples must be >= 1, got ", epoch_samples);
-  require(replay_size >= 1, "ReachingParams: replay_size must be >= 1, got ", replay_size);
-  require(replay_passes >= 0, "ReachingParams: replay_passes must be >= 0, got ", replay_passes);
-  require(gb_replay_passes >= 0, "ReachingParams: gb_replay_passes must be >= 0, got ", gb_replay_passes);
+#define LGA_REACHING_CHECK(type, name, value, rule, since, doc) check_##rule(*this, name, #name);
+  LGA_REACHING_PARAMS(LGA_REACHING_CHECK)
+#undef LGA_REACHING_CHECK
 }
 
 ReachingExperiment::ReachingExperiment(const ReachingParams& params, std::uint64_t seed)
@@ -285,88 +295,38 @@ void ReachingExperiment::consolidate_babbling(EpochRecord& rec) {
 // ---- state ----
 
 namespace {
+// One field of the params in the state: double, Index as int64, bool as uint8.
+void put_field(ByteWriter& w, double v) { w.put(v); }
+void put_field(ByteWriter& w, Index v) { w.put<std::int64_t>(v); }
+void put_field(ByteWriter& w, bool v) { w.put<std::uint8_t>(v ? 1 : 0); }
+void get_field(ByteReader& r, const char* name, double& v) { v = r.get<double>(name); }
+void get_field(ByteReader& r, const char* name, Index& v) { v = r.get<std::int64_t>(name); }
+void get_field(ByteReader& r, const char* name, bool& v) { v = r.get<std::uint8_t>(name) != 0; }
+
 void put_params(ByteWriter& w, const ReachingParams& p) {
   // Every field, in declaration order; load() compares them.
-  w.put(p.object_r_min);
-  w.put(p.object_r_max);
-  w.put(p.object_angle_min);
-  w.put(p.object_angle_max);
-  w.put(p.object_speed);
-  w.put<std::int64_t>(p.noise_dims);
-  w.put(p.noise_std);
-  w.put(p.reward_normaliser);
-  w.put(p.saliency_sigma);
-  w.put<std::int64_t>(p.latent_dim);
-  w.put(p.eta_d);
-  w.put(p.eta_c);
-  w.put(p.epsilon);
-  w.put(p.radius_h);
-  w.put(p.radius_f);
-  w.put(p.radius_ec);
-  w.put(p.radius_ea);
-  w.put(p.init_sd);
-  w.put(p.cutoff);
-  w.put(p.gb_eta);
-  w.put(p.gb_radius);
-  w.put(p.gb_sigma);
-  w.put(p.gb_sigma_delta_ratio);
-  w.put(p.home_q1);
-  w.put(p.home_q2);
-  w.put(p.home_q3);
-  w.put(p.home_probability);
-  w.put<std::int64_t>(p.home_interval);
-  w.put<std::int64_t>(p.epoch_samples);
-  w.put<std::uint8_t>(p.consolidation ? 1 : 0);
-  w.put<std::int64_t>(p.replay_size);
-  w.put<std::int64_t>(p.replay_passes);
-  w.put<std::int64_t>(p.gb_replay_passes);
+#define LGA_REACHING_PUT(type, name, value, rule, since, doc) put_field(w, p.name);
+  LGA_REACHING_PARAMS(LGA_REACHING_PUT)
+#undef LGA_REACHING_PUT
 }
 std::string params_bytes(const ReachingParams& p) {
   ByteWriter w;
   put_params(w, p);
   return w.take();
 }
+// The fields a state of `format` stores; the others keep their defaults.
 ReachingParams get_params(ByteReader& r, int format) {
   ReachingParams p;
-  p.object_r_min = r.get<double>("object_r_min");
-  p.object_r_max = r.get<double>("object_r_max");
-  p.object_angle_min = r.get<double>("object_angle_min");
-  p.object_angle_max = r.get<double>("object_angle_max");
-  p.object_speed = r.get<double>("object_speed");
-  p.noise_dims = r.get<std::int64_t>("noise_dims");
-  p.noise_std = r.get<double>("noise_std");
-  p.reward_normaliser = r.get<double>("reward_normaliser");
-  p.saliency_sigma = r.get<double>("saliency_sigma");
-  p.latent_dim = r.get<std::int64_t>("latent_dim");
-  p.eta_d = r.get<double>("eta_d");
-  p.eta_c = r.get<double>("eta_c");
-  p.epsilon = r.get<double>("epsilon");
-  p.radius_h = r.get<double>("radius_h");
-  p.radius_f = r.get<double>("radius_f");
-  p.radius_ec = r.get<double>("radius_ec");
-  p.radius_ea = r.get<double>("radius_ea");
-  p.init_sd = r.get<double>("init_sd");
-  p.cutoff = r.get<double>("cutoff");
-  p.gb_eta = r.get<double>("gb_eta");
-  p.gb_radius = r.get<double>("gb_radius");
-  p.gb_sigma = r.get<double>("gb_sigma");
-  p.gb_sigma_delta_ratio = r.get<double>("gb_sigma_delta_ratio");
-  p.home_q1 = r.get<double>("home_q1");
-  p.home_q2 = r.get<double>("home_q2");
-  p.home_q3 = r.get<double>("home_q3");
-  p.home_probability = r.get<double>("home_probability");
-  p.home_interval = r.get<std::int64_t>("home_interval");
-  p.epoch_samples = r.get<std::int64_t>("epoch_samples");
-  p.consolidation = r.get<std::uint8_t>("consolidation") != 0;
-  p.replay_size = r.get<std::int64_t>("replay_size");
-  p.replay_passes = r.get<std::int64_t>("replay_passes");
-  p.gb_replay_passes = format >= 2 ? r.get<std::int64_t>("gb_replay_passes") : 0;
+#define LGA_REACHING_GET(type, name, value, rule, since, doc) \
+  if (format >= since) get_field(r, #name, p.name);
+  LGA_REACHING_PARAMS(LGA_REACHING_GET)
+#undef LGA_REACHING_GET
   return p;
 }
 // The format of a state: 2 (current) or 1 (before gb_replay_passes).
 int read_tag(ByteReader& r) {
   const std::string got = r.get_string("tag");
-  if (got == kTag) return 2;
+  if (got == kTag) return kFormat;
   if (got == kTagV1) return 1;
   r.fail("tag", msg("expected '", kTag, "', got '", got.substr(0, 40), "'"));
 }

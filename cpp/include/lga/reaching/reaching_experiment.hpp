@@ -49,46 +49,79 @@ namespace lga {
 class ByteReader;
 class ByteWriter;
 
-struct ReachingParams {
-  // --- world (spec "World, arm, object") ---
-  double object_r_min = 0.4;  // upper half-annulus 0.4 <= |o| <= 0.9
-  double object_r_max = 0.9;
-  double object_angle_min = 0.0;  // angle range [rad]
-  double object_angle_max = 3.14159265358979323846;
-  double object_speed = 0.02;  // path length per step
-  Index noise_dims = 2;        // ε ∈ R^noise_dims in the context
-  double noise_std = 0.5;      // ε_i ~ N(0, 0.5²) (paper: "N(0.5, 0)", a typo)
-  // --- reward (spec "Saliency reward"); the geometry of SceneRenderer/SaliencyReward defaults ---
-  double reward_normaliser = kSaliencyNormaliser;  // C
-  double saliency_sigma = 10.0;                    // visual-field blur [px]
-  // --- online LGA (spec "Online LGA") ---
-  Index latent_dim = 2;  // n
-  double eta_d = 0.015;
-  double eta_c = 0.005;
-  double epsilon = 0.05;
-  double radius_h = 2.0;
-  double radius_f = 0.25;
-  double radius_ec = 0.5;
-  double radius_ea = 0.5;
-  double init_sd = 0.01;  // h^, f^ initial parameters N(0, 0.01²)
-  double cutoff = 3.0;    // LLM neighbour cutoff (units of radius)
-  // --- goal babbling (spec "Goal babbling") ---
-  double gb_eta = 0.02;
-  double gb_radius = GoalBabblingParams::kDefaultRadius;  // 0.06 latent (paper: 0.15, see header)
-  double gb_sigma = 0.15;                                 // exploration amplitude σ
-  double gb_sigma_delta_ratio = 0.1;                      // σ_Δ = 0.1 σ
-  double home_q1 = 0.0, home_q2 = 0.7853981633974483, home_q3 = 0.7853981633974483;  // a_home
-  double home_probability = 0.0;  // home returns off by default (spec: 0.1 as option)
-  Index home_interval = 25;
-  // --- epochs and consolidation ---
-  Index epoch_samples = 1000;
-  bool consolidation = true;
-  Index replay_size = 10000;
-  Index replay_passes = 10;
-  Index gb_replay_passes =
-      0;  // consolidation of g as well (0 = off, the paper's); with consolidation on, independent of replay_passes
+// The fields of ReachingParams, one line each, in declaration order (= the order of the saved state, of
+// the Python properties and of ReachingParams.field_names):
+//   X(type, name, default, rule, since, doc)
+// type     double, Index (saved as int64) or bool (saved as uint8);
+// default  the paper's (or the design's) value;
+// rule     the check of validate() (reaching_experiment.cpp, check_<rule>), each error naming the field:
+//            positive     finite and > 0          non_negative  finite and >= 0
+//            probability  in [0, 1]               fraction      in [0, 1)
+//            count        integer >= 1            passes        integer >= 0
+//            flag         none (a bool)
+//          and the rules of single fields, written out there: above_r_min (object_r_max > object_r_min),
+//          angle_range (object_angle_max > object_angle_min; object_angle_min: angle_range_start),
+//          noise_dims_range ([0, 16]), latent_plane (n = 2), above_one (cutoff > 1), home_posture
+//          (home_q1..3 finite; home_q1, home_q2: home_joint);
+// since    the first state format that stores the field: a state of an older format loads with the
+//          default (so a field is only ever added at the end, with the old behaviour as its default);
+// doc      the docstring of the Python property.
+#define LGA_REACHING_PARAMS(X)                                                                                         \
+  /* --- world (spec "World, arm, object") --- */                                                                      \
+  X(double, object_r_min, 0.4, non_negative, 1, "inner radius of the object's upper half-annulus (0.4 <= |o| <= 0.9)") \
+  X(double, object_r_max, 0.9, above_r_min, 1, "outer radius of the object's half-annulus")                            \
+  X(double, object_angle_min, 0.0, angle_range_start, 1, "angle range of the object's half-annulus [rad]: start")      \
+  X(double, object_angle_max, kPi, angle_range, 1, "angle range of the object's half-annulus [rad]: end")              \
+  X(double, object_speed, 0.02, positive, 1, "path length of the object per step")                                     \
+  X(Index, noise_dims, 2, noise_dims_range, 1, "number of noise dimensions: ε ∈ R^noise_dims in the context")          \
+  X(double, noise_std, 0.5, non_negative, 1, "ε_i ~ N(0, noise_std²) (paper: \"N(0.5, 0)\", a typo)")                  \
+  /* --- reward (spec "Saliency reward"); the geometry of SceneRenderer/SaliencyReward defaults --- */                 \
+  X(double, reward_normaliser, kSaliencyNormaliser, positive, 1, "C of r = max(Ŝ) / C")                                \
+  X(double, saliency_sigma, 10.0, positive, 1, "blur of the visual field [px]")                                        \
+  /* --- online LGA (spec "Online LGA") --- */                                                                         \
+  X(Index, latent_dim, 2, latent_plane, 1, "n, the dimension of the latent goal/outcome space")                        \
+  X(double, eta_d, 0.015, positive, 1, "η_d")                                                                          \
+  X(double, eta_c, 0.005, positive, 1, "η_c")                                                                          \
+  X(double, epsilon, 0.05, fraction, 1, "ε")                                                                           \
+  X(double, radius_h, 2.0, positive, 1, "LLM radius of ĥ")                                                             \
+  X(double, radius_f, 0.25, positive, 1, "LLM radius of f̂")                                                            \
+  X(double, radius_ec, 0.5, positive, 1, "LLM radius of ê_c")                                                          \
+  X(double, radius_ea, 0.5, positive, 1, "LLM radius of ê_a")                                                          \
+  X(double, init_sd, 0.01, non_negative, 1, "ĥ, f̂ initial parameters N(0, init_sd²)")                                  \
+  X(double, cutoff, 3.0, above_one, 1, "LLM neighbour cutoff (units of radius)")                                       \
+  /* --- goal babbling (spec "Goal babbling") --- */                                                                   \
+  X(double, gb_eta, 0.02, positive, 1, "η of goal babbling")                                                           \
+  X(double, gb_radius, GoalBabblingParams::kDefaultRadius, positive, 1,                                                \
+    "LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)")                                               \
+  X(double, gb_sigma, 0.15, non_negative, 1, "exploration amplitude σ")                                                \
+  X(double, gb_sigma_delta_ratio, 0.1, non_negative, 1, "σ_Δ / σ")                                                     \
+  X(double, home_q1, 0.0, home_joint, 1, "a_home, joint 1 [rad]")                                                      \
+  X(double, home_q2, kPi / 4, home_joint, 1, "a_home, joint 2 [rad]")                                                  \
+  X(double, home_q3, kPi / 4, home_posture, 1, "a_home, joint 3 [rad]")                                                \
+  X(double, home_probability, 0.0, probability, 1,                                                                     \
+    "probability of a home return (off by default; spec: 0.1 as option)")                                              \
+  X(Index, home_interval, 25, count, 1, "steps between home returns")                                                  \
+  /* --- epochs and consolidation --- */                                                                               \
+  X(Index, epoch_samples, 1000, count, 1, "samples per epoch")                                                         \
+  X(bool, consolidation, true, flag, 1, "replay the buffer after every epoch")                                         \
+  X(Index, replay_size, 10000, count, 1, "samples of the replay ring buffer")                                          \
+  X(Index, replay_passes, 10, passes, 1, "replay passes of the LGA update per consolidation")                          \
+  X(Index, gb_replay_passes, 0, passes, 2,                                                                             \
+    "replay passes of goal babbling per consolidation (0 = off, the paper's); independent of replay_passes")
 
-  // Throws std::invalid_argument naming the offending field.
+struct ReachingParams {
+#define LGA_REACHING_MEMBER(type, name, value, rule, since, doc) type name = value;
+  LGA_REACHING_PARAMS(LGA_REACHING_MEMBER)
+#undef LGA_REACHING_MEMBER
+
+  // The field names in declaration order.
+  static constexpr const char* field_names[] = {
+#define LGA_REACHING_NAME(type, name, value, rule, since, doc) #name,
+      LGA_REACHING_PARAMS(LGA_REACHING_NAME)
+#undef LGA_REACHING_NAME
+  };
+
+  // Throws std::invalid_argument naming the offending field (the first in declaration order).
   void validate() const;
 };
 
