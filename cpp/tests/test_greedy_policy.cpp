@@ -5,24 +5,16 @@
 #include <random>
 
 #include "lga/recommend/greedy_policy.hpp"
+#include "test_helpers.hpp"
 
-namespace {
-
-lga::IndexVector iv(std::initializer_list<std::int64_t> v) {
-  lga::IndexVector out(static_cast<lga::Index>(v.size()));
-  lga::Index i = 0;
-  for (auto x : v) out(i++) = x;
-  return out;
-}
-
-}  // namespace
+using lga_test::index_vector;
 
 TEST(Recommend, ArgmaxOverPoolOnly) {
   lga::RowMatrix s(2, 4);
   s << 0.1, 0.9, 0.5, 0.2,  //
       5.0, 1.0, 2.0, 3.0;
   // Visit 0 may pick {0, 2, 3} (not the global argmax 1); visit 1 may pick {1, 3}.
-  auto out = lga::recommend(s, iv({0, 3, 5}), iv({3, 0, 2, 1, 3}));
+  auto out = lga::recommend(s, index_vector({0, 3, 5}), index_vector({3, 0, 2, 1, 3}));
   ASSERT_EQ(out.size(), 2);
   EXPECT_EQ(out(0), 2);
   EXPECT_EQ(out(1), 3);
@@ -30,9 +22,9 @@ TEST(Recommend, ArgmaxOverPoolOnly) {
 
 TEST(Recommend, TiesGoToLowestIndexWhateverThePoolOrder) {
   lga::RowMatrix s = lga::RowMatrix::Constant(1, 5, 1.0);
-  EXPECT_EQ(lga::recommend(s, iv({0, 3}), iv({4, 2, 3}))(0), 2);
+  EXPECT_EQ(lga::recommend(s, index_vector({0, 3}), index_vector({4, 2, 3}))(0), 2);
   s(0, 4) = 2.0;
-  EXPECT_EQ(lga::recommend(s, iv({0, 3}), iv({4, 2, 3}))(0), 4);
+  EXPECT_EQ(lga::recommend(s, index_vector({0, 3}), index_vector({4, 2, 3}))(0), 4);
 }
 
 TEST(Recommend, AgreesWithBruteForceOnRandomPools) {
@@ -64,7 +56,7 @@ TEST(Recommend, AgreesWithBruteForceOnRandomPools) {
 TEST(Recommend, EmptyPoolIsAClearError) {
   lga::RowMatrix s = lga::RowMatrix::Zero(2, 3);
   try {
-    lga::recommend(s, iv({0, 1, 1}), iv({0}));
+    lga::recommend(s, index_vector({0, 1, 1}), index_vector({0}));
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("pool of visit 1 is empty"), std::string::npos) << e.what();
@@ -73,30 +65,34 @@ TEST(Recommend, EmptyPoolIsAClearError) {
 
 TEST(Recommend, BadIndicesAndShapes) {
   lga::RowMatrix s = lga::RowMatrix::Zero(1, 3);
-  EXPECT_THROW(lga::recommend(s, iv({0, 1}), iv({3})), std::out_of_range);
-  EXPECT_THROW(lga::recommend(s, iv({0, 1}), iv({-1})), std::out_of_range);
-  EXPECT_THROW(lga::recommend(s, iv({0, 1, 1}), iv({0})), std::invalid_argument);  // indptr too long
-  EXPECT_THROW(lga::recommend(s, iv({1, 1}), iv({0})), std::invalid_argument);     // indptr[0] != 0
-  EXPECT_THROW(lga::recommend(s, iv({0, 2}), iv({0})), std::invalid_argument);     // indptr[-1] mismatch
+  EXPECT_THROW(lga::recommend(s, index_vector({0, 1}), index_vector({3})), std::out_of_range);
+  EXPECT_THROW(lga::recommend(s, index_vector({0, 1}), index_vector({-1})), std::out_of_range);
+  EXPECT_THROW(lga::recommend(s, index_vector({0, 1, 1}), index_vector({0})),
+               std::invalid_argument);                                                              // indptr too long
+  EXPECT_THROW(lga::recommend(s, index_vector({1, 1}), index_vector({0})), std::invalid_argument);  // indptr[0] != 0
+  EXPECT_THROW(lga::recommend(s, index_vector({0, 2}), index_vector({0})),
+               std::invalid_argument);  // indptr[-1] mismatch
   s(0, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(lga::recommend(s, iv({0, 2}), iv({0, 1})), std::invalid_argument);
-  EXPECT_EQ(lga::recommend(s, iv({0, 1}), iv({0}))(0), 0);  // a NaN outside the pool does not matter
+  EXPECT_THROW(lga::recommend(s, index_vector({0, 2}), index_vector({0, 1})), std::invalid_argument);
+  EXPECT_EQ(lga::recommend(s, index_vector({0, 1}), index_vector({0}))(0),
+            0);  // a NaN outside the pool does not matter
 }
 
 TEST(RecommendMatches, MatchesAndDisplayedNotInPool) {
   lga::RowMatrix s(2, 3);
   s << 1, 2, 3,  //
       3, 2, 1;
-  auto m = lga::recommend_matches(s, iv({0, 2, 4}), iv({0, 1, 0, 2}), iv({1, 2}));
+  auto m = lga::recommend_matches(s, index_vector({0, 2, 4}), index_vector({0, 1, 0, 2}), index_vector({1, 2}));
   EXPECT_TRUE(m(0));
   EXPECT_FALSE(m(1));
   try {
-    lga::recommend_matches(s, iv({0, 2, 4}), iv({0, 1, 0, 2}), iv({2, 2}));
+    lga::recommend_matches(s, index_vector({0, 2, 4}), index_vector({0, 1, 0, 2}), index_vector({2, 2}));
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("displayed[0] = 2 is not in the pool of visit 0"), std::string::npos);
   }
-  EXPECT_THROW(lga::recommend_matches(s, iv({0, 2, 4}), iv({0, 1, 0, 2}), iv({1})), std::invalid_argument);
+  EXPECT_THROW(lga::recommend_matches(s, index_vector({0, 2, 4}), index_vector({0, 1, 0, 2}), index_vector({1})),
+               std::invalid_argument);
 }
 
 TEST(RecommendLinear, AgreesWithDenseScoresAndRecommend) {
@@ -146,28 +142,32 @@ TEST(RecommendLinear, TiesToLowestIndexAndBadInputs) {
   lga::RowMatrix W = lga::RowMatrix::Zero(2, 4);
   lga::Vector bias = lga::Vector::Zero(4);
   // Two visits, contexts {0} and {1}; all scores tie -> lowest index of the pool.
-  auto got =
-      lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 2, 5}), iv({3, 1, 2, 0, 3}));
+  auto got = lga::recommend_linear(index_vector({0, 1, 2}), index_vector({0, 1}), lga::Vector(), W, bias,
+                                   index_vector({0, 2, 5}), index_vector({3, 1, 2, 0, 3}));
   EXPECT_EQ(got(0), 1);
   EXPECT_EQ(got(1), 0);
-  EXPECT_THROW(
-      lga::recommend_linear(iv({0, 1, 2}), iv({0, 2}), lga::Vector(), W, bias, iv({0, 2, 5}), iv({3, 1, 2, 0, 3})),
-      std::out_of_range);  // feature 2 outside [0, 2)
-  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 2, 2}), iv({3, 1})),
+  EXPECT_THROW(lga::recommend_linear(index_vector({0, 1, 2}), index_vector({0, 2}), lga::Vector(), W, bias,
+                                     index_vector({0, 2, 5}), index_vector({3, 1, 2, 0, 3})),
+               std::out_of_range);  // feature 2 outside [0, 2)
+  EXPECT_THROW(lga::recommend_linear(index_vector({0, 1, 2}), index_vector({0, 1}), lga::Vector(), W, bias,
+                                     index_vector({0, 2, 2}), index_vector({3, 1})),
                std::invalid_argument);  // empty pool
-  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 1, 2}), iv({3, 4})),
+  EXPECT_THROW(lga::recommend_linear(index_vector({0, 1, 2}), index_vector({0, 1}), lga::Vector(), W, bias,
+                                     index_vector({0, 1, 2}), index_vector({3, 4})),
                std::out_of_range);  // article 4 outside [0, 4)
-  EXPECT_THROW(
-      lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector::Ones(3), W, bias, iv({0, 1, 2}), iv({3, 1})),
-      std::invalid_argument);  // data length
-  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), W, lga::Vector::Zero(3), iv({0, 1, 2}),
-                                     iv({3, 1})),
+  EXPECT_THROW(lga::recommend_linear(index_vector({0, 1, 2}), index_vector({0, 1}), lga::Vector::Ones(3), W, bias,
+                                     index_vector({0, 1, 2}), index_vector({3, 1})),
+               std::invalid_argument);  // data length
+  EXPECT_THROW(lga::recommend_linear(index_vector({0, 1, 2}), index_vector({0, 1}), lga::Vector(), W,
+                                     lga::Vector::Zero(3), index_vector({0, 1, 2}), index_vector({3, 1})),
                std::invalid_argument);  // bias length
   lga::RowMatrix Wn = W;
   Wn(1, 2) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 2}), iv({0, 1}), lga::Vector(), Wn, bias, iv({0, 1, 2}), iv({3, 1})),
+  EXPECT_THROW(lga::recommend_linear(index_vector({0, 1, 2}), index_vector({0, 1}), lga::Vector(), Wn, bias,
+                                     index_vector({0, 1, 2}), index_vector({3, 1})),
                std::invalid_argument);
-  EXPECT_THROW(lga::recommend_linear(iv({0, 1, 3}), iv({0, 1}), lga::Vector(), W, bias, iv({0, 1, 2}), iv({3, 1})),
+  EXPECT_THROW(lga::recommend_linear(index_vector({0, 1, 3}), index_vector({0, 1}), lga::Vector(), W, bias,
+                                     index_vector({0, 1, 2}), index_vector({3, 1})),
                std::invalid_argument);  // indptr[-1] != nnz
 }
 
@@ -212,12 +212,7 @@ ManyCase make_many_case(std::uint32_t seed, bool valued, lga::Index P) {
     pind.insert(pind.end(), pool.begin(), pool.end());
     pptr.push_back(static_cast<std::int64_t>(pind.size()));
   }
-  auto to_iv = [](const std::vector<std::int64_t>& v) {
-    lga::IndexVector out(static_cast<lga::Index>(v.size()));
-    for (std::size_t k = 0; k < v.size(); ++k) out(static_cast<lga::Index>(k)) = v[k];
-    return out;
-  };
-  c.ci = to_iv(ptr), c.cj = to_iv(ind), c.pi = to_iv(pptr), c.pj = to_iv(pind);
+  c.ci = index_vector(ptr), c.cj = index_vector(ind), c.pi = index_vector(pptr), c.pj = index_vector(pind);
   c.cd = valued ? Eigen::Map<lga::Vector>(val.data(), static_cast<lga::Index>(val.size())) : lga::Vector(0);
   c.W.resize(P * c.p, c.m);
   c.B.resize(P, c.m);
@@ -256,20 +251,25 @@ TEST(RecommendLinearMany, TiesToLowestIndexAndBadInputs) {
   // One visit, pool {4, 1, 3} in that order, all scores equal: article 1.
   lga::RowMatrix W = lga::RowMatrix::Zero(2 * 2, 5), B = lga::RowMatrix::Zero(2, 5);
   B(1, 4) = 1.0;  // policy 1 prefers article 4
-  const auto out = lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), W, B, iv({0, 3}), iv({4, 1, 3}));
+  const auto out = lga::recommend_linear_many(index_vector({0, 1}), index_vector({0}), lga::Vector(0), W, B,
+                                              index_vector({0, 3}), index_vector({4, 1, 3}));
   EXPECT_EQ(out(0, 0), 1);
   EXPECT_EQ(out(0, 1), 4);
-  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), lga::RowMatrix::Zero(3, 5), B,
-                                          iv({0, 3}), iv({4, 1, 3})),
+  EXPECT_THROW(lga::recommend_linear_many(index_vector({0, 1}), index_vector({0}), lga::Vector(0),
+                                          lga::RowMatrix::Zero(3, 5), B, index_vector({0, 3}), index_vector({4, 1, 3})),
                std::invalid_argument);  // 3 rows are not P·p for P = 2
-  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({2}), lga::Vector(0), W, B, iv({0, 3}), iv({4, 1, 3})),
+  EXPECT_THROW(lga::recommend_linear_many(index_vector({0, 1}), index_vector({2}), lga::Vector(0), W, B,
+                                          index_vector({0, 3}), index_vector({4, 1, 3})),
                std::out_of_range);  // feature 2 with p = 2
-  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), W, B, iv({0, 3}), iv({4, 1, 5})),
+  EXPECT_THROW(lga::recommend_linear_many(index_vector({0, 1}), index_vector({0}), lga::Vector(0), W, B,
+                                          index_vector({0, 3}), index_vector({4, 1, 5})),
                std::out_of_range);  // article 5 with m = 5
   lga::RowMatrix Bn = B;
   Bn(0, 0) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), W, Bn, iv({0, 3}), iv({4, 1, 3})),
+  EXPECT_THROW(lga::recommend_linear_many(index_vector({0, 1}), index_vector({0}), lga::Vector(0), W, Bn,
+                                          index_vector({0, 3}), index_vector({4, 1, 3})),
                std::invalid_argument);
-  EXPECT_THROW(lga::recommend_linear_many(iv({0, 1}), iv({0}), lga::Vector(0), W, B, iv({0, 0}), lga::IndexVector(0)),
+  EXPECT_THROW(lga::recommend_linear_many(index_vector({0, 1}), index_vector({0}), lga::Vector(0), W, B,
+                                          index_vector({0, 0}), lga::IndexVector(0)),
                std::invalid_argument);  // empty pool
 }

@@ -11,37 +11,18 @@
 #include "lga/batch/goal_space_search.hpp"
 #include "lga/batch/latent_goal_analysis.hpp"
 #include "lga/errors.hpp"
+#include "test_helpers.hpp"
 
 using lga::Index;
 using lga::Matrix;
 using lga::RowMatrix;
 using lga::Vector;
+using lga_test::randn_matrix;
+using lga_test::random_orthonormal;
+using lga_test::random_positive;
+using lga_test::random_symmetric;
 
 namespace {
-
-Matrix randn(Index r, Index c, std::mt19937_64& rng) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  Matrix M(r, c);
-  for (Index j = 0; j < c; ++j)
-    for (Index i = 0; i < r; ++i) M(i, j) = nd(rng);
-  return M;
-}
-
-Matrix random_symmetric(Index d, std::mt19937_64& rng, double scale = 1.0) {
-  const Matrix G = randn(d, d, rng);
-  return scale * 0.5 * (G + G.transpose());
-}
-
-Matrix random_orthonormal(Index n, std::mt19937_64& rng) {
-  return Eigen::HouseholderQR<Matrix>(randn(n, n, rng)).householderQ();
-}
-
-Vector random_positive(Index n, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.3, 3.0);
-  Vector s(n);
-  for (Index i = 0; i < n; ++i) s(i) = u(rng);
-  return s;
-}
 
 Vector phi_K_phi(const Matrix& K, const RowMatrix& pc, const RowMatrix& pa) {
   Vector out(pc.rows());
@@ -75,7 +56,7 @@ TEST(LatentGoalAnalysis, FullRankReproducesKForAnyVS) {
   lga::LatentGoalAnalysis lga(opts(4));
   lga.fit(K, p);
   EXPECT_EQ(lga.rank(), 4);
-  const RowMatrix pc = randn(20, p, rng), pa = randn(20, m, rng);
+  const RowMatrix pc = randn_matrix(20, p, rng), pa = randn_matrix(20, m, rng);
   const Vector truth = phi_K_phi(K, pc, pa);
   EXPECT_LT((lga.reward(pc, pa) - truth).cwiseAbs().maxCoeff(), 1e-10 * truth.cwiseAbs().maxCoeff());
   for (int trial = 0; trial < 3; ++trial) {
@@ -96,7 +77,7 @@ TEST(LatentGoalAnalysis, TruncationFormulaIndependentOfVS) {
   const Matrix K = random_symmetric(p + m, rng);
   lga::LatentGoalAnalysis lga(opts(n));
   lga.fit(K, p);
-  const RowMatrix pc = randn(15, p, rng), pa = randn(15, m, rng);
+  const RowMatrix pc = randn_matrix(15, p, rng), pa = randn_matrix(15, m, rng);
   // φᵀK_nφ built independently from a fresh SVD.
   Eigen::JacobiSVD<Matrix> svd(K.topRightCorner(p, m), Eigen::ComputeThinU | Eigen::ComputeThinV);
   Matrix Kn = K;
@@ -150,14 +131,14 @@ TEST(GoalSpaceSearch, GradientsMatchFiniteDifferencesBothNorms) {
       const Matrix GL = P.gradient_L(L);
       auto fL = [&](const Matrix& Y) { return P.objective_L(Y); };
       for (int k = 0; k < 3; ++k) {
-        const Matrix E = Matrix(randn(n, n, rng).triangularView<Eigen::Lower>());
+        const Matrix E = Matrix(randn_matrix(n, n, rng).triangularView<Eigen::Lower>());
         EXPECT_NEAR(fd(fL, L, E), (GL.cwiseProduct(E)).sum(), 1e-6 * std::max(1.0, GL.norm()));
       }
       // ∂E/∂v (v free), ∂E/∂s
       auto [gv, gs] = P.gradient_vs(v, s);
       EXPECT_NEAR(P.objective_vs(v, s), P.objective(X), 1e-10 * std::abs(P.objective(X)));
       auto fv = [&](const Matrix& w) { return P.objective_vs(w, s); };
-      const Matrix Ev = randn(n, n, rng);
+      const Matrix Ev = randn_matrix(n, n, rng);
       EXPECT_NEAR(fd(fv, v, Ev), gv.cwiseProduct(Ev).sum(), 1e-6 * std::max(1.0, gv.norm()));
       for (Index k = 0; k < n; ++k) {
         Vector sp = s, sm = s;
@@ -196,7 +177,7 @@ TEST(GoalSpaceSearch, LbfgsAgreesWithPaperSolverAndIsStationary) {
   std::mt19937_64 rng(5);
   const Index n = 3;
   for (lga::CostNorm norm : {lga::CostNorm::SquaredFrobenius, lga::CostNorm::Frobenius}) {
-    const Matrix Ga = randn(n, n, rng), Gb = randn(n, n, rng);
+    const Matrix Ga = randn_matrix(n, n, rng), Gb = randn_matrix(n, n, rng);
     // Convex, click-sized case (A, B PSD, d ~ 1), where the paper's fixed step converges.
     const lga::GoalSpaceProblem P(0.3 * Ga * Ga.transpose(), 0.3 * Gb * Gb.transpose(),
                                   (Vector(n) << 1.0, 0.6, 0.3).finished(), norm);
@@ -223,7 +204,7 @@ TEST(GoalSpaceSearch, LbfgsConvergesOnIllConditionedSingularValues) {
   const Index n = 8;
   const Vector d = (Vector(n) << 2.974, 1.918, 1.107, 0.6404, 0.08984, 0.00575, 0.003784, 0.001854).finished();
   for (lga::CostNorm norm : {lga::CostNorm::SquaredFrobenius, lga::CostNorm::Frobenius}) {
-    const Matrix Ga = randn(n, n, rng), Gb = randn(n, n, rng);
+    const Matrix Ga = randn_matrix(n, n, rng), Gb = randn_matrix(n, n, rng);
     const lga::GoalSpaceProblem P(0.5 * Ga * Ga.transpose(), 0.1 * Gb * Gb.transpose(), d, norm);
     const auto a = lga::solve_lbfgs(P);
     std::printf("%s: %lld iterations, relative gradient %.3g (%s)\n", lga::cost_norm_name(norm).c_str(), a.iterations,
@@ -240,7 +221,7 @@ TEST(GoalSpaceSearch, LbfgsConvergesOnIllConditionedSingularValues) {
 TEST(GoalSpaceSearch, PaperSolverDivergenceIsReportedWithoutNaNs) {
   std::mt19937_64 rng(6);
   const Index n = 3;
-  const Matrix Ga = randn(n, n, rng);
+  const Matrix Ga = randn_matrix(n, n, rng);
   // K ×10 under the squared norm: the fixed step 0.001 overshoots.
   const lga::GoalSpaceProblem P(300.0 * Ga * Ga.transpose(), 300.0 * Matrix::Identity(n, n),
                                 (Vector(n) << 300.0, 100.0, 30.0).finished(), lga::CostNorm::SquaredFrobenius);
@@ -279,7 +260,7 @@ TEST(LatentGoalAnalysis, PolicyWithActionCostIndependentOfVSWithoutItDependent) 
   const Matrix K = random_symmetric(p + m, rng);
   lga::LatentGoalAnalysis lga(opts(n));
   lga.fit(K, p);
-  const RowMatrix pc = randn(40, p, rng);
+  const RowMatrix pc = randn_matrix(40, p, rng);
   const RowMatrix I = RowMatrix::Identity(m, m);
   const RowMatrix with0 = lga.policy_scores(pc, I, true), without0 = lga.policy_scores(pc, I, false);
   // Scores agree with reward() on the pairs.
@@ -303,7 +284,7 @@ TEST(LatentGoalAnalysis, ZeroComponentsKeepsOnlyCosts) {
   lga.fit(K, p);
   EXPECT_EQ(lga.H().rows(), 0);
   EXPECT_EQ(lga.M().cols(), m);
-  const RowMatrix pc = randn(10, p, rng), pa = randn(10, m, rng);
+  const RowMatrix pc = randn_matrix(10, p, rng), pa = randn_matrix(10, m, rng);
   Matrix K0 = K;
   K0.topRightCorner(p, m).setZero();
   K0.bottomLeftCorner(m, p).setZero();
@@ -317,10 +298,10 @@ TEST(LatentGoalAnalysis, SparseAndDenseContextsAgree) {
   const Matrix K = random_symmetric(p + m, rng);
   lga::LatentGoalAnalysis lga(opts(2));
   lga.fit(K, p);
-  RowMatrix pc = randn(12, p, rng);
+  RowMatrix pc = randn_matrix(12, p, rng);
   pc = (pc.array() > 0.5).cast<double>().matrix();
   const lga::SparseRowMatrix sp = pc.sparseView();
-  const RowMatrix pa = randn(12, m, rng);
+  const RowMatrix pa = randn_matrix(12, m, rng);
   EXPECT_LT((lga.goals(pc) - lga.goals(sp)).norm(), 1e-12);
   EXPECT_LT((lga.context_cost(pc) - lga.context_cost(sp)).norm(), 1e-12);
   EXPECT_LT((lga.reward(pc, pa) - lga.reward(sp, pa)).norm(), 1e-12);
@@ -351,7 +332,7 @@ TEST(LatentGoalAnalysis, BadInputsRaiseNamedErrors) {
   expect_msg([&] { lga::LatentGoalAnalysis(opts(5)).fit(K, 4); }, "rank");
   // Rank-deficient Kca: rank 1.
   Matrix R = K;
-  const Vector u = randn(4, 1, rng), w = randn(4, 1, rng);
+  const Vector u = randn_matrix(4, 1, rng), w = randn_matrix(4, 1, rng);
   R.topRightCorner(4, 4) = u * w.transpose();
   R.bottomLeftCorner(4, 4) = w * u.transpose();
   expect_msg([&] { lga::LatentGoalAnalysis(opts(2)).fit(R, 4); },

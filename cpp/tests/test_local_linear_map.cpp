@@ -8,26 +8,16 @@
 #include "lga/byte_stream.hpp"
 #include "lga/online/local_linear_map.hpp"
 #include "lga/random_stream.hpp"
+#include "test_helpers.hpp"
 
 using lga::Index;
 using lga::LocalLinearMap;
 using lga::RowMatrix;
 using lga::Vector;
+using lga_test::randm;
+using lga_test::randn;
 
 namespace {
-
-Vector randn(lga::RandomStream& rng, Index n, double sd = 1.0) {
-  Vector v(n);
-  for (Index i = 0; i < n; ++i) v[i] = sd * rng.normal();
-  return v;
-}
-
-RowMatrix randm(lga::RandomStream& rng, Index r, Index c, double sd = 1.0) {
-  RowMatrix m(r, c);
-  for (Index i = 0; i < r; ++i)
-    for (Index j = 0; j < c; ++j) m(i, j) = sd * rng.normal();
-  return m;
-}
 
 // A map with n models at centres uniform in [-w, w]^din and random parameters.
 LocalLinearMap random_map(Index din, Index dout, double r, Index n, double w, std::uint64_t seed, double cutoff = 3.0) {

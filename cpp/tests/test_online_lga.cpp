@@ -7,20 +7,16 @@
 #include "lga/byte_stream.hpp"
 #include "lga/online/online_lga.hpp"
 #include "lga/random_stream.hpp"
+#include "test_helpers.hpp"
 
 using lga::Index;
 using lga::OnlineLGA;
 using lga::OnlineLGAParams;
 using lga::RowMatrix;
 using lga::Vector;
+using lga_test::randn;
 
 namespace {
-
-Vector randn(lga::RandomStream& rng, Index n, double sd = 1.0) {
-  Vector v(n);
-  for (Index i = 0; i < n; ++i) v[i] = sd * rng.normal();
-  return v;
-}
 
 OnlineLGAParams small_params(double eps) {
   OnlineLGAParams p;
