@@ -278,20 +278,16 @@ double relative_gradient(const GoalSpaceProblem& p, const Matrix& X, const Matri
   return den > 0 ? gradX.norm() / den : 0.0;
 }
 
-// Strong-Wolfe line search (Nocedal & Wright, Alg. 3.5/3.6) with safeguarded cubic interpolation and
-// Hager–Zhang's approximate-Wolfe acceptance: once E is flat to round-off (|φ(α) − φ(0)| ≤ ε|φ(0)|)
-// the function values carry no information and the search is steered by the sign of φ'(α) alone,
-// which lets L-BFGS drive the relative gradient to 1e-10 (a value-based search stalls near √eps).
-// Returns the accepted step (0 if none was found); updates x_new, f_new, g_new.
-double wolfe_line_search(const LForm& F, const Vector& x, double f0, const Vector& g0, const Vector& dir, double alpha0,
-                         Vector& x_new, double& f_new, Vector& g_new, int& evals) {
-  constexpr double c1 = 1e-4, c2 = 0.9, delta_hz = 0.1;
-  constexpr int kMaxEvals = 40;
-  const double dphi0 = g0.dot(dir);
-  if (!(dphi0 < 0)) return 0.0;
-  const double eps_f = 1e-12 * std::max(std::abs(f0), 1e-300);
+// ---- the strong-Wolfe line search, in steps ----------------------------------------------------------------
+// φ(α) = Ê(x + α·dir) and φ'(α) = ∇Ê(x + α·dir)·dir; counts the evaluations (evals over the whole search,
+// local_evals of this line search). φ = φ' = +inf where X = LLᵀ is not SPD.
+struct LineFunction {
+  const LForm& F;
+  const Vector& x;
+  const Vector& dir;
+  int& evals;
   int local_evals = 0;
-  auto phi = [&](double a, double& fa, Vector& ga, double& dfa) {
+  bool operator()(double a, double& fa, Vector& ga, double& dfa) {
     ++evals;
     ++local_evals;
     Vector xa = x + a * dir;
@@ -302,103 +298,151 @@ double wolfe_line_search(const LForm& F, const Vector& x, double f0, const Vecto
     }
     dfa = ga.dot(dir);
     return true;
-  };
+  }
+};
+
+// The acceptance tests relative to φ(0) = f0, φ'(0) = dphi0 < 0; eps_f: the round-off level of φ.
+struct WolfeTests {
+  static constexpr double c1 = 1e-4, c2 = 0.9, delta_hz = 0.1;
+  double f0, dphi0, eps_f;
   // Sufficient decrease: Armijo, or approximately (flat E, derivative not yet strongly positive).
-  auto decrease_ok = [&](double a, double fa, double da) {
+  bool sufficient_decrease(double a, double fa, double da) const {
     if (!std::isfinite(fa)) return false;
     if (fa <= f0 + c1 * a * dphi0) return true;
     return fa <= f0 + eps_f && da <= (2 * delta_hz - 1) * dphi0;
-  };
+  }
   // "a is no better than b": by value, or by the derivative sign when both values are flat.
-  auto not_better = [&](double fa, double da, double fb) {
+  bool not_better(double fa, double da, double fb) const {
     if (!std::isfinite(fa)) return true;
     if (std::abs(fa - fb) <= eps_f) return da >= 0;
     return fa >= fb;
-  };
-  auto cubic_min = [](double a, double fa, double da, double b, double fb, double db) {
-    // Minimiser of the cubic through (a, fa, da), (b, fb, db), safeguarded into [a, b].
-    const double lo = std::min(a, b), hi = std::max(a, b);
-    if (std::isfinite(fb) && std::isfinite(db)) {
-      const double d1 = da + db - 3.0 * (fa - fb) / (a - b);
-      const double disc = d1 * d1 - da * db;
-      if (disc >= 0) {
-        const double d2 = std::copysign(std::sqrt(disc), b - a);
-        const double t = b - (b - a) * (db + d2 - d1) / (db - da + 2.0 * d2);
-        if (std::isfinite(t) && t > lo + 0.1 * (hi - lo) && t < hi - 0.1 * (hi - lo)) return t;
-      }
-      // Secant on the derivative (the only information left when f is flat).
-      if (std::isfinite(da) && da != db) {
-        const double t = a - da * (b - a) / (db - da);
-        if (std::isfinite(t) && t > lo + 0.1 * (hi - lo) && t < hi - 0.1 * (hi - lo)) return t;
-      }
+  }
+  // Strong curvature condition |φ'(α)| ≤ c2 |φ'(0)|.
+  bool curvature(double da) const { return std::abs(da) <= -c2 * dphi0; }
+};
+
+// Minimiser of the cubic through (a, fa, da), (b, fb, db), safeguarded into the middle 80% of [a, b]; else
+// the secant on the derivative (the only information left when f is flat); else the midpoint.
+double safeguarded_cubic_min(double a, double fa, double da, double b, double fb, double db) {
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  if (std::isfinite(fb) && std::isfinite(db)) {
+    const double d1 = da + db - 3.0 * (fa - fb) / (a - b);
+    const double disc = d1 * d1 - da * db;
+    if (disc >= 0) {
+      const double d2 = std::copysign(std::sqrt(disc), b - a);
+      const double t = b - (b - a) * (db + d2 - d1) / (db - da + 2.0 * d2);
+      if (std::isfinite(t) && t > lo + 0.1 * (hi - lo) && t < hi - 0.1 * (hi - lo)) return t;
     }
-    return 0.5 * (a + b);
-  };
-  double best_a = 0.0, best_f = f0;
-  Vector best_g = g0;
-  auto remember = [&](double a, double fa, const Vector& ga) {
-    if (fa < best_f) {
-      best_a = a;
-      best_f = fa;
-      best_g = ga;
+    if (std::isfinite(da) && da != db) {
+      const double t = a - da * (b - a) / (db - da);
+      if (std::isfinite(t) && t > lo + 0.1 * (hi - lo) && t < hi - 0.1 * (hi - lo)) return t;
     }
-  };
-  double a_prev = 0.0, f_prev = f0, d_prev = dphi0;
-  double a = alpha0;
-  double lo = 0, flo = f0, dlo = dphi0, hi = 0, fhi = 0, dhi = 0;
-  bool bracketed = false;
-  for (int it = 0; local_evals < kMaxEvals; ++it) {
-    double fa, da;
-    Vector ga;
+  }
+  return 0.5 * (a + b);
+}
+
+// The step of the smallest φ seen (the fallback when no strong-Wolfe point is found).
+struct BestStep {
+  double a, f;
+  Vector g;
+  void remember(double at, double fa, const Vector& ga) {
+    if (fa < f) {
+      a = at;
+      f = fa;
+      g = ga;
+    }
+  }
+};
+
+// An interval [lo, hi] (either order) known to contain acceptable steps, with φ and φ' at both ends.
+struct Bracket {
+  double lo, flo, dlo, hi, fhi, dhi;
+};
+
+// Phase 1 (Alg. 3.5): α = alpha0, 2.5 α, ... until a step is accepted (true, in a, fa, ga) or an interval
+// is bracketed (false with bracketed = true) or the evaluations run out (false).
+bool extrapolate(LineFunction& phi, const WolfeTests& W, BestStep& best, double alpha0, int max_evals, Bracket& br,
+                 bool& bracketed, double& a, double& fa, Vector& ga) {
+  double a_prev = 0.0, f_prev = W.f0, d_prev = W.dphi0;
+  a = alpha0;
+  for (int it = 0; phi.local_evals < max_evals; ++it) {
+    double da;
     phi(a, fa, ga, da);
-    if (std::isfinite(fa)) remember(a, fa, ga);
-    if (!decrease_ok(a, fa, da) || (it > 0 && not_better(fa, da, f_prev))) {
-      lo = a_prev, flo = f_prev, dlo = d_prev, hi = a, fhi = fa, dhi = da;
+    if (std::isfinite(fa)) best.remember(a, fa, ga);
+    if (!W.sufficient_decrease(a, fa, da) || (it > 0 && W.not_better(fa, da, f_prev))) {
+      br = Bracket{a_prev, f_prev, d_prev, a, fa, da};
       bracketed = true;
-      break;
+      return false;
     }
-    if (std::abs(da) <= -c2 * dphi0) {
-      x_new = x + a * dir, f_new = fa, g_new = ga;
-      return a;
-    }
+    if (W.curvature(da)) return true;
     if (da >= 0) {
-      lo = a, flo = fa, dlo = da, hi = a_prev, fhi = f_prev, dhi = d_prev;
+      br = Bracket{a, fa, da, a_prev, f_prev, d_prev};
       bracketed = true;
-      break;
+      return false;
     }
     a_prev = a, f_prev = fa, d_prev = da;
     a *= 2.5;  // extrapolate
   }
-  if (bracketed) {
-    while (local_evals < kMaxEvals && std::abs(hi - lo) > 1e-16 * std::max(1.0, std::abs(lo))) {
-      const double aj = cubic_min(lo, flo, dlo, hi, fhi, dhi);
-      double fj, dj;
-      Vector gj;
-      phi(aj, fj, gj, dj);
-      if (std::isfinite(fj)) remember(aj, fj, gj);
-      if (!decrease_ok(aj, fj, dj) || not_better(fj, dj, flo)) {
-        hi = aj, fhi = fj, dhi = dj;
-      } else {
-        if (std::abs(dj) <= -c2 * dphi0) {
-          x_new = x + aj * dir, f_new = fj, g_new = gj;
-          return aj;
-        }
-        if (dj * (hi - lo) >= 0) hi = lo, fhi = flo, dhi = dlo;
-        lo = aj, flo = fj, dlo = dj;
+  return false;
+}
+
+// Phase 2 (Alg. 3.6, "zoom"): shrink the bracket by safeguarded cubic steps until a step is accepted (true,
+// in a, fa, ga) or the bracket collapses or the evaluations run out (false, br the last bracket).
+bool zoom(LineFunction& phi, const WolfeTests& W, BestStep& best, int max_evals, Bracket& br, double& a, double& fa,
+          Vector& ga) {
+  while (phi.local_evals < max_evals && std::abs(br.hi - br.lo) > 1e-16 * std::max(1.0, std::abs(br.lo))) {
+    const double aj = safeguarded_cubic_min(br.lo, br.flo, br.dlo, br.hi, br.fhi, br.dhi);
+    double fj, dj;
+    Vector gj;
+    phi(aj, fj, gj, dj);
+    if (std::isfinite(fj)) best.remember(aj, fj, gj);
+    if (!W.sufficient_decrease(aj, fj, dj) || W.not_better(fj, dj, br.flo)) {
+      br.hi = aj, br.fhi = fj, br.dhi = dj;
+    } else {
+      if (W.curvature(dj)) {
+        a = aj, fa = fj, ga = gj;
+        return true;
       }
-    }
-    // Flat E: accept the bracket end with the smallest |φ'| that still decreases approximately.
-    if (lo > 0 && std::isfinite(flo) && flo <= f0 + eps_f && std::abs(dlo) < -dphi0) {
-      x_new = x + lo * dir, f_new = flo;
-      double fd;
-      F.eval(x_new, fd, g_new);
-      return lo;
+      if (dj * (br.hi - br.lo) >= 0) br.hi = br.lo, br.fhi = br.flo, br.dhi = br.dlo;
+      br.lo = aj, br.flo = fj, br.dlo = dj;
     }
   }
+  return false;
+}
+
+// Strong-Wolfe line search (Nocedal & Wright, Alg. 3.5/3.6) with safeguarded cubic interpolation and
+// Hager–Zhang's approximate-Wolfe acceptance: once E is flat to round-off (|φ(α) − φ(0)| ≤ ε|φ(0)|)
+// the function values carry no information and the search is steered by the sign of φ'(α) alone,
+// which lets L-BFGS drive the relative gradient to 1e-10 (a value-based search stalls near √eps).
+// Returns the accepted step (0 if none was found); updates x_new, f_new, g_new.
+double wolfe_line_search(const LForm& F, const Vector& x, double f0, const Vector& g0, const Vector& dir, double alpha0,
+                         Vector& x_new, double& f_new, Vector& g_new, int& evals) {
+  constexpr int kMaxEvals = 40;
+  const double dphi0 = g0.dot(dir);
+  if (!(dphi0 < 0)) return 0.0;
+  const WolfeTests W{f0, dphi0, 1e-12 * std::max(std::abs(f0), 1e-300)};
+  LineFunction phi{F, x, dir, evals};
+  BestStep best{0.0, f0, g0};
+  Bracket br{0, f0, dphi0, 0, 0, 0};
+  bool bracketed = false;
+  double a, fa;
+  Vector ga;
+  if (extrapolate(phi, W, best, alpha0, kMaxEvals, br, bracketed, a, fa, ga) ||
+      (bracketed && zoom(phi, W, best, kMaxEvals, br, a, fa, ga))) {
+    x_new = x + a * dir, f_new = fa, g_new = ga;
+    return a;
+  }
+  // Flat E: accept the bracket end with the smallest |φ'| that still decreases approximately.
+  if (bracketed && br.lo > 0 && std::isfinite(br.flo) && br.flo <= f0 + W.eps_f && std::abs(br.dlo) < -dphi0) {
+    x_new = x + br.lo * dir, f_new = br.flo;
+    double fd;
+    F.eval(x_new, fd, g_new);
+    return br.lo;
+  }
   // No strong-Wolfe point found: accept the best decrease seen (Armijo-type fallback).
-  if (best_a > 0 && best_f < f0) {
-    x_new = x + best_a * dir, f_new = best_f, g_new = best_g;
-    return best_a;
+  if (best.a > 0 && best.f < f0) {
+    x_new = x + best.a * dir, f_new = best.f, g_new = best.g;
+    return best.a;
   }
   return 0.0;
 }

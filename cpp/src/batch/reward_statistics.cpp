@@ -335,111 +335,158 @@ void RewardStatistics::accumulate_dense_one_hot(const ContextBatch& C, const Act
   n_ += N;
 }
 
+// ---- binary contexts, one-hot actions: G from subset counts ----------------------------------------------
 // Binary contexts (x_i ∈ {0,1}, so x_i² = x_i) and one-hot actions: every entry of G is w·w'·(number of
-// events, possibly of one action, in which a set of ≤ 4 features is active together).
-void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const ActionBatch& A, const double* r,
-                                                 int n_threads) {
-  const Index N = C.rows(), p = p_, m = m_;
-  const bool quad = design_ == RewardDesign::Quadratic;
-  const Binomials bin(p);
-  const std::int64_t n1 = p, n2 = bin.c2[p], n3 = quad ? bin.c3[p] : 0, n4 = quad ? bin.c4[p] : 0;
-  // Table layout (per action a): t0 | t1 | t2 | t3 | r0 | r1 | r2, then the global t4.
-  const std::int64_t o_t0 = 0, o_t1 = m, o_t2 = o_t1 + m * n1, o_t3 = o_t2 + m * n2, o_r0 = o_t3 + m * n3,
-                     o_r1 = o_r0 + m, o_r2 = o_r1 + m * n1, o_t4 = o_r2 + (quad ? m * n2 : 0), total = o_t4 + n4;
-  int T = thread_count(n_threads);
-  T = static_cast<int>(std::min<Index>(T, std::max<Index>(1, N / 256)));
-  // Allocated here, outside the parallel region, so that std::bad_alloc reaches the caller.
-  std::vector<std::vector<double>> tab(T, std::vector<double>(total, 0.0));
-  std::vector<double> r2t(T, 0.0), r1t(T, 0.0);
-#pragma omp parallel num_threads(T)
-  {
-    const int t = this_thread();
-    double* tb = tab[t].data();
-    std::vector<std::int64_t> act(p);
-    std::vector<double> val(p);
-    const std::int64_t *c2 = bin.c2.data(), *c3 = bin.c3.data(), *c4 = bin.c4.data();
-    // Events are processed in chunks; within a chunk the (event, l) pairs are bucketed by the largest
-    // feature index il = act[l] of the enumerated subsets, so that all updates of one bucket fall into
-    // the small table regions that belong to il (cache-resident instead of scattered over ~100 MB).
-    const Index chunk = 16384;
-    std::vector<std::int64_t> ev_off, ev_act, ev_a, b_cnt(p + 1), b_ev, b_pos;
-    std::vector<double> ev_r;
-    Index lo_t, hi_t;
-    {
+// events, possibly of one action, in which a set of ≤ 4 features is active together). The steps:
+// SubsetCounter (per thread) → merge_thread_tables → SubsetCounts (lookups, action sums) → the blocks of G
+// and b (add_kcc_columns, add_context_action_rows, add_action_diagonal) and the context moments.
+namespace {
+
+// Layout of the count tables, per action a: t0 | t1 | t2 | t3 | r0 | r1 | r2, then the action-independent
+// t4. t_k[a][S] = #_a(S) = the number of events of action a in which every feature of the k-set S is active
+// (t0[a] = N_a), r_k[a][S] = Σ r over those events, t4[S] = #(S) over all events (sets of size 4). The set
+// {s0 < s1 < ...} has the index Σ_t C(s_t, t+1) in its table. The bilinear design needs no t3, r2, t4.
+struct SubsetTables {
+  std::int64_t n1, n2, n3, n4;  // number of sets of size 1..4
+  std::int64_t o_t0, o_t1, o_t2, o_t3, o_r0, o_r1, o_r2, o_t4, total;
+  SubsetTables(Index p, Index m, bool quad, const Binomials& bin)
+      : n1(p), n2(bin.c2[p]), n3(quad ? bin.c3[p] : 0), n4(quad ? bin.c4[p] : 0) {
+    o_t0 = 0, o_t1 = m, o_t2 = o_t1 + m * n1, o_t3 = o_t2 + m * n2, o_r0 = o_t3 + m * n3;
+    o_r1 = o_r0 + m, o_r2 = o_r1 + m * n1, o_t4 = o_r2 + (quad ? m * n2 : 0), total = o_t4 + n4;
+  }
+};
+
+// The events [lo, hi) of one thread of the team (contiguous, about equal parts).
+void thread_range(Index N, int t, Index& lo, Index& hi) {
 #ifdef _OPENMP
-      const Index team = omp_get_num_threads();  // may be fewer than requested
+  const Index team = omp_get_num_threads();  // may be fewer than requested
 #else
-      const Index team = 1;
+  const Index team = 1;
 #endif
-      const Index per = (N + team - 1) / team;
-      lo_t = std::min<Index>(N, per * t);
-      hi_t = std::min<Index>(N, lo_t + per);
+  const Index per = (N + team - 1) / team;
+  lo = std::min<Index>(N, per * t);
+  hi = std::min<Index>(N, lo + per);
+}
+
+// Adds chunks of events to one thread's count tables tb. Within a chunk the (event, l) pairs are bucketed
+// by the largest feature index il = act[l] of the enumerated subsets, so that all updates of one bucket fall
+// into the small table regions that belong to il (cache-resident instead of scattered over ~100 MB). The
+// scratch lives as long as the counter: no allocation per event once the first chunk has grown it.
+class SubsetCounter {
+ public:
+  SubsetCounter(const ContextBatch& C, const ActionBatch& A, const double* r, const SubsetTables& L,
+                const Binomials& bin, bool quad, double* tb)
+      : C_(C), A_(A), r_(r), L_(L), quad_(quad), p_(C.cols()), tb_(tb), act_(p_), val_(p_), b_cnt_(p_ + 1) {
+    c2_ = bin.c2.data(), c3_ = bin.c3.data(), c4_ = bin.c4.data();
+  }
+
+  // The events [c0, c1): t0, r0 and the reward sums Σr², Σr (r2, r1) directly, then the subsets.
+  void add_chunk(Index c0, Index c1, double& r2, double& r1) {
+    collect_events(c0, c1, r2, r1);
+    bucket_by_feature();
+    count_bucketed_subsets();
+  }
+
+ private:
+  // Active features of every event of the chunk (ev_act, from ev_off), its action and reward; the bucket
+  // sizes (b_cnt_[i + 1] = number of active features equal to i).
+  void collect_events(Index c0, Index c1, double& r2, double& r1) {
+    nc_ = c1 - c0;
+    ev_off_.assign(nc_ + 1, 0);
+    ev_act_.clear();
+    ev_a_.resize(nc_);
+    ev_r_.resize(nc_);
+    std::fill(b_cnt_.begin(), b_cnt_.end(), 0);
+    const std::int64_t o_t0 = L_.o_t0, o_r0 = L_.o_r0;
+    double* tb = tb_;
+    for (Index e = 0; e < nc_; ++e) {
+      const Index s = C_.nonzeros(c0 + e, act_.data(), val_.data());
+      const std::int64_t a = A_.index(c0 + e);
+      const double re = r_[c0 + e];
+      ev_a_[e] = a;
+      ev_r_[e] = re;
+      tb[o_t0 + a] += 1.0;
+      tb[o_r0 + a] += re;
+      r2 += re * re;
+      r1 += re;
+      for (Index l = 0; l < s; ++l) {
+        ev_act_.push_back(act_[l]);
+        ++b_cnt_[act_[l] + 1];
+      }
+      ev_off_[e + 1] = static_cast<std::int64_t>(ev_act_.size());
     }
-    for (Index c0 = lo_t; c0 < hi_t; c0 += chunk) {
-      const Index c1 = std::min(hi_t, c0 + chunk), nc = c1 - c0;
-      ev_off.assign(nc + 1, 0);
-      ev_act.clear();
-      ev_a.resize(nc);
-      ev_r.resize(nc);
-      std::fill(b_cnt.begin(), b_cnt.end(), 0);
-      for (Index e = 0; e < nc; ++e) {
-        const Index s = C.nonzeros(c0 + e, act.data(), val.data());
-        const std::int64_t a = A.index(c0 + e);
-        const double re = r[c0 + e];
-        ev_a[e] = a;
-        ev_r[e] = re;
-        tb[o_t0 + a] += 1.0;
-        tb[o_r0 + a] += re;
-        r2t[t] += re * re;
-        r1t[t] += re;
-        for (Index l = 0; l < s; ++l) {
-          ev_act.push_back(act[l]);
-          ++b_cnt[act[l] + 1];
-        }
-        ev_off[e + 1] = static_cast<std::int64_t>(ev_act.size());
+  }
+
+  // Counting sort of the (event e, position l) pairs by the feature ev_act[ev_off[e] + l]: bucket il holds
+  // slots [b_cnt_[il], b_cnt_[il + 1]).
+  void bucket_by_feature() {
+    for (Index i = 0; i < p_; ++i) b_cnt_[i + 1] += b_cnt_[i];
+    b_ev_.resize(ev_act_.size());
+    b_pos_.resize(ev_act_.size());
+    fill_.assign(b_cnt_.begin(), b_cnt_.end() - 1);
+    for (Index e = 0; e < nc_; ++e)
+      for (std::int64_t k = ev_off_[e]; k < ev_off_[e + 1]; ++k) {
+        const std::int64_t slot = fill_[ev_act_[k]]++;
+        b_ev_[slot] = e;
+        b_pos_[slot] = k - ev_off_[e];
       }
-      for (Index i = 0; i < p; ++i) b_cnt[i + 1] += b_cnt[i];
-      b_ev.resize(ev_act.size());
-      b_pos.resize(ev_act.size());
-      {
-        std::vector<std::int64_t> fill(b_cnt.begin(), b_cnt.end() - 1);
-        for (Index e = 0; e < nc; ++e)
-          for (std::int64_t k = ev_off[e]; k < ev_off[e + 1]; ++k) {
-            const std::int64_t slot = fill[ev_act[k]]++;
-            b_ev[slot] = e;
-            b_pos[slot] = k - ev_off[e];
-          }
-      }
-      for (Index il = 0; il < p; ++il) {
-        for (std::int64_t slot = b_cnt[il]; slot < b_cnt[il + 1]; ++slot) {
-          const Index e = b_ev[slot], l = b_pos[slot];
-          const std::int64_t* ac = ev_act.data() + ev_off[e];
-          const std::int64_t a = ev_a[e];
-          const double re = ev_r[e];
-          double* t2 = tb + o_t2 + a * n2;
-          double* t3 = tb + o_t3 + a * n3;
-          double* q2 = tb + o_r2 + a * n2;
-          double* t4 = tb + o_t4;
-          tb[o_t1 + a * n1 + il] += 1.0;
-          tb[o_r1 + a * n1 + il] += re;
-          for (Index k = 0; k < l; ++k) {
-            const std::int64_t i2 = c2[il] + ac[k];
-            t2[i2] += 1.0;
-            if (!quad) continue;
-            q2[i2] += re;
-            const std::int64_t b3 = c3[il] + c2[ac[k]];
-            const std::int64_t b4 = c4[il] + c3[ac[k]];
-            for (Index j = 0; j < k; ++j) {
-              t3[b3 + ac[j]] += 1.0;
-              const std::int64_t b4j = b4 + c2[ac[j]];
-              for (Index i = 0; i < j; ++i) t4[b4j + ac[i]] += 1.0;
-            }
+  }
+
+  // For every pair (e, l) of bucket il: the sets with largest element il = ac[l] and the smaller active
+  // features ac[i] < ac[j] < ac[k] of e: #_a{il}, #_a{ac[k], il} (and its Σr), #_a{ac[j], ac[k], il} and
+  // #{ac[i], ac[j], ac[k], il}.
+  void count_bucketed_subsets() {
+    const std::int64_t *c2 = c2_, *c3 = c3_, *c4 = c4_;
+    const std::int64_t n1 = L_.n1, n2 = L_.n2, n3 = L_.n3;
+    const std::int64_t o_t1 = L_.o_t1, o_t2 = L_.o_t2, o_t3 = L_.o_t3, o_r1 = L_.o_r1, o_r2 = L_.o_r2, o_t4 = L_.o_t4;
+    double* tb = tb_;
+    for (Index il = 0; il < p_; ++il) {
+      for (std::int64_t slot = b_cnt_[il]; slot < b_cnt_[il + 1]; ++slot) {
+        const Index e = b_ev_[slot], l = b_pos_[slot];
+        const std::int64_t* ac = ev_act_.data() + ev_off_[e];
+        const std::int64_t a = ev_a_[e];
+        const double re = ev_r_[e];
+        double* t2 = tb + o_t2 + a * n2;
+        double* t3 = tb + o_t3 + a * n3;
+        double* q2 = tb + o_r2 + a * n2;
+        double* t4 = tb + o_t4;
+        tb[o_t1 + a * n1 + il] += 1.0;
+        tb[o_r1 + a * n1 + il] += re;
+        for (Index k = 0; k < l; ++k) {
+          const std::int64_t i2 = c2[il] + ac[k];
+          t2[i2] += 1.0;
+          if (!quad_) continue;
+          q2[i2] += re;
+          const std::int64_t b3 = c3[il] + c2[ac[k]];
+          const std::int64_t b4 = c4[il] + c3[ac[k]];
+          for (Index j = 0; j < k; ++j) {
+            t3[b3 + ac[j]] += 1.0;
+            const std::int64_t b4j = b4 + c2[ac[j]];
+            for (Index i = 0; i < j; ++i) t4[b4j + ac[i]] += 1.0;
           }
         }
       }
     }
   }
-  // Merge the per-thread tables into tab[0].
+
+  const ContextBatch& C_;
+  const ActionBatch& A_;
+  const double* r_;
+  const SubsetTables& L_;
+  const bool quad_;
+  const Index p_;
+  double* tb_;
+  const std::int64_t *c2_, *c3_, *c4_;
+  Index nc_ = 0;  // events in the current chunk
+  std::vector<std::int64_t> act_;
+  std::vector<double> val_;
+  std::vector<std::int64_t> ev_off_, ev_act_, ev_a_, b_cnt_, b_ev_, b_pos_, fill_;
+  std::vector<double> ev_r_;
+};
+
+// tab[0] += tab[t] for t ≥ 1, freeing each merged table.
+void merge_thread_tables(std::vector<std::vector<double>>& tab, std::int64_t total) {
+  const int T = static_cast<int>(tab.size());
   double* tb = tab[0].data();
   for (int t = 1; t < T; ++t) {
     const double* src = tab[t].data();
@@ -447,17 +494,35 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
     for (std::int64_t k = 0; k < total; ++k) tb[k] += src[k];
     std::vector<double>().swap(tab[t]);
   }
-  // Action-summed tables g1, g2, g3 (counts over all events).
-  std::vector<double> g1(n1, 0.0), g2(n2, 0.0), g3(n3, 0.0);
-  for (Index a = 0; a < m; ++a) {
-    for (std::int64_t k = 0; k < n1; ++k) g1[k] += tb[o_t1 + a * n1 + k];
-    for (std::int64_t k = 0; k < n2; ++k) g2[k] += tb[o_t2 + a * n2 + k];
-    for (std::int64_t k = 0; k < n3; ++k) g3[k] += tb[o_t3 + a * n3 + k];
+}
+
+// Lookups in the merged tables: #(S) over all events (g1, g2, g3 summed over the actions, t4), #_a(S) and
+// Σ_{events of a with S active} r.
+struct SubsetCounts {
+  const SubsetTables& L;
+  const double* tb;
+  const std::int64_t *c2, *c3, *c4;
+  double n_all;
+  std::vector<double> g1, g2, g3;  // #(S) for |S| = 1, 2, 3
+
+  SubsetCounts(const SubsetTables& layout, const double* tables, const Binomials& bin, Index N, Index m)
+      : L(layout),
+        tb(tables),
+        c2(bin.c2.data()),
+        c3(bin.c3.data()),
+        c4(bin.c4.data()),
+        n_all(static_cast<double>(N)),
+        g1(L.n1, 0.0),
+        g2(L.n2, 0.0),
+        g3(L.n3, 0.0) {
+    for (Index a = 0; a < m; ++a) {
+      for (std::int64_t k = 0; k < L.n1; ++k) g1[k] += tb[L.o_t1 + a * L.n1 + k];
+      for (std::int64_t k = 0; k < L.n2; ++k) g2[k] += tb[L.o_t2 + a * L.n2 + k];
+      for (std::int64_t k = 0; k < L.n3; ++k) g3[k] += tb[L.o_t3 + a * L.n3 + k];
+    }
   }
-  const double n_all = static_cast<double>(N);
-  const std::int64_t *c2 = bin.c2.data(), *c3 = bin.c3.data(), *c4 = bin.c4.data();
-  // Count of events (all actions) with every feature of the set s (sorted, distinct, size n) active.
-  auto count_all = [&](const std::int64_t* s, int n) -> double {
+  // #(S) for the set s (sorted, distinct, size n ≤ 4).
+  double all(const std::int64_t* s, int n) const {
     switch (n) {
       case 0:
         return n_all;
@@ -468,126 +533,192 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
       case 3:
         return g3[c3[s[2]] + c2[s[1]] + s[0]];
       default:
-        return tb[o_t4 + c4[s[3]] + c3[s[2]] + c2[s[1]] + s[0]];
+        return tb[L.o_t4 + c4[s[3]] + c3[s[2]] + c2[s[1]] + s[0]];
     }
-  };
-  // The same among the events of action a (sets of size ≤ 3).
-  auto count_action = [&](Index a, const std::int64_t* s, int n) -> double {
+  }
+  // #_a(S) (size n ≤ 3).
+  double of_action(Index a, const std::int64_t* s, int n) const {
     switch (n) {
       case 0:
-        return tb[o_t0 + a];
+        return tb[L.o_t0 + a];
       case 1:
-        return tb[o_t1 + a * n1 + s[0]];
+        return tb[L.o_t1 + a * L.n1 + s[0]];
       case 2:
-        return tb[o_t2 + a * n2 + c2[s[1]] + s[0]];
+        return tb[L.o_t2 + a * L.n2 + c2[s[1]] + s[0]];
       default:
-        return tb[o_t3 + a * n3 + c3[s[2]] + c2[s[1]] + s[0]];
+        return tb[L.o_t3 + a * L.n3 + c3[s[2]] + c2[s[1]] + s[0]];
     }
-  };
-  const int TA = thread_count(n_threads);
-  if (quad) {
-    const Index ncc = p * (p + 1) / 2;
-    std::vector<std::int64_t> pi(ncc), pj(ncc);
-    for (Index i = 0; i < p; ++i)
-      for (Index j = i; j < p; ++j) {
-        pi[cc_index(i, j)] = i;
-        pj[cc_index(i, j)] = j;
-      }
-    // The per-action counts of the sets of size 1..3 once more with the action innermost, so that the
-    // Kcc-Kca assembly reads the m counts of one set contiguously (the per-action tables lie n3 apart).
-    const std::int64_t off2 = n1 * m, off3 = off2 + n2 * m;
-    std::vector<double> tam(static_cast<std::size_t>(off3 + n3 * m));
-#pragma omp parallel for schedule(static) num_threads(TA)
-    for (std::int64_t k = 0; k < n1 + n2 + n3; ++k) {
-      const std::int64_t src = k < n1 ? o_t1 + k : k < n1 + n2 ? o_t2 + (k - n1) : o_t3 + (k - n1 - n2);
-      const std::int64_t stride = k < n1 ? n1 : k < n1 + n2 ? n2 : n3;
+  }
+  // Σ r over the events of action a with the set s active (size 1 or 2).
+  double reward_sum(Index a, const std::int64_t* s, int n) const {
+    return n == 1 ? tb[L.o_r1 + a * L.n1 + s[0]] : tb[L.o_r2 + a * L.n2 + c2[s[1]] + s[0]];
+  }
+};
+
+// The per-action counts of the sets of size 1..3 once more with the action innermost, so that the Kcc-Kca
+// assembly reads the m counts of one set contiguously (the per-action tables lie n3 apart).
+struct ActionInnermostCounts {
+  const std::int64_t *c2, *c3;
+  Index m;
+  std::int64_t off2, off3;
+  std::vector<double> tam;
+
+  ActionInnermostCounts(const SubsetCounts& K, Index actions, int n_threads)
+      : c2(K.c2),
+        c3(K.c3),
+        m(actions),
+        off2(K.L.n1 * m),
+        off3(off2 + K.L.n2 * m),
+        tam(static_cast<std::size_t>(off3 + K.L.n3 * m)) {
+    const SubsetTables& L = K.L;
+    const double* tb = K.tb;
+#pragma omp parallel for schedule(static) num_threads(n_threads)
+    for (std::int64_t k = 0; k < L.n1 + L.n2 + L.n3; ++k) {
+      const std::int64_t src = k < L.n1          ? L.o_t1 + k
+                               : k < L.n1 + L.n2 ? L.o_t2 + (k - L.n1)
+                                                 : L.o_t3 + (k - L.n1 - L.n2);
+      const std::int64_t stride = k < L.n1 ? L.n1 : k < L.n1 + L.n2 ? L.n2 : L.n3;
       for (Index a = 0; a < m; ++a) tam[k * m + a] = tb[src + a * stride];
     }
-    auto counts_by_action = [&](const std::int64_t* st, int n) -> const double* {
-      switch (n) {
-        case 1:
-          return tam.data() + st[0] * m;
-        case 2:
-          return tam.data() + off2 + (c2[st[1]] + st[0]) * m;
-        default:
-          return tam.data() + off3 + (c3[st[2]] + c2[st[1]] + st[0]) * m;
-      }
-    };
-#pragma omp parallel for schedule(dynamic, 16) num_threads(TA)
-    for (Index u = 0; u < ncc; ++u) {
-      const std::int64_t i = pi[u], j = pj[u];
-      const double wu = i == j ? 1.0 : 2.0;
-      std::int64_t s[4];
-      for (Index v = u; v < ncc; ++v) {  // Kcc-Kcc: w_ij w_kl #(x_i x_j x_k x_l = 1)
-        const int n = merge_pairs(i, j, pi[v], pj[v], s);
-        const double val = wu * (pi[v] == pj[v] ? 1.0 : 2.0) * count_all(s, n);
-        G_(v, u) += val;  // lower triangle only (column u: contiguous); mirrored below
-      }
-      for (Index k = 0; k < p; ++k) {  // Kcc-Kca: 2 w_ij #_a(x_i x_j x_k = 1)
-        s[0] = i, s[1] = j, s[2] = k;
-        const int n = sort_unique(s, 3);
-        const double* cnt = counts_by_action(s, n);  // #_a(x_i x_j x_k = 1) for a = 0..m-1
-        double* g = &G_(ca_index(k, 0), u);          // rows ca_index(k, a) = ca_index(k, 0) + a
-        for (Index a = 0; a < m; ++a) g[a] += 2.0 * wu * cnt[a];
-      }
-      s[0] = i, s[1] = j;
-      const int n = sort_unique(s, 2);
-      double bu = 0.0;
-      for (Index a = 0; a < m; ++a) {  // Kcc-Kaa: w_ij #_a(x_i x_j = 1)
-        const double val = wu * count_action(a, s, n);
-        const Index col = aa_index(a, a);
-        G_(col, u) += val;
-        bu += n == 1 ? tb[o_r1 + a * n1 + s[0]] : tb[o_r2 + a * n2 + c2[s[1]] + s[0]];
-      }
-      b_[u] += wu * bu;  // b_ij = w_ij Σ r x_i x_j
+  }
+  // #_a(S) for a = 0..m-1 (size 1..3).
+  const double* by_action(const std::int64_t* st, int n) const {
+    switch (n) {
+      case 1:
+        return tam.data() + st[0] * m;
+      case 2:
+        return tam.data() + off2 + (c2[st[1]] + st[0]) * m;
+      default:
+        return tam.data() + off3 + (c3[st[2]] + c2[st[1]] + st[0]) * m;
     }
+  }
+};
+
+// Quadratic design, the columns u = cc_index(i, j) of Kcc (lower triangle of G only; mirrored afterwards):
+// Kcc-Kcc w_ij w_kl #(x_i x_j x_k x_l = 1), Kcc-Kca 2 w_ij #_a(x_i x_j x_k = 1), Kcc-Kaa w_ij #_a(x_i x_j = 1),
+// and b_ij = w_ij Σ r x_i x_j (w_ii = 1, w_ij = 2).
+void add_kcc_columns(const RewardStatistics& layout, const SubsetCounts& K, Matrix& G, Vector& b, int n_threads) {
+  const Index p = layout.n_context_features(), m = layout.n_action_features(), ncc = p * (p + 1) / 2;
+  std::vector<std::int64_t> pi(ncc), pj(ncc);
+  for (Index i = 0; i < p; ++i)
+    for (Index j = i; j < p; ++j) {
+      pi[layout.cc_index(i, j)] = i;
+      pj[layout.cc_index(i, j)] = j;
+    }
+  const ActionInnermostCounts tam(K, m, n_threads);
+#pragma omp parallel for schedule(dynamic, 16) num_threads(n_threads)
+  for (Index u = 0; u < ncc; ++u) {
+    const std::int64_t i = pi[u], j = pj[u];
+    const double wu = i == j ? 1.0 : 2.0;
+    std::int64_t s[4];
+    for (Index v = u; v < ncc; ++v) {  // Kcc-Kcc: w_ij w_kl #(x_i x_j x_k x_l = 1)
+      const int n = merge_pairs(i, j, pi[v], pj[v], s);
+      const double val = wu * (pi[v] == pj[v] ? 1.0 : 2.0) * K.all(s, n);
+      G(v, u) += val;  // lower triangle only (column u: contiguous); mirrored below
+    }
+    for (Index k = 0; k < p; ++k) {  // Kcc-Kca: 2 w_ij #_a(x_i x_j x_k = 1)
+      s[0] = i, s[1] = j, s[2] = k;
+      const int n = sort_unique(s, 3);
+      const double* cnt = tam.by_action(s, n);   // #_a(x_i x_j x_k = 1) for a = 0..m-1
+      double* g = &G(layout.ca_index(k, 0), u);  // rows ca_index(k, a) = ca_index(k, 0) + a
+      for (Index a = 0; a < m; ++a) g[a] += 2.0 * wu * cnt[a];
+    }
+    s[0] = i, s[1] = j;
+    const int n = sort_unique(s, 2);
+    double bu = 0.0;
+    for (Index a = 0; a < m; ++a) {  // Kcc-Kaa: w_ij #_a(x_i x_j = 1)
+      const double val = wu * K.of_action(a, s, n);
+      const Index col = layout.aa_index(a, a);
+      G(col, u) += val;
+      bu += K.reward_sum(a, s, n);
+    }
+    b[u] += wu * bu;  // b_ij = w_ij Σ r x_i x_j
+  }
+}
+
+// The rows ca_index(i, a) of the context-action block (quadratic Kca: z = 2ψc_i; bilinear B: z = ψc_i, i.e.
+// w = 2 or 1), block-diagonal across actions: w² #_a(x_i x_k = 1), b = w Σ_a r x_i; for the quadratic design
+// also Kca-Kaa 2 #_a(x_i = 1) (both triangles).
+void add_context_action_rows(const RewardStatistics& layout, const SubsetCounts& K, bool quad, Matrix& G, Vector& b,
+                             int n_threads) {
+  const Index p = layout.n_context_features(), m = layout.n_action_features();
+  const SubsetTables& L = K.L;
+  const double w = quad ? 2.0 : 1.0;
+#pragma omp parallel for schedule(static) num_threads(n_threads)
+  for (Index i = 0; i < p; ++i) {
+    std::int64_t s[4];
+    for (Index a = 0; a < m; ++a) {
+      const Index row = layout.ca_index(i, a);
+      for (Index k = 0; k < p; ++k) {  // Kca-Kca (B-B), block-diagonal across actions: w² #_a(x_i x_k = 1)
+        s[0] = i, s[1] = k;
+        const int n = sort_unique(s, 2);
+        G(row, layout.ca_index(k, a)) += w * w * K.of_action(a, s, n);
+      }
+      if (quad) {
+        s[0] = i;
+        const double val = 2.0 * K.of_action(a, s, 1);  // Kca-Kaa: 2 #_a(x_i = 1)
+        G(row, layout.aa_index(a, a)) += val;
+        G(layout.aa_index(a, a), row) += val;
+      }
+      b[row] += w * K.tb[L.o_r1 + a * L.n1 + i];
+    }
+  }
+}
+
+// Quadratic design, Kaa-Kaa: N_a on the diagonal; b_aa = Σ_a r.
+void add_action_diagonal(const RewardStatistics& layout, const SubsetCounts& K, Matrix& G, Vector& b) {
+  for (Index a = 0; a < layout.n_action_features(); ++a) {
+    G(layout.aa_index(a, a), layout.aa_index(a, a)) += K.tb[K.L.o_t0 + a];
+    b[layout.aa_index(a, a)] += K.tb[K.L.o_r0 + a];
+  }
+}
+
+// Σψc += #(x_i = 1), Σψcψcᵀ += #(x_i x_j = 1) (x_i² = x_i).
+void add_context_moments(const SubsetCounts& K, Index p, Vector& c_sum, Matrix& c_gram) {
+  for (Index i = 0; i < p; ++i) {
+    c_sum[i] += K.g1[i];
+    c_gram(i, i) += K.g1[i];
+    for (Index j = i + 1; j < p; ++j) {
+      c_gram(i, j) += K.g2[K.c2[j] + i];
+      c_gram(j, i) += K.g2[K.c2[j] + i];
+    }
+  }
+}
+
+}  // namespace
+
+void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const ActionBatch& A, const double* r,
+                                                 int n_threads) {
+  const Index N = C.rows(), p = p_, m = m_;
+  const bool quad = design_ == RewardDesign::Quadratic;
+  const Binomials bin(p);
+  const SubsetTables L(p, m, quad, bin);
+  int T = thread_count(n_threads);
+  T = static_cast<int>(std::min<Index>(T, std::max<Index>(1, N / 256)));
+  // Allocated here, outside the parallel region, so that std::bad_alloc reaches the caller.
+  std::vector<std::vector<double>> tab(T, std::vector<double>(L.total, 0.0));
+  std::vector<double> r2t(T, 0.0), r1t(T, 0.0);
+#pragma omp parallel num_threads(T)
+  {
+    const int t = this_thread();
+    SubsetCounter counter(C, A, r, L, bin, quad, tab[t].data());
+    constexpr Index kChunk = 16384;
+    Index lo_t, hi_t;
+    thread_range(N, t, lo_t, hi_t);
+    for (Index c0 = lo_t; c0 < hi_t; c0 += kChunk) counter.add_chunk(c0, std::min(hi_t, c0 + kChunk), r2t[t], r1t[t]);
+  }
+  merge_thread_tables(tab, L.total);
+  const SubsetCounts K(L, tab[0].data(), bin, N, m);
+  const int TA = thread_count(n_threads);
+  if (quad) {
+    add_kcc_columns(*this, K, G_, b_, TA);
     // G_ was symmetric before this batch, so mirroring the updated lower part of the Kcc columns gives
     // the upper part exactly what adding the same values there would have given.
-    mirror_lower_columns(G_, ncc, TA);
-#pragma omp parallel for schedule(static) num_threads(TA)
-    for (Index i = 0; i < p; ++i) {
-      std::int64_t s[4];
-      for (Index a = 0; a < m; ++a) {
-        const Index row = ca_index(i, a);
-        for (Index k = 0; k < p; ++k) {  // Kca-Kca, block-diagonal across actions: 4 #_a(x_i x_k = 1)
-          s[0] = i, s[1] = k;
-          const int n = sort_unique(s, 2);
-          G_(row, ca_index(k, a)) += 4.0 * count_action(a, s, n);
-        }
-        s[0] = i;
-        const double val = 2.0 * count_action(a, s, 1);  // Kca-Kaa: 2 #_a(x_i = 1)
-        G_(row, aa_index(a, a)) += val;
-        G_(aa_index(a, a), row) += val;
-        b_[row] += 2.0 * tb[o_r1 + a * n1 + i];
-      }
-    }
-    for (Index a = 0; a < m; ++a) {
-      G_(aa_index(a, a), aa_index(a, a)) += tb[o_t0 + a];  // Kaa-Kaa: N_a
-      b_[aa_index(a, a)] += tb[o_r0 + a];
-    }
-  } else {
-#pragma omp parallel for schedule(static) num_threads(TA)
-    for (Index i = 0; i < p; ++i) {
-      std::int64_t s[4];
-      for (Index a = 0; a < m; ++a) {
-        const Index row = ca_index(i, a);
-        for (Index k = 0; k < p; ++k) {  // B-B, block-diagonal across actions: #_a(x_i x_k = 1)
-          s[0] = i, s[1] = k;
-          const int n = sort_unique(s, 2);
-          G_(row, ca_index(k, a)) += count_action(a, s, n);
-        }
-        b_[row] += tb[o_r1 + a * n1 + i];
-      }
-    }
+    mirror_lower_columns(G_, p * (p + 1) / 2, TA);
   }
-  for (Index i = 0; i < p; ++i) {
-    c_sum_[i] += g1[i];
-    c_gram_(i, i) += g1[i];
-    for (Index j = i + 1; j < p; ++j) {
-      c_gram_(i, j) += g2[c2[j] + i];
-      c_gram_(j, i) += g2[c2[j] + i];
-    }
-  }
+  add_context_action_rows(*this, K, quad, G_, b_, TA);
+  if (quad) add_action_diagonal(*this, K, G_, b_);
+  add_context_moments(K, p, c_sum_, c_gram_);
   for (int t = 0; t < T; ++t) {
     sum_r2_ += r2t[t];
     sum_r_ += r1t[t];

@@ -15,6 +15,7 @@
 #include <immintrin.h>
 #endif
 
+#include "lga/byte_stream.hpp"
 #include "lga/errors.hpp"
 
 namespace lga {
@@ -202,6 +203,280 @@ IndexVector recommend_linear(const Eigen::Ref<const IndexVector>& context_indptr
   return out;
 }
 
+// ---- recommend_linear_many: the steps -------------------------------------------------------------------
+namespace {
+
+using IndexRef = Eigen::Ref<const IndexVector>;
+
+// The CSR context rows ψc(t) (context_data empty: binary).
+struct ContextRows {
+  const IndexRef& indptr;
+  const IndexRef& indices;
+  const Eigen::Ref<const Vector>& data;
+  bool binary;
+};
+
+// The distinct pools A(t) (exact equality of the pool rows), ids in order of first appearance; the
+// distinct pools compacted in ptr/idx (small and cache-resident).
+struct DistinctPools {
+  std::vector<std::int32_t> id;  // pool id of each visit
+  std::vector<Index> ptr{0};
+  std::vector<std::int32_t> idx;
+
+  DistinctPools(Index n, const IndexRef& pool_indptr, const IndexRef& pool_indices) : id(n) {
+    std::unordered_map<std::uint64_t, std::vector<std::int32_t>> by_hash;
+    for (Index t = 0; t < n; ++t) {
+      const Index b = pool_indptr(t), e = pool_indptr(t + 1);
+      const std::uint64_t h = fnv1a64(reinterpret_cast<const char*>(pool_indices.data() + b),
+                                      static_cast<std::size_t>(e - b) * sizeof(std::int64_t));
+      auto& cands = by_hash[h];
+      std::int32_t found = -1;
+      for (std::int32_t c : cands) {
+        const Index cb = ptr[c], ce = ptr[c + 1];
+        if (ce - cb != e - b) continue;
+        bool same = true;
+        for (Index k = 0; k < e - b && same; ++k) same = idx[cb + k] == pool_indices(b + k);
+        if (same) {
+          found = c;
+          break;
+        }
+      }
+      if (found < 0) {
+        found = static_cast<std::int32_t>(ptr.size() - 1);
+        for (Index k = b; k < e; ++k) idx.push_back(static_cast<std::int32_t>(pool_indices(k)));
+        ptr.push_back(static_cast<Index>(idx.size()));
+        cands.push_back(found);
+      }
+      id[t] = found;
+    }
+  }
+  // The articles of every distinct pool in increasing order: a scan with a strict ">" then keeps the
+  // lowest index among the maxima (the tie rule of recommend_linear, whatever the pool's order).
+  std::vector<std::int64_t> sorted_articles() const {
+    std::vector<std::int64_t> out(idx.begin(), idx.end());
+    for (std::size_t c = 0; c + 1 < ptr.size(); ++c) std::sort(out.begin() + ptr[c], out.begin() + ptr[c + 1]);
+    return out;
+  }
+};
+
+// The visit order: sorted by (context row, pool) so that shared prefixes and duplicates are adjacent
+// (the identity without deduplication). A total order (ties by visit index): deterministic.
+std::vector<Index> visit_order(const ContextRows& X, const std::vector<std::int32_t>& pool_id, Index p,
+                               bool deduplicate, int T) {
+  const Index n = X.indptr.size() - 1;
+  std::vector<Index> order(n);
+  if (!deduplicate) {
+    for (Index t = 0; t < n; ++t) order[t] = t;
+    return order;
+  }
+  auto row_less = [&](Index a, Index b) {
+    const Index ab = X.indptr(a), ae = X.indptr(a + 1), bb = X.indptr(b), be = X.indptr(b + 1);
+    const Index la = ae - ab, lb = be - bb, l = std::min(la, lb);
+    for (Index k = 0; k < l; ++k) {
+      const std::int64_t ia = X.indices(ab + k), ib = X.indices(bb + k);
+      if (ia != ib) return ia < ib;
+      if (!X.binary) {
+        const double xa = X.data(ab + k), xb = X.data(bb + k);
+        if (xa != xb) return xa < xb;
+      }
+    }
+    if (la != lb) return la < lb;
+    if (pool_id[a] != pool_id[b]) return pool_id[a] < pool_id[b];
+    return a < b;
+  };
+  // Sort keys: the first feature indices (+1; 0 = end of row) packed into 64 bits decide most
+  // comparisons without touching the rows (binary contexts; with values every comparison is a full one).
+  // Key order agrees with row_less, which breaks the ties: a total order.
+  struct Item {
+    std::uint64_t key;
+    Index row;
+  };
+  int bits = 1;  // bits per field: feature index + 1 ∈ [1, p], 0 = end of row
+  while ((Index{1} << bits) <= p) ++bits;
+  const int fields = X.binary ? 64 / bits : 0;
+  std::vector<Item> items(n);
+#pragma omp parallel for schedule(static) num_threads(T)
+  for (Index t = 0; t < n; ++t) {
+    std::uint64_t key = 0;
+    const Index rb = X.indptr(t), l = X.indptr(t + 1) - rb;
+    for (int k = 0; k < fields; ++k)
+      key = (key << bits) | (k < l ? static_cast<std::uint64_t>(X.indices(rb + k) + 1) : 0);
+    items[t] = Item{key, t};
+  }
+  auto item_less = [&](const Item& x, const Item& y) {
+    return x.key != y.key ? x.key < y.key : row_less(x.row, y.row);
+  };
+  // T contiguous pieces sorted in parallel, then merged pairwise (the same result as one sort).
+  std::vector<Index> cut(T + 1);
+  for (int k = 0; k <= T; ++k) cut[k] = n * k / T;
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+  for (int k = 0; k < T; ++k) std::sort(items.begin() + cut[k], items.begin() + cut[k + 1], item_less);
+  for (int w = 1; w < T; w *= 2)
+    for (int k = 0; k + w < T; k += 2 * w)
+      std::inplace_merge(items.begin() + cut[k], items.begin() + cut[k + w],
+                         items.begin() + cut[std::min(T, k + 2 * w)], item_less);
+  for (Index i = 0; i < n; ++i) order[i] = items[i].row;
+  return order;
+}
+
+// The program of the kernel over the sorted order: per position i its shared prefix with the previous
+// position (lcp), whether it repeats the previous (context, pool) exactly, and its suffix of (feature j,
+// value x) to add; the shards of the parallel schedule.
+struct PrefixProgram {
+  std::vector<std::int32_t> lcp, len;
+  std::vector<char> repeat;
+  Index max_len = 0;
+  std::vector<Index> shard;  // shard k = positions [shard[k], shard[k + 1])
+  std::vector<Index> suf_ptr;
+  std::vector<std::int32_t> suf_j;
+  std::vector<double> suf_x;  // empty for binary contexts
+
+  PrefixProgram(const ContextRows& X, const std::vector<Index>& order, const std::vector<std::int32_t>& pool_id,
+                bool deduplicate, int T) {
+    shared_prefixes(X, order, pool_id, deduplicate, T);
+    balance_shards(T);
+    suffixes(X, order, T);
+  }
+
+ private:
+  void shared_prefixes(const ContextRows& X, const std::vector<Index>& order, const std::vector<std::int32_t>& pool_id,
+                       bool deduplicate, int T) {
+    const Index n = static_cast<Index>(order.size());
+    lcp.assign(n, 0);
+    len.resize(n);
+    repeat.assign(n, 0);
+    Index longest = 0;
+#pragma omp parallel for schedule(static) num_threads(T) reduction(max : longest)
+    for (Index i = 0; i < n; ++i) {
+      const Index r = order[i];
+      const Index rb = X.indptr(r), re = X.indptr(r + 1);
+      len[i] = static_cast<std::int32_t>(re - rb);
+      longest = std::max<Index>(longest, re - rb);
+      if (deduplicate && i > 0) {
+        const Index q = order[i - 1], qb = X.indptr(q), qe = X.indptr(q + 1);
+        const Index l = std::min(re - rb, qe - qb);
+        Index c = 0;
+        while (c < l && X.indices(rb + c) == X.indices(qb + c) && (X.binary || X.data(rb + c) == X.data(qb + c))) ++c;
+        lcp[i] = static_cast<std::int32_t>(c);
+        repeat[i] = c == re - rb && c == qe - qb && pool_id[r] == pool_id[q];
+      }
+    }
+    max_len = longest;
+  }
+
+  // Shards of the sorted order with about equal work (the sorted order is uneven: e.g. all anonymous
+  // visits, mostly repeats, come first), 4 per thread for a dynamic schedule. Work of a position: its
+  // additions plus ~2 for its argmax; repeats ~0. A shard starts from the bias (lcp = 0, no repeat),
+  // which does not change any result.
+  void balance_shards(int T) {
+    const Index n = static_cast<Index>(len.size());
+    const int n_shards = static_cast<int>(std::min<Index>(4 * T, n));
+    shard.assign(n_shards + 1, n);
+    double total = 0.0;
+    for (Index i = 0; i < n; ++i) total += repeat[i] ? 0.05 : 2.0 + (len[i] - lcp[i]);
+    double acc = 0.0;
+    int k = 1;
+    shard[0] = 0;
+    for (Index i = 0; i < n && k < n_shards; ++i) {
+      if (acc >= total * k / n_shards) shard[k++] = i;
+      acc += repeat[i] ? 0.05 : 2.0 + (len[i] - lcp[i]);
+    }
+    for (; k < n_shards; ++k) shard[k] = n;
+    for (k = 1; k < n_shards; ++k)
+      if (shard[k] < n) lcp[shard[k]] = 0, repeat[shard[k]] = 0;
+  }
+
+  void suffixes(const ContextRows& X, const std::vector<Index>& order, int T) {
+    const Index n = static_cast<Index>(order.size());
+    suf_ptr.assign(n + 1, 0);
+    for (Index i = 0; i < n; ++i) suf_ptr[i + 1] = suf_ptr[i] + (repeat[i] ? 0 : len[i] - lcp[i]);
+    suf_j.resize(suf_ptr[n]);
+    suf_x.resize(X.binary ? 0 : suf_ptr[n]);
+#pragma omp parallel for schedule(static) num_threads(T)
+    for (Index i = 0; i < n; ++i) {
+      if (repeat[i]) continue;
+      const Index rb = X.indptr(order[i]);
+      for (Index k = lcp[i]; k < len[i]; ++k) {
+        suf_j[suf_ptr[i] + k - lcp[i]] = static_cast<std::int32_t>(X.indices(rb + k));
+        if (!X.binary) suf_x[suf_ptr[i] + k - lcp[i]] = X.data(rb + k);
+      }
+    }
+  }
+};
+
+// The policies in blocks of kBlock, interleaved: column a·kBlock + kk of a block's W (p × m·kBlock) is
+// W_{k0+kk}[:, a], so one context feature adds one contiguous row for all policies of the block and the
+// argmax compares the block's policies side by side (a short block is padded with zero policies, whose
+// choices are discarded).
+struct InterleavedPolicies {
+  using RowVector = Eigen::Matrix<double, 1, Eigen::Dynamic>;
+  Index n_blocks, width;
+  std::vector<RowMatrix> W;  // per block, p × width
+  std::vector<RowVector> bias;
+
+  InterleavedPolicies(const Eigen::Ref<const RowMatrix>& W_stacked, const Eigen::Ref<const RowMatrix>& biases, Index p)
+      : n_blocks((biases.rows() + kBlock - 1) / kBlock),
+        width(biases.cols() * kBlock),
+        W(n_blocks, RowMatrix::Zero(p, width)),
+        bias(n_blocks, RowVector::Zero(width)) {
+    const Index P = biases.rows(), m = biases.cols();
+    for (Index blk = 0; blk < n_blocks; ++blk)
+      for (Index kk = 0; kk < kBlock && blk * kBlock + kk < P; ++kk) {
+        const Index k = blk * kBlock + kk;
+        for (Index j = 0; j < p; ++j)
+          for (Index a = 0; a < m; ++a) W[blk](j, a * kBlock + kk) = W_stacked(k * p + j, a);
+        for (Index a = 0; a < m; ++a) bias[blk](a * kBlock + kk) = biases(k, a);
+      }
+  }
+};
+
+// The kernel: for every shard and block, the scores along the prefix tree and the argmax over the pool.
+// Choices in sorted order, block-major (block, position, policy of the block): written sequentially.
+std::vector<std::int32_t> choose_in_sorted_order(const PrefixProgram& prog, const InterleavedPolicies& pol,
+                                                 const DistinctPools& pools, const std::vector<Index>& order, Index P,
+                                                 bool binary, int T) {
+  const Index n = static_cast<Index>(order.size());
+  const int n_shards = static_cast<int>(prog.shard.size()) - 1;
+  const std::vector<std::int64_t> pool_sorted = pools.sorted_articles();
+  std::vector<std::int32_t> chosen(static_cast<std::size_t>(pol.n_blocks) * n * kBlock);
+#pragma omp parallel num_threads(T)
+  {
+    RowMatrix S(prog.max_len + 1, pol.width);  // S.row(d): scores after the first d features of the current row
+#pragma omp for schedule(dynamic, 1)
+    for (int sh = 0; sh < n_shards; ++sh) {
+      for (Index blk = 0; blk < pol.n_blocks; ++blk) {
+        const Index k0 = blk * kBlock, nb = std::min(kBlock, P - k0);
+        const RowMatrix& Wk = pol.W[blk];
+        S.row(0) = pol.bias[blk];
+        for (Index i = prog.shard[sh]; i < prog.shard[sh + 1]; ++i) {
+          std::int32_t* ch = chosen.data() + (static_cast<std::size_t>(blk) * n + i) * kBlock;
+          if (prog.repeat[i]) {
+            std::copy(ch - kBlock, ch - kBlock + nb, ch);
+            continue;
+          }
+          // s(j1..jd) = s(j1..jd-1) + x_d W[jd, :] (recommend_linear's additions, in the row's order)
+          Index d = prog.lcp[i];
+          for (Index k = prog.suf_ptr[i]; k < prog.suf_ptr[i + 1]; ++k, ++d) {
+            if (binary) {
+              S.row(d + 1) = S.row(d) + Wk.row(prog.suf_j[k]);
+            } else {
+              S.row(d + 1) = S.row(d);
+              S.row(d + 1).noalias() += prog.suf_x[k] * Wk.row(prog.suf_j[k]);
+            }
+          }
+          const double* s_row = S.row(prog.len[i]).data();
+          const std::int32_t pid = pools.id[order[i]];
+          const std::int64_t *pb = pool_sorted.data() + pools.ptr[pid], *pe = pool_sorted.data() + pools.ptr[pid + 1];
+          block_argmax(s_row, pb, pe, nb, ch);
+        }
+      }
+    }
+  }
+  return chosen;
+}
+
+}  // namespace
+
 ChoiceMatrix recommend_linear_many(const Eigen::Ref<const IndexVector>& context_indptr,
                                    const Eigen::Ref<const IndexVector>& context_indices,
                                    const Eigen::Ref<const Vector>& context_data,
@@ -222,215 +497,25 @@ ChoiceMatrix recommend_linear_many(const Eigen::Ref<const IndexVector>& context_
   require_finite(W_stacked, "W_stacked");
   require_finite(biases, "biases");
   check_linear(context_indptr, context_indices, context_data, p, m, pool_indptr, pool_indices);
-  const bool binary = context_data.size() == 0;
+  const ContextRows X{context_indptr, context_indices, context_data, context_data.size() == 0};
   ChoiceMatrix out(n, P);
   if (n == 0) return out;
 
-  // ---- distinct pools (exact equality of the pool rows), ids in order of first appearance ----
-  std::vector<std::int32_t> pool_id(n);
-  std::vector<Index> pool_ptr{0};  // the distinct pools, compacted (small and cache-resident)
-  std::vector<std::int32_t> pool_idx;
-  {
-    std::unordered_map<std::uint64_t, std::vector<std::int32_t>> by_hash;
-    for (Index t = 0; t < n; ++t) {
-      const Index b = pool_indptr(t), e = pool_indptr(t + 1);
-      std::uint64_t h = 1469598103934665603ULL;
-      for (Index k = b; k < e; ++k) h = (h ^ static_cast<std::uint64_t>(pool_indices(k))) * 1099511628211ULL;
-      auto& cands = by_hash[h];
-      std::int32_t id = -1;
-      for (std::int32_t c : cands) {
-        const Index cb = pool_ptr[c], ce = pool_ptr[c + 1];
-        if (ce - cb != e - b) continue;
-        bool same = true;
-        for (Index k = 0; k < e - b && same; ++k) same = pool_idx[cb + k] == pool_indices(b + k);
-        if (same) {
-          id = c;
-          break;
-        }
-      }
-      if (id < 0) {
-        id = static_cast<std::int32_t>(pool_ptr.size() - 1);
-        for (Index k = b; k < e; ++k) pool_idx.push_back(static_cast<std::int32_t>(pool_indices(k)));
-        pool_ptr.push_back(static_cast<Index>(pool_idx.size()));
-        cands.push_back(id);
-      }
-      pool_id[t] = id;
-    }
-  }
-
-  // ---- visit order: sorted by (context row, pool) so that shared prefixes and duplicates are adjacent ----
-  auto row_less = [&](Index a, Index b) {
-    const Index ab = context_indptr(a), ae = context_indptr(a + 1), bb = context_indptr(b), be = context_indptr(b + 1);
-    const Index la = ae - ab, lb = be - bb, l = std::min(la, lb);
-    for (Index k = 0; k < l; ++k) {
-      const std::int64_t ia = context_indices(ab + k), ib = context_indices(bb + k);
-      if (ia != ib) return ia < ib;
-      if (!binary) {
-        const double xa = context_data(ab + k), xb = context_data(bb + k);
-        if (xa != xb) return xa < xb;
-      }
-    }
-    if (la != lb) return la < lb;
-    if (pool_id[a] != pool_id[b]) return pool_id[a] < pool_id[b];
-    return a < b;  // a total order: the permutation is deterministic
-  };
   int T = n_threads > 0 ? n_threads : 1;
 #ifdef _OPENMP
   if (n_threads <= 0) T = omp_get_max_threads();
 #endif
   T = static_cast<int>(std::max<Index>(1, std::min<Index>(T, n / 1024)));
-  std::vector<Index> order(n);
-  if (!deduplicate) {
-    for (Index t = 0; t < n; ++t) order[t] = t;
-  } else {
-    // Sort keys: the first feature indices (+1; 0 = end of row) packed into 64 bits decide most
-    // comparisons without touching the rows (binary contexts; with values every comparison is a full one). Key order
-    // agrees with row_less, which breaks the ties: a total order.
-    struct Item {
-      std::uint64_t key;
-      Index row;
-    };
-    int bits = 1;  // bits per field: feature index + 1 ∈ [1, p], 0 = end of row
-    while ((Index{1} << bits) <= p) ++bits;
-    const int fields = binary ? 64 / bits : 0;
-    std::vector<Item> items(n);
-#pragma omp parallel for schedule(static) num_threads(T)
-    for (Index t = 0; t < n; ++t) {
-      std::uint64_t key = 0;
-      const Index rb = context_indptr(t), l = context_indptr(t + 1) - rb;
-      for (int k = 0; k < fields; ++k)
-        key = (key << bits) | (k < l ? static_cast<std::uint64_t>(context_indices(rb + k) + 1) : 0);
-      items[t] = Item{key, t};
-    }
-    auto item_less = [&](const Item& x, const Item& y) {
-      return x.key != y.key ? x.key < y.key : row_less(x.row, y.row);
-    };
-    // T contiguous pieces sorted in parallel, then merged pairwise (the same result as one sort).
-    std::vector<Index> cut(T + 1);
-    for (int k = 0; k <= T; ++k) cut[k] = n * k / T;
-#pragma omp parallel for schedule(static, 1) num_threads(T)
-    for (int k = 0; k < T; ++k) std::sort(items.begin() + cut[k], items.begin() + cut[k + 1], item_less);
-    for (int w = 1; w < T; w *= 2)
-      for (int k = 0; k + w < T; k += 2 * w)
-        std::inplace_merge(items.begin() + cut[k], items.begin() + cut[k + w],
-                           items.begin() + cut[std::min(T, k + 2 * w)], item_less);
-    for (Index i = 0; i < n; ++i) order[i] = items[i].row;
-  }
-  // ---- the program: per sorted position its shared prefix with the previous one (lcp), whether it
-  // repeats the previous (context, pool) exactly, and its suffix of (feature, value) to add ----
-  std::vector<std::int32_t> lcp(n, 0), len(n);
-  std::vector<char> repeat(n, 0);
-  Index max_len = 0;
-#pragma omp parallel for schedule(static) num_threads(T) reduction(max : max_len)
-  for (Index i = 0; i < n; ++i) {
-    const Index r = order[i];
-    const Index rb = context_indptr(r), re = context_indptr(r + 1);
-    len[i] = static_cast<std::int32_t>(re - rb);
-    max_len = std::max<Index>(max_len, re - rb);
-    if (deduplicate && i > 0) {
-      const Index q = order[i - 1], qb = context_indptr(q), qe = context_indptr(q + 1);
-      const Index l = std::min(re - rb, qe - qb);
-      Index c = 0;
-      while (c < l && context_indices(rb + c) == context_indices(qb + c) &&
-             (binary || context_data(rb + c) == context_data(qb + c)))
-        ++c;
-      lcp[i] = static_cast<std::int32_t>(c);
-      repeat[i] = c == re - rb && c == qe - qb && pool_id[r] == pool_id[q];
-    }
-  }
-  // Shards of the sorted order with about equal work (the sorted order is uneven: e.g. all anonymous
-  // visits, mostly repeats, come first), 4 per thread for a dynamic schedule. Work of a position:
-  // its additions plus ~2 for its argmax; repeats ~0. A shard starts from the bias (lcp = 0, no
-  // repeat), which does not change any result.
-  const int n_shards = static_cast<int>(std::min<Index>(4 * T, n));
-  std::vector<Index> shard(n_shards + 1, n);
-  {
-    double total = 0.0;
-    for (Index i = 0; i < n; ++i) total += repeat[i] ? 0.05 : 2.0 + (len[i] - lcp[i]);
-    double acc = 0.0;
-    int k = 1;
-    shard[0] = 0;
-    for (Index i = 0; i < n && k < n_shards; ++i) {
-      if (acc >= total * k / n_shards) shard[k++] = i;
-      acc += repeat[i] ? 0.05 : 2.0 + (len[i] - lcp[i]);
-    }
-    for (; k < n_shards; ++k) shard[k] = n;
-    for (k = 1; k < n_shards; ++k)
-      if (shard[k] < n) lcp[shard[k]] = 0, repeat[shard[k]] = 0;
-  }
-  std::vector<Index> suf_ptr(n + 1, 0);
-  for (Index i = 0; i < n; ++i) suf_ptr[i + 1] = suf_ptr[i] + (repeat[i] ? 0 : len[i] - lcp[i]);
-  std::vector<std::int32_t> suf_j(suf_ptr[n]);
-  std::vector<double> suf_x(binary ? 0 : suf_ptr[n]);
-#pragma omp parallel for schedule(static) num_threads(T)
-  for (Index i = 0; i < n; ++i) {
-    if (repeat[i]) continue;
-    const Index rb = context_indptr(order[i]);
-    for (Index k = lcp[i]; k < len[i]; ++k) {
-      suf_j[suf_ptr[i] + k - lcp[i]] = static_cast<std::int32_t>(context_indices(rb + k));
-      if (!binary) suf_x[suf_ptr[i] + k - lcp[i]] = context_data(rb + k);
-    }
-  }
-
-  // ---- policies in blocks of kBlock, interleaved: column a·kBlock + kk of a block's W (p × m·kBlock) is
-  // W_{k0+kk}[:, a], so one context feature adds one contiguous row for all policies of the block and
-  // the argmax compares the block's policies side by side (a short block is padded with zero policies,
-  // whose choices are discarded) ----
-  const Index n_blocks = (P + kBlock - 1) / kBlock, w = m * kBlock;
-  std::vector<RowMatrix> Wb(n_blocks, RowMatrix::Zero(p, w));
-  std::vector<Eigen::Matrix<double, 1, Eigen::Dynamic>> bb(n_blocks, Eigen::Matrix<double, 1, Eigen::Dynamic>::Zero(w));
-  for (Index blk = 0; blk < n_blocks; ++blk)
-    for (Index kk = 0; kk < kBlock && blk * kBlock + kk < P; ++kk) {
-      const Index k = blk * kBlock + kk;
-      for (Index j = 0; j < p; ++j)
-        for (Index a = 0; a < m; ++a) Wb[blk](j, a * kBlock + kk) = W_stacked(k * p + j, a);
-      for (Index a = 0; a < m; ++a) bb[blk](a * kBlock + kk) = biases(k, a);
-    }
-  // The distinct pools with their articles in increasing order: a scan with a strict ">" then keeps
-  // the lowest index among the maxima (the tie rule of recommend_linear, whatever the pool's order).
-  std::vector<std::int64_t> pool_sorted(pool_idx.begin(), pool_idx.end());
-  for (std::size_t c = 0; c + 1 < pool_ptr.size(); ++c)
-    std::sort(pool_sorted.begin() + pool_ptr[c], pool_sorted.begin() + pool_ptr[c + 1]);
-  // Choices in sorted order, block-major (block, position, policy of the block): the kernel writes
-  // sequentially; the final pass permutes them into the rows of out.
-  std::vector<std::int32_t> chosen(static_cast<std::size_t>(n_blocks) * n * kBlock);
-#pragma omp parallel num_threads(T)
-  {
-    RowMatrix S(max_len + 1, w);  // S.row(d): scores after the first d features of the current row
-#pragma omp for schedule(dynamic, 1)
-    for (int sh = 0; sh < n_shards; ++sh) {
-      for (Index blk = 0; blk < n_blocks; ++blk) {
-        const Index k0 = blk * kBlock, nb = std::min(kBlock, P - k0);
-        const RowMatrix& Wk = Wb[blk];
-        S.row(0) = bb[blk];
-        for (Index i = shard[sh]; i < shard[sh + 1]; ++i) {
-          std::int32_t* ch = chosen.data() + (static_cast<std::size_t>(blk) * n + i) * kBlock;
-          if (repeat[i]) {
-            std::copy(ch - kBlock, ch - kBlock + nb, ch);
-            continue;
-          }
-          // s(j1..jd) = s(j1..jd-1) + x_d W[jd, :] (recommend_linear's additions, in the row's order)
-          Index d = lcp[i];
-          for (Index k = suf_ptr[i]; k < suf_ptr[i + 1]; ++k, ++d) {
-            if (binary) {
-              S.row(d + 1) = S.row(d) + Wk.row(suf_j[k]);
-            } else {
-              S.row(d + 1) = S.row(d);
-              S.row(d + 1).noalias() += suf_x[k] * Wk.row(suf_j[k]);
-            }
-          }
-          const double* s_row = S.row(len[i]).data();
-          const std::int32_t pid = pool_id[order[i]];
-          const std::int64_t *pb = pool_sorted.data() + pool_ptr[pid], *pe = pool_sorted.data() + pool_ptr[pid + 1];
-          block_argmax(s_row, pb, pe, nb, ch);
-        }
-      }
-    }
-  }
+  const DistinctPools pools(n, pool_indptr, pool_indices);
+  const std::vector<Index> order = visit_order(X, pools.id, p, deduplicate, T);
+  const PrefixProgram prog(X, order, pools.id, deduplicate, T);
+  const InterleavedPolicies pol(W_stacked, biases, p);
+  const std::vector<std::int32_t> chosen = choose_in_sorted_order(prog, pol, pools, order, P, X.binary, T);
+  // The choices into the rows of out (visit order[i], policy blk·kBlock + kk).
 #pragma omp parallel for schedule(static) num_threads(T)
   for (Index i = 0; i < n; ++i) {
     std::int32_t* row = out.data() + static_cast<std::size_t>(order[i]) * P;
-    for (Index blk = 0; blk < n_blocks; ++blk) {
+    for (Index blk = 0; blk < pol.n_blocks; ++blk) {
       const std::int32_t* ch = chosen.data() + (static_cast<std::size_t>(blk) * n + i) * kBlock;
       for (Index kk = 0; kk < kBlock && blk * kBlock + kk < P; ++kk) row[blk * kBlock + kk] = ch[kk];
     }
