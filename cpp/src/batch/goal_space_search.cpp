@@ -559,6 +559,14 @@ Matrix random_spd(Index n, std::mt19937_64& rng) {
   return Q * lam.asDiagonal() * Q.transpose();
 }
 
+// The solution of an n = 0 problem: empty X, v, s; converged.
+void empty_solution(const GoalSpaceProblem& P, GoalSpaceSolution& sol) {
+  sol.X = Matrix(0, 0), sol.v = Matrix(0, 0), sol.s = Vector(0);
+  sol.objective = P.objective(sol.X);
+  sol.converged = true;
+  sol.message = "n = 0: nothing to optimise";
+}
+
 void finish(const GoalSpaceProblem& P, GoalSpaceSolution& sol) {
   factor_spd(sol.X, sol.v, sol.s);
   sol.objective = P.objective(sol.X);
@@ -582,11 +590,8 @@ GoalSpaceSolution solve_lbfgs(const GoalSpaceProblem& problem, const LbfgsOption
   sol.solver = "lbfgs";
   const Index n = problem.n();
   if (n == 0) {
-    sol.X = Matrix(0, 0), sol.v = Matrix(0, 0), sol.s = Vector(0);
-    sol.objective = problem.objective(sol.X);
-    sol.converged = true;
+    empty_solution(problem, sol);
     sol.starts = 0;
-    sol.message = "n = 0: nothing to optimise";
     return sol;
   }
   const double c = problem.d().maxCoeff();       // c = σ₁
@@ -624,10 +629,7 @@ GoalSpaceSolution solve_paper(const GoalSpaceProblem& problem, const PaperSolver
   sol.solver = "paper";
   const Index n = problem.n();
   if (n == 0) {
-    sol.X = Matrix(0, 0), sol.v = Matrix(0, 0), sol.s = Vector(0);
-    sol.objective = problem.objective(sol.X);
-    sol.converged = true;
-    sol.message = "n = 0: nothing to optimise";
+    empty_solution(problem, sol);
     return sol;
   }
   Matrix v = Matrix::Identity(n, n);  // v = I

@@ -188,13 +188,20 @@ double SaliencyReward::reward(const Joints& q, const Point& o) { return score_un
 
 double SaliencyReward::reward(const Joints& q) { return score_unchecked(renderer_.render(q)); }
 
-Vector SaliencyReward::rewards(const Eigen::Ref<const RowMatrix>& Q, const Eigen::Ref<const RowMatrix>& O) {
+namespace {
+// Q: N postures (q1, q2, q3); O: one object position (x, y) or N of them; all finite.
+void check_postures_and_objects(const Eigen::Ref<const RowMatrix>& Q, const Eigen::Ref<const RowMatrix>& O) {
   require(Q.cols() == 3, "Q must have 3 columns (q1, q2, q3), got shape (", Q.rows(), ", ", Q.cols(), ")");
   require(O.cols() == 2, "O must have 2 columns (x, y), got shape (", O.rows(), ", ", O.cols(), ")");
   require(O.rows() == Q.rows() || O.rows() == 1, "O must have 1 row or as many rows as Q (", Q.rows(), "), got ",
           O.rows());
   require_finite(Q, "Q");
   require_finite(O, "O");
+}
+}  // namespace
+
+Vector SaliencyReward::rewards(const Eigen::Ref<const RowMatrix>& Q, const Eigen::Ref<const RowMatrix>& O) {
+  check_postures_and_objects(Q, O);
   const Index N = Q.rows();
   Vector r(N);
   for (Index i = 0; i < N; ++i) {
@@ -208,12 +215,7 @@ Vector SaliencyReward::rewards(const Eigen::Ref<const RowMatrix>& Q, const Eigen
 Vector SaliencyReward::rewards_parallel(const Eigen::Ref<const RowMatrix>& Q, const Eigen::Ref<const RowMatrix>& O,
                                         int n_threads) const {
   require(n_threads >= 1, "n_threads must be >= 1, got ", n_threads);
-  require(Q.cols() == 3, "Q must have 3 columns (q1, q2, q3), got shape (", Q.rows(), ", ", Q.cols(), ")");
-  require(O.cols() == 2, "O must have 2 columns (x, y), got shape (", O.rows(), ", ", O.cols(), ")");
-  require(O.rows() == Q.rows() || O.rows() == 1, "O must have 1 row or as many rows as Q (", Q.rows(), "), got ",
-          O.rows());
-  require_finite(Q, "Q");
-  require_finite(O, "O");
+  check_postures_and_objects(Q, O);
   const Index N = Q.rows();
   Vector r(N);
   const Index T = std::max<Index>(1, std::min<Index>(n_threads, N / 64));  // >= 64 rows per thread
