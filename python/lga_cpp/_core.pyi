@@ -729,7 +729,6 @@ class ReachingParams:
     Every parameter of the reaching experiment; defaults = paper/spec values.
     """
     field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes', 'gb_replay_passes']
-    consolidation: bool
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -737,194 +736,266 @@ class ReachingParams:
         Raise ValueError naming the first bad field.
         """
     @property
-    def cutoff(self) -> float:
+    def consolidation(self) -> bool:
+        """
+        replay the buffer after every epoch
+        """
+    @consolidation.setter
+    def consolidation(self, arg0: bool) -> None:
         ...
+    @property
+    def cutoff(self) -> float:
+        """
+        LLM neighbour cutoff (units of radius)
+        """
     @cutoff.setter
     def cutoff(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def epoch_samples(self) -> int:
-        ...
+        """
+        samples per epoch
+        """
     @epoch_samples.setter
     def epoch_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def epsilon(self) -> float:
-        ...
+        """
+        ε
+        """
     @epsilon.setter
     def epsilon(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def eta_c(self) -> float:
-        ...
+        """
+        η_c
+        """
     @eta_c.setter
     def eta_c(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def eta_d(self) -> float:
-        ...
+        """
+        η_d
+        """
     @eta_d.setter
     def eta_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gb_eta(self) -> float:
-        ...
+        """
+        η of goal babbling
+        """
     @gb_eta.setter
     def gb_eta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gb_radius(self) -> float:
-        ...
+        """
+        LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)
+        """
     @gb_radius.setter
     def gb_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gb_replay_passes(self) -> int:
-        ...
+        """
+        replay passes of goal babbling per consolidation (0 = off, the paper's); independent of replay_passes
+        """
     @gb_replay_passes.setter
     def gb_replay_passes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def gb_sigma(self) -> float:
-        ...
+        """
+        exploration amplitude σ
+        """
     @gb_sigma.setter
     def gb_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gb_sigma_delta_ratio(self) -> float:
-        ...
+        """
+        σ_Δ / σ
+        """
     @gb_sigma_delta_ratio.setter
     def gb_sigma_delta_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def home_interval(self) -> int:
-        ...
+        """
+        steps between home returns
+        """
     @home_interval.setter
     def home_interval(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def home_probability(self) -> float:
-        ...
+        """
+        probability of a home return (off by default; spec: 0.1 as option)
+        """
     @home_probability.setter
     def home_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def home_q1(self) -> float:
-        ...
+        """
+        a_home, joint 1 [rad]
+        """
     @home_q1.setter
     def home_q1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def home_q2(self) -> float:
-        ...
+        """
+        a_home, joint 2 [rad]
+        """
     @home_q2.setter
     def home_q2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def home_q3(self) -> float:
-        ...
+        """
+        a_home, joint 3 [rad]
+        """
     @home_q3.setter
     def home_q3(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def init_sd(self) -> float:
-        ...
+        """
+        ĥ, f̂ initial parameters N(0, init_sd²)
+        """
     @init_sd.setter
     def init_sd(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def latent_dim(self) -> int:
-        ...
+        """
+        n, the dimension of the latent goal/outcome space
+        """
     @latent_dim.setter
     def latent_dim(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def noise_dims(self) -> int:
-        ...
+        """
+        number of noise dimensions: ε ∈ R^noise_dims in the context
+        """
     @noise_dims.setter
     def noise_dims(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def noise_std(self) -> float:
-        ...
+        """
+        ε_i ~ N(0, noise_std²) (paper: "N(0.5, 0)", a typo)
+        """
     @noise_std.setter
     def noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def object_angle_max(self) -> float:
-        ...
+        """
+        angle range of the object's half-annulus [rad]: end
+        """
     @object_angle_max.setter
     def object_angle_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def object_angle_min(self) -> float:
-        ...
+        """
+        angle range of the object's half-annulus [rad]: start
+        """
     @object_angle_min.setter
     def object_angle_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def object_r_max(self) -> float:
-        ...
+        """
+        outer radius of the object's half-annulus
+        """
     @object_r_max.setter
     def object_r_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def object_r_min(self) -> float:
-        ...
+        """
+        inner radius of the object's upper half-annulus (0.4 <= |o| <= 0.9)
+        """
     @object_r_min.setter
     def object_r_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def object_speed(self) -> float:
-        ...
+        """
+        path length of the object per step
+        """
     @object_speed.setter
     def object_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def radius_ea(self) -> float:
-        ...
+        """
+        LLM radius of ê_a
+        """
     @radius_ea.setter
     def radius_ea(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def radius_ec(self) -> float:
-        ...
+        """
+        LLM radius of ê_c
+        """
     @radius_ec.setter
     def radius_ec(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def radius_f(self) -> float:
-        ...
+        """
+        LLM radius of f̂
+        """
     @radius_f.setter
     def radius_f(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def radius_h(self) -> float:
-        ...
+        """
+        LLM radius of ĥ
+        """
     @radius_h.setter
     def radius_h(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def replay_passes(self) -> int:
-        ...
+        """
+        replay passes of the LGA update per consolidation
+        """
     @replay_passes.setter
     def replay_passes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def replay_size(self) -> int:
-        ...
+        """
+        samples of the replay ring buffer
+        """
     @replay_size.setter
     def replay_size(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def reward_normaliser(self) -> float:
-        ...
+        """
+        C of r = max(Ŝ) / C
+        """
     @reward_normaliser.setter
     def reward_normaliser(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def saliency_sigma(self) -> float:
-        ...
+        """
+        blur of the visual field [px]
+        """
     @saliency_sigma.setter
     def saliency_sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
