@@ -20,12 +20,8 @@ lga::ArmParams make_arm_params(const py::object& lengths, const DoubleArray& low
     lga::require(v.size() == 3, "lengths must be a number or 3 numbers, got ", v.size());
     p.lengths = v;
   }
-  auto lo = as_vector(lower, "lower");
-  auto hi = as_vector(upper, "upper");
-  lga::require(lo.size() == 3, "lower must have 3 entries, got ", lo.size());
-  lga::require(hi.size() == 3, "upper must have 3 entries, got ", hi.size());
-  p.lower = lo;
-  p.upper = hi;
+  p.lower = as_sized_vector(lower, 3, "lower");
+  p.upper = as_sized_vector(upper, 3, "upper");
   return p;
 }
 
@@ -52,7 +48,7 @@ void bind_planar_arm(py::module_& m) {
   m.attr("OBJECT_RADIUS") = lga::kObjectRadius;
   m.attr("HAND_RADIUS") = lga::kHandRadius;
   m.attr("SEGMENT_MARGIN") = lga::kSegmentHalfwidth;
-  const double pi = 3.14159265358979323846;
+  const double pi = lga::kPi;
   py::class_<PlanarArm>(m, "PlanarArm", R"doc(The planar 3-joint arm of the reaching experiment (paper Sec. V).
 
 Shoulder at the origin, y up; segment k has the absolute angle θ_k = q1 + … + qk and length l_k
@@ -122,9 +118,7 @@ Posture arguments are (3,) arrays or (N, 3) batches; object positions (2,) or (N
       .def(
           "jacobian",
           [](const PlanarArm& a, const DoubleArray& q) {
-            auto v = as_vector(q, "q");
-            lga::require(v.size() == 3, "q must have 3 entries, got ", v.size());
-            const Eigen::Matrix<double, 2, 3, Eigen::RowMajor> J = a.jacobian(v);
+            const Eigen::Matrix<double, 2, 3, Eigen::RowMajor> J = a.jacobian(as_sized_vector(q, 3, "q"));
             return py::array_t<double>({2, 3}, J.data());
           },
           py::arg("q"), "∂hand/∂q (2, 3) at one posture.")

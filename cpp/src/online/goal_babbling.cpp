@@ -10,7 +10,6 @@ namespace lga {
 
 namespace {
 constexpr std::uint32_t kFormatVersion = 1;
-constexpr double kPi = 3.14159265358979323846;
 
 Vector default_home(Index action_dim) {
   if (action_dim == 3) return (Vector(3) << 0.0, kPi / 4, kPi / 4).finished();  // a_home = (0, pi/4, pi/4)
@@ -308,17 +307,11 @@ void GoalBabbling::load(ByteReader& r) {
   *this = std::move(m);
 }
 
-std::string GoalBabbling::to_bytes() const {
-  ByteWriter w;
-  save(w);
-  return w.take();
-}
+std::string GoalBabbling::to_bytes() const { return save_to_bytes(*this); }
 
 GoalBabbling GoalBabbling::from_bytes(const std::string& data) {
-  ByteReader r(data, "GoalBabbling.from_bytes");
   GoalBabbling m;
-  m.load(r);
-  if (!r.at_end()) r.fail("end", "trailing bytes");
+  load_from_bytes(m, data, "GoalBabbling.from_bytes");
   return m;
 }
 
