@@ -1,20 +1,173 @@
-"""lga_cpp.reaching.diagnostics: the reward landscape peaks at the object, unreachable cells are
-NaN, the chosen samples, and the three figures are written."""
+"""lga_cpp.reaching.diagnostics: the continued trials of a run directory (nothing written back), the
+probes' known properties (sector counts add up to the samples, d_any <= d_true, a run compared with
+itself is equal), the reward landscape peaks at the object, and the figures are written."""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
+from _reaching_run import tiny_run
 
 import lga_cpp
+from lga_cpp.reaching.checkpoint import list_checkpoints, save_rotating
 from lga_cpp.reaching.config import ReachingConfig, make_params
 from lga_cpp.reaching.diagnostics import (
+    ContinuedTrial,
+    compare_runs,
+    continued_trials,
+    epoch_records,
+    format_compare,
+    format_latent_consistency,
+    format_reward_gap,
+    format_sector_diagnosis,
+    latent_consistency,
     pick_contexts,
     plot_goal_map,
     plot_model_counts,
     plot_reward_landscape,
+    plot_sectors,
+    random_postures,
+    reward_gap,
     reward_landscape,
+    sector_diagnosis,
+    trial_dirs,
+    window_mean,
 )
+from lga_cpp.reaching.metrics import object_sectors
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    tiny_run(out)
+    return out
+
+
+@pytest.fixture(scope="module")
+def pool():
+    return random_postures(20_000)
+
+
+def _bytes_of(run):
+    return {p: p.read_bytes() for p in sorted(run.rglob("*")) if p.is_file()}
+
+
+def test_continued_trials_continue_every_trial_and_write_nothing_back(run):
+    before = _bytes_of(run)
+    trials = list(continued_trials(run, 2))
+    assert [t.name for t in trials] == ["seed-0", "seed-1"]
+    for t in trials:
+        assert t.error is None and t.epoch == 6 and [r["epoch"] for r in t.records] == [7, 8]
+        first = t.records[0]
+        assert [r["epoch"] for r in t.advance(3)] == [7, 8, 9] and t.records[0] is first
+        assert t.experiment.epochs == 9
+    again = ContinuedTrial.load(run / "checkpoints" / "seed-1", 3)
+    assert np.array_equal(again.records[2]["goal"], trials[1].records[2]["goal"])  # deterministic
+    assert _bytes_of(run) == before
+    with pytest.raises(ValueError, match="epochs must be >= 1"):
+        next(continued_trials(run, 0))
+
+
+def test_trial_dirs_and_torn_checkpoints_are_named(tmp_path, run):
+    with pytest.raises(ValueError, match=r"RUN_DIR .*nowhere: no such directory"):
+        trial_dirs(tmp_path / "nowhere")
+    with pytest.raises(ValueError, match=r"no checkpoints/seed-\*/"):
+        trial_dirs(tmp_path)
+    torn = tmp_path / "checkpoints" / "seed-0"
+    torn.mkdir(parents=True)
+    src = list_checkpoints(run / "checkpoints" / "seed-0")[0]
+    (torn / src.name).write_bytes(src.read_bytes()[:-10])
+    (t,) = continued_trials(tmp_path)
+    assert t.experiment is None and "no valid checkpoint" in t.error and "torn" in t.error
+    with pytest.raises(ValueError, match="seed-0: no valid checkpoint"):
+        t.require()
+
+
+def test_sector_counts_add_up_to_the_samples(run):
+    t = next(continued_trials(run, 2))
+    d = sector_diagnosis(t.records, t.experiment.model_counts(), t.name, t.epoch)
+    n = [r["n"] for r in d["sectors"]]
+    assert sum(n) == d["samples"] == 1000 and 0 < sum(r["n"] for r in d["radii"]) <= 1000
+    contact = np.concatenate([r["hand_contact"] for r in t.records]).mean()
+    weighted = sum(r["n"] * r["hand_contact"] for r in d["sectors"] if r["n"]) / 1000
+    assert weighted == pytest.approx(contact) and d["hand_contact"] == pytest.approx(contact)
+    assert d["models"] == t.experiment.model_counts()
+    text = format_sector_diagnosis(d).splitlines()
+    assert text[0].startswith("seed-0: epochs 7-8, hand contact ") and f"models {d['models']}" in text[0]
+    assert len(text) == 2 + 6 + 1 + len(d["radii"]) and text[2].split()[:3] == ["0-", "30", "deg"]
+    assert format_sector_diagnosis({"trial": "seed-9", "error": "x: no valid checkpoint"}) == "x: no valid checkpoint\n"
+
+
+def test_reward_gap_samples_evenly_per_sector(run, pool):
+    t = next(continued_trials(run, 1))
+    rec = t.records[0]
+    rows = reward_gap(rec, t.experiment.params, pool, per_sector=4)
+    counts = np.bincount(object_sectors(rec["object"], 6), minlength=6)
+    assert [r["sector"] for r in rows] == [k for k in range(6) if counts[k]]
+    for r in rows:
+        assert r["n"] == min(4, counts[r["sector"]]) and 0.0 <= r["hand"] + r["arm_only"] <= 1.0
+        assert 0.0 <= r["r_reach"] <= 1.1
+    all_rows = reward_gap(rec, t.experiment.params, pool, per_sector=10**6)
+    assert [r["n"] for r in all_rows] == [int(c) for c in counts if c]
+    hc = rec["hand_contact"] > 0
+    sector = object_sectors(rec["object"], 6)
+    assert [r["hand"] for r in all_rows] == pytest.approx([hc[sector == r["sector"]].mean() for r in all_rows])
+    text = format_reward_gap("seed-0", rows).splitlines()
+    assert text[0] == "seed-0: reward of the noise-free reach and the best hand-on-object reward minus it"
+    assert len(text) == 2 + len(rows)
+    with pytest.raises(ValueError, match="per_sector must be >= 1"):
+        reward_gap(rec, t.experiment.params, pool, per_sector=0)
+
+
+def test_latent_consistency_any_posture_is_at_least_as_close_as_a_true_reach(run, pool):
+    t = next(continued_trials(run, 1))
+    c = latent_consistency(t.experiment, t.records[0], pool, per_sector=5)
+    assert c["spread"] > 0 and c["rows"]
+    for r in c["rows"]:
+        assert 1 <= r["n"] <= 5 and r["d_inv"] >= 0
+        assert np.isnan(r["d_true"]) or r["d_any"] <= r["d_true"] + 1e-12
+    text = format_latent_consistency(t.name, t.epoch + 1, c).splitlines()
+    assert text[0] == f"seed-0: epoch 7, latent spread {c['spread']:.3f}" and len(text) == 2 + len(c["rows"])
+
+
+def test_compare_of_a_run_with_itself_is_equal(run):
+    records = epoch_records(run)
+    assert sorted(records) == [0, 1] and epoch_records(run / "results.json") == records
+    assert _checkpoint_records(run) == records  # the newest checkpoints of a finished run hold its records
+    rows = compare_runs(records, records, window=3)
+    assert [r["seed"] for r in rows] == [0, 1] and all(r["epoch"] == 6 for r in rows)
+    for r in rows:
+        assert r["run"] == r["reference"]
+        assert r["run"][0] == pytest.approx(np.mean([e["hand_contact"] for e in records[r["seed"]][3:]]))
+    text = format_compare(run, run / "results.json", 3, rows).splitlines()
+    assert text[0] == f"{run} (reference {run / 'results.json'}; means over the last 3 epochs)"
+    for line in text[2:]:
+        cells = line.split()[2:]
+        assert cells[0::2] == [c.strip("()") for c in cells[1::2]]
+    missing = compare_runs(records, {0: records[0]}, window=3)
+    assert np.isnan(missing[1]["reference"]).all()
+    with pytest.raises(ValueError, match="window must be >= 1"):
+        compare_runs(records, records, window=0)
+
+
+def _checkpoint_records(run):
+    from lga_cpp.reaching.checkpoint import latest_checkpoint
+
+    return {int(d.name.split("-")[1]): latest_checkpoint(d)[0].meta["epochs"] for d in trial_dirs(run)}
+
+
+def test_epoch_records_of_a_stopped_run_come_from_its_checkpoints(tmp_path):
+    eps = [{"epoch": k, "hand_contact": h, "self_nrmse": 0.2, "goal_nrmse": 0.1} for k, h in ((1, 0.4), (2, 0.6))]
+    save_rotating(tmp_path / "checkpoints" / "seed-3", 2, {"seed": 3, "epochs": eps}, b"x")
+    assert epoch_records(tmp_path) == {3: eps}
+    assert window_mean(eps, 2, 2) == pytest.approx((0.5, 0.2, 0.1))
+    assert np.isnan(window_mean(eps, 9, 2)).all()  # no epoch in the window
+    with pytest.raises(ValueError, match="neither results.json nor checkpoints"):
+        epoch_records(tmp_path / "checkpoints")
+    with pytest.raises(ValueError, match="nothing.json: no such results.json or run directory"):
+        epoch_records(tmp_path / "nothing.json")
 
 
 def test_reward_landscape_peaks_at_the_object():
@@ -47,6 +200,9 @@ def test_figures_of_a_short_run(tmp_path):
         "trials": [{"seed": 3, "epochs": [{"epoch": r["epoch"], "models": dict(r["models"])} for r in recs]}],
     }
     p3 = plot_model_counts(data, tmp_path / "models.png")
-    for p in (p1, p2, p3):
+    d = sector_diagnosis(recs[1:], exp.model_counts(), "seed-3", 1)
+    p4 = plot_sectors([d, dict(d, trial="again")], tmp_path / "sectors.png", 1)
+    for p in (p1, p2, p3, p4):
         b = p.read_bytes()
         assert b[:8] == b"\x89PNG\r\n\x1a\n" and len(b) > 5000, p
+    json.dumps(d)  # plain data

@@ -1,20 +1,17 @@
-"""Diagnostic figures of a reaching run: why reaching misses where it does (issue: "a plot of the
-reward landscape, of ĥ against o, of the model counts").
+"""Diagnostic figures of a reaching run (``lga reach-diagnose --plots``): why reaching misses where
+it does.
 
-* :func:`reward_landscape` / ``fig_reward_landscape.png``: for chosen object positions, the best
-  saliency reward over random postures whose hand falls in each cell of a grid over the image,
-  with the object and the learned noise-free reach hand(g(ĥ(c))) marked — is the reward peaked at
-  the object, and how much does the learned reach leave on the table?
-* ``fig_goal_map.png``: an epoch's objects o against the goal detection mapped back to the world by
-  its best affine fit, L(ĥ(c)), and against the noise-free reach hand(g(ĥ(c))) — where the goal
-  detection is distorted and where the reach falls short.
+* :func:`reward_landscape` / ``fig_reward_landscape_seed-S.png``: for chosen object positions, the
+  best saliency reward over random postures whose hand falls in each cell of a grid over the
+  image, with the object and the learned noise-free reach hand(g(ĥ(c))) marked — is the reward
+  peaked at the object, and how much does the learned reach leave on the table?
+* ``fig_goal_map_seed-S.png``: an epoch's objects o against the goal detection mapped back to the
+  world by its best affine fit, L(ĥ(c)), and against the noise-free reach hand(g(ĥ(c))) — where
+  the goal detection is distorted and where the reach falls short.
 * ``fig_model_counts.png``: the number of local models of ĥ, f̂, ê_c, ê_a and g against epochs,
   mean and min–max band over trials.
 
-The functions take a ``ReachingExperiment`` and an epoch record (``run_epoch()``'s dict), or a
-results dict; ``scripts/plot_reaching_diagnostics.py`` draws them from a run's checkpoints. The
-probes of ``scripts/`` share :func:`continue_trial` (one more epoch from a trial's newest
-checkpoint), :func:`random_postures` (the posture pool) and :func:`evenly_spaced`.
+The functions take an epoch record (``run_epoch()``'s dict) or a results dict.
 """
 
 from __future__ import annotations
@@ -23,51 +20,21 @@ from pathlib import Path
 
 import numpy as np
 
-from .figures import _pyplot, _save
-from .metrics import _affine_fit, object_sectors
+from ..figures import _pyplot, _save
+from ..metrics import _affine_fit, object_sectors
+from .trials import epoch_records, random_postures
 
 __all__ = [
-    "continue_trial",
-    "random_postures",
-    "evenly_spaced",
-    "reward_landscape",
+    "LEARNERS",
+    "model_count_data",
     "pick_contexts",
-    "plot_reward_landscape",
     "plot_goal_map",
     "plot_model_counts",
+    "plot_reward_landscape",
+    "reward_landscape",
 ]
 
 LEARNERS = ("h", "f", "ec", "ea", "g")
-
-
-def continue_trial(trial_dir, epochs: int = 1) -> tuple:
-    """The experiment of a trial directory (``OUT/checkpoints/seed-S`` of ``lga reach
-    --checkpoint-every K``) continued from its newest valid checkpoint for ``epochs`` epochs, nothing
-    written back: returns (experiment, [epoch records], checkpoint). Raises ValueError naming the
-    directory if it holds no valid checkpoint."""
-    from .. import _core
-    from .checkpoint import latest_checkpoint
-
-    ck, rejected = latest_checkpoint(trial_dir)
-    if ck is None:
-        raise ValueError(f"{trial_dir}: no valid checkpoint ({rejected or 'none written'})")
-    exp = _core.ReachingExperiment.from_bytes(ck.state)
-    return exp, [exp.run_epoch() for _ in range(epochs)], ck
-
-
-def random_postures(n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """``n`` postures uniform in the arm's joint limits (seeded) and their hand positions: (Q, H)."""
-    from .. import PlanarArm
-
-    arm = PlanarArm()
-    Q = np.random.default_rng(seed).uniform(arm.lower, arm.upper, (n, 3))
-    return Q, np.asarray(arm.hand(Q))
-
-
-def evenly_spaced(indices, k: int) -> np.ndarray:
-    """At most ``k`` of ``indices``, evenly spaced from the first to the last."""
-    indices = np.asarray(indices)
-    return indices[np.linspace(0, len(indices) - 1, min(k, len(indices))).astype(int)]
 
 
 def reward_landscape(
@@ -82,7 +49,7 @@ def reward_landscape(
     the joint limits, seeded) whose hand lies in each cell of a ``grid``×``grid`` partition of
     [−1, 1]²: returns (L, edges) with L of shape (K, grid, grid) — row i = y cell from the top, as in
     the image; NaN where no posture put its hand — and the cell edges."""
-    from .. import SaliencyReward
+    from ... import SaliencyReward
 
     objects = np.asarray(objects, dtype=float).reshape(-1, 2)
     if n_postures < 1 or grid < 2:
@@ -207,3 +174,11 @@ def plot_model_counts(data: dict, path) -> Path:
     ax.legend(loc="best", fontsize=8)
     ax.set_title(f"model counts, {len(trials)} trial(s): mean and min–max band")
     return _save(fig, path)
+
+
+def model_count_data(run_dirs, epoch_samples: int) -> dict:
+    """What :func:`plot_model_counts` needs of run directories: every trial's epoch records
+    (:func:`epoch_records`: results.json, else the newest checkpoints), in the order of the
+    directories, and the samples per epoch."""
+    trials = [{"seed": s, "epochs": e} for d in run_dirs for s, e in epoch_records(d).items()]
+    return {"config": {"epoch_samples": int(epoch_samples)}, "trials": trials}

@@ -1,0 +1,80 @@
+"""Is the saliency reward flat where reaching fails? (``lga reach-diagnose --reward-gap``)
+
+Per object-angle sector, for evenly spaced samples of an epoch: the reward of the noise-free reach
+g(ĥ(c)) against the best reward the arm could get with its hand on the object, the best of the
+random postures (a fixed pool uniform in the joint limits) whose hand lies within 0.05 of o. Also
+hand contact and the share of reaches that touch the object with the arm but not the hand
+("arm only").
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from ..metrics import object_sectors
+from .trials import evenly_spaced
+
+__all__ = ["format_reward_gap", "reward_gap"]
+
+N_SECTORS = 6
+NEAR = 0.05  # a pool posture puts its hand on the object when ‖hand − o‖ < NEAR
+
+
+def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[dict]:
+    """One epoch record (``run_epoch()``), the experiment's ``params`` (reward normaliser C and
+    saliency σ) and the posture pool ``(Q, H)`` of :func:`random_postures`; per non-empty sector of
+    the object angle, ``per_sector`` evenly spaced samples: {"sector", "n", "hand", "arm_only",
+    "r_reach" (mean reward of g(ĥ(c))), "gap" (mean best hand-on-object reward minus it)}."""
+    from ... import SaliencyReward
+
+    if per_sector < 1:
+        raise ValueError(f"per_sector must be >= 1, got {per_sector}")
+    pool_q, pool_hand = pool
+    sal = SaliencyReward(normaliser=params.reward_normaliser, sigma=params.saliency_sigma)
+    o, q0 = record["object"], record["inverse_action"]
+    hc, ac = record["hand_contact"] > 0, record["arm_contact"] > 0
+    sector = object_sectors(o, N_SECTORS)
+    rows = []
+    for k in range(N_SECTORS):
+        members = np.flatnonzero(sector == k)
+        if len(members) == 0:
+            continue
+        idx = evenly_spaced(members, per_sector)
+        r_reach = sal.rewards(q0[idx], o[idx])
+        best = np.full(len(idx), np.nan)
+        for j, i in enumerate(idx):
+            near = np.flatnonzero(np.linalg.norm(pool_hand - o[i], axis=1) < NEAR)
+            if len(near):
+                best[j] = sal.rewards(pool_q[near], np.repeat(o[i][None], len(near), axis=0)).max()
+        with warnings.catch_warnings():  # no pool hand near any of the objects: NaN
+            warnings.simplefilter("ignore", RuntimeWarning)
+            gap = np.nanmean(best - r_reach)
+        rows.append(
+            {
+                "sector": k,
+                "n": len(idx),
+                "hand": float(hc[idx].mean()),
+                "arm_only": float((ac & ~hc)[idx].mean()),
+                "r_reach": float(r_reach.mean()),
+                "gap": float(gap),
+            }
+        )
+    return rows
+
+
+def format_reward_gap(trial: str, rows: list) -> str:
+    """The text of one trial's :func:`reward_gap` rows."""
+    width = 180 // N_SECTORS
+    lines = [
+        f"{trial}: reward of the noise-free reach and the best hand-on-object reward minus it",
+        "   object angle   reaches  hand contact  arm only  reward(reach)  best - reward(reach)",
+    ]
+    for r in rows:
+        lo = r["sector"] * width
+        lines.append(
+            f"   {lo:4d}-{lo + width:3d} deg   {r['n']:7d}  {r['hand']:12.2f}  {r['arm_only']:8.2f}"
+            f"  {r['r_reach']:13.3f}  {r['gap']:19.3f}"
+        )
+    return "\n".join(lines) + "\n"
