@@ -72,26 +72,19 @@ def test_merge_reads_a_field_an_older_results_json_lacks_as_its_default(tmp_path
         merge_results([old, new])
 
 
-def test_compare_script_reads_finished_and_stopped_runs(tmp_path, capsys):
+def test_compare_reads_finished_and_stopped_runs(tmp_path, capsys):
     # A finished variant (results.json) and a stopped one (checkpoints only) against a reference.
-    import importlib.util
-    from pathlib import Path
-
+    from lga_cpp.cli import main
     from lga_cpp.reaching.checkpoint import save_rotating
 
-    spec = importlib.util.spec_from_file_location(
-        "compare_reaching_runs", Path(__file__).parents[1] / "scripts" / "compare_reaching_runs.py"
-    )
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
     ref = _run(tmp_path / "results.json", [0, 1])
     (tmp_path / "done").mkdir()
     _run(tmp_path / "done" / "results.json", [1])
     stopped = json.loads(ref.read_text())["trials"][0]["epochs"][:2]
     save_rotating(tmp_path / "stopped" / "checkpoints" / "seed-0", 2, {"seed": 0, "epochs": stopped}, b"x")
-    assert mod.main([str(tmp_path / "done"), str(tmp_path / "stopped"), "--reference", str(ref), "--window", "2"]) == 0
+    args = [str(tmp_path / "done"), str(tmp_path / "stopped"), "--compare", str(ref), "--window", "2"]
+    assert main(["reach-diagnose", *args]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[2].split()[:2] == ["1", "3"] and "0.825 (0.825)" in out[2]  # mean of 0.7, 0.95 at epochs 2-3
     assert out[5].split()[:2] == ["0", "2"] and "0.500 (0.500)" in out[5]  # mean of 0.4, 0.6 at epochs 1-2
-    with pytest.raises(SystemExit):
-        mod.main([str(tmp_path / "done"), "--reference", str(tmp_path / "nothing.json")])
+    assert main(["reach-diagnose", str(tmp_path / "done"), "--compare", str(tmp_path / "nothing.json")]) == 2
