@@ -56,8 +56,9 @@ lga::Vector check_len(const DoubleArray& a, lga::Index n, const char* name) {
 void bind_reaching_experiment(py::module_& m) {
   using lga::ReachingExperiment;
   using lga::ReachingParams;
-  auto P = py::class_<ReachingParams>(m, "ReachingParams",
-                                      "Every parameter of the reaching experiment; defaults = paper/spec values.");
+  auto P = py::class_<ReachingParams>(
+      m, "ReachingParams",
+      "Every parameter of the reaching experiment; defaults = the paper's values or docs/design/reaching.md's.");
   P.def(py::init<>());
 #define LGA_REACHING_PROPERTY(type, name, value, rule, since, doc) P.def_readwrite(#name, &ReachingParams::name, doc);
   LGA_REACHING_PARAMS(LGA_REACHING_PROPERTY)

@@ -92,7 +92,7 @@ void bind_reward_models(py::module_& m) {
 Quadratic reward model r = φᵀKφ = ψcᵀKccψc + 2ψcᵀKcaψa + ψaᵀKaaψa (paper Sec. III), fitted from
 RewardStatistics(design='quadratic'). solver 'exact' (minimum-norm least squares) or 'paper' (batch
 gradient descent: epochs × step from 0, then whitened contexts, whitened_epochs × whitened_step).
-gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; spec §4).)doc");
+gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; docs/design/lga_batch.md §4).)doc");
   q.def(py::init<>())
       .def(
           "fit",
@@ -130,7 +130,7 @@ gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; s
 
   using B = lga::BilinearRewardModel;
   py::class_<B> b(m, "BilinearRewardModel", R"doc(
-Bilinear reward model r = ψcᵀBψa (baseline, spec §5), fitted from RewardStatistics(design='bilinear').
+Bilinear reward model r = ψcᵀBψa (baseline, docs/design/lga_batch.md §5), fitted from RewardStatistics(design='bilinear').
 Only the 'minimum-norm' gauge.)doc");
   b.def(py::init<>())
       .def(

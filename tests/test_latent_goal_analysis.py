@@ -243,7 +243,7 @@ def test_policy_with_action_cost_independent_of_v_s_without_dependent(rng):
         pa = np.tile(np.eye(m)[a], (50, 1))
         np.testing.assert_allclose(with0[:, a], lga.reward(pc, pa), atol=1e-10 * np.abs(with0).max())
         np.testing.assert_allclose(without0[:, a], lga.reward(pc, pa) - lga.action_cost(pa), atol=1e-9)
-    # the one-hot quadratic score of spec §5: 2ψ_cᵀKca e_a + Kaa[a, a] (+ a constant per context)
+    # the one-hot quadratic score of docs/design/lga_batch.md §5: 2ψ_cᵀKca e_a + Kaa[a, a] (+ a constant per context)
     Kn = truncated_K(K, p, n)
     ref = 2 * pc @ Kn[:p, p:] + np.diag(K[p:, p:])
     np.testing.assert_allclose(with0 - with0[:, :1], ref - ref[:, :1], atol=1e-9)
@@ -369,7 +369,7 @@ def test_bad_inputs_raise_named_errors(rng):
 
 def test_multistart_escapes_a_spurious_stationary_point_of_the_default_start():
     # A known indefinite instance: from X₀ = D̂ L-BFGS converges to a stationary point that is not the
-    # best; a seeded random start finds a lower E (spec §3: "add 3–5 seeded random SPD starts").
+    # best; a seeded random start finds a lower E (docs/design/lga_batch.md §3: "add 3–5 seeded random SPD starts").
     rng = np.random.default_rng(4)
     n = 3
     G = rng.standard_normal((n, n))

@@ -726,7 +726,7 @@ class R6BWriter:
         ...
 class ReachingParams:
     """
-    Every parameter of the reaching experiment; defaults = paper/spec values.
+    Every parameter of the reaching experiment; defaults = the paper's values or docs/design/reaching.md's.
     """
     field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes', 'gb_replay_passes']
     def __init__(self) -> None:
@@ -834,7 +834,7 @@ class ReachingParams:
     @property
     def home_probability(self) -> float:
         """
-        probability of a home return (off by default; spec: 0.1 as option)
+        probability of a home return (off by default; 0.1 as an option, docs/design/reaching.md §6)
         """
     @home_probability.setter
     def home_probability(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1089,7 +1089,7 @@ class QuadraticRewardModel:
     Quadratic reward model r = φᵀKφ = ψcᵀKccψc + 2ψcᵀKcaψa + ψaᵀKaaψa (paper Sec. III), fitted from
     RewardStatistics(design='quadratic'). solver 'exact' (minimum-norm least squares) or 'paper' (batch
     gradient descent: epochs × step from 0, then whitened contexts, whitened_epochs × whitened_step).
-    gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; spec §4).
+    gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; docs/design/lga_batch.md §4).
     """
     @staticmethod
     def apply_ranking_gauge(K: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], n_context_features: typing.SupportsInt | typing.SupportsIndex, constant_feature: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
@@ -1165,7 +1165,7 @@ class QuadraticRewardModel:
         ...
 class BilinearRewardModel:
     """
-    Bilinear reward model r = ψcᵀBψa (baseline, spec §5), fitted from RewardStatistics(design='bilinear').
+    Bilinear reward model r = ψcᵀBψa (baseline, docs/design/lga_batch.md §5), fitted from RewardStatistics(design='bilinear').
     Only the 'minimum-norm' gauge.
     """
     @staticmethod

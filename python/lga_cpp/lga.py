@@ -1,5 +1,5 @@
 """Latent Goal Analysis (Rolf & Asada, Sec. III): the SVD decomposition of a quadratic reward model and
-the constrained gradient search for the latent basis (spec ``lga_batch.md`` §1–3, §5).
+the constrained gradient search for the latent basis (``docs/design/lga_batch.md`` §1–3, §5).
 
 A reward ``r(c, a) = φᵀKφ`` with ``φ = [ψ_c; ψ_a]`` is rewritten as::
 

@@ -302,7 +302,7 @@ class QuadraticRewardRegressor(_RewardRegressor):
 
 
 class BilinearRewardRegressor(_RewardRegressor):
-    """r(c, a) = ψcᵀBψa fitted by least squares on sufficient statistics (baseline of spec §5).
+    """r(c, a) = ψcᵀBψa fitted by least squares on sufficient statistics (baseline of docs/design/lga_batch.md §5).
 
     Same parameters as QuadraticRewardRegressor except ``gauge`` (only the minimum-norm solution: the
     bilinear model has no context-only term that could absorb a re-gauging of B). Attributes: ``B_`` and

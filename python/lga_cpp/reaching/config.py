@@ -47,7 +47,7 @@ class ReachingConfig:
     radius_ea: float = 0.5
     init_sd: float = 0.01
     cutoff: float = 3.0
-    # goal babbling (paper: η 0.02, σ 0.15; radius 0.15 latent -> spec default 0.06, see docs)
+    # goal babbling (paper: η 0.02, σ 0.15; radius 0.15 latent -> 0.06, docs/design/reaching.md §6)
     gb_eta: float = 0.02
     gb_radius: float = 0.06
     gb_sigma: float = 0.15

@@ -110,7 +110,7 @@ class LatentGoalAnalysis {
                           bool with_action_cost = true) const;
   RowMatrix policy_scores(const SparseRowMatrix& psi_c, const Eigen::Ref<const RowMatrix>& psi_a,
                           bool with_action_cost = true) const;
-  // The truncated model's φᵀK_nφ = ψ_cᵀKccψ_c + 2ψ_cᵀU'S'V'ᵀψ_a + ψ_aᵀKaaψ_a (spec §2 fact 2).
+  // The truncated model's φᵀK_nφ = ψ_cᵀKccψ_c + 2ψ_cᵀU'S'V'ᵀψ_a + ψ_aᵀKaaψ_a (docs/design/lga_batch.md §2 fact 2).
   Vector truncated_reward(const Eigen::Ref<const RowMatrix>& psi_c, const Eigen::Ref<const RowMatrix>& psi_a) const;
 
  private:

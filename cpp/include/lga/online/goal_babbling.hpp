@@ -19,7 +19,7 @@
 // ~ 0.37 world was far too coarse (1-3 models for 50 epochs) and 0.06 latent (~0.15 world) improved
 // every metric. Default radius = 0.06 (kDefaultRadius); the paper's value is kPaperRadius = 0.15.
 //
-// Consolidation of g (off in the reaching experiment by default; spec "consolidating g as well"):
+// Consolidation of g (off in the reaching experiment by default; docs/design/reaching.md §6):
 // replay() trains g on stored pairs again, each row one training pair with its predecessor
 // (x^_t, x^_{t-1}, x^*_t, x^*_{t-1}, a_t, a_{t-1}), passes times, each pass in a fresh random order,
 // with the same weights and clip as train() (w_dir as computed: no home-return override).

@@ -16,7 +16,7 @@
 // Initial state. An empty map is the constant init_value (default 0). The first insertion into an
 // empty map creates o = init_value + N(0, init_sd^2), M ~ N(0, init_sd^2) entrywise (init_sd = 0:
 // o = init_value, M = 0), drawn from the map's own seeded RandomStream: "small random parameters"
-// for symmetry breaking (spec: h^ and f^ start ~N(0, 0.01^2)); "a single constant model" is
+// for symmetry breaking (docs/design/reaching.md §5: h^ and f^ start ~N(0, 0.01^2)); "a single constant model" is
 // init_value with init_sd = 0 (goal babbling: g = a_home, M = 0). Later insertions copy y and dy/dx.
 //
 // Neighbour lookup and truncation. Centres are kept in a uniform grid (hash of integer cell

@@ -100,11 +100,11 @@ class OnlineLGA {
   };
   double update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r, ReplayMemo& memo,
                 Index slot);
-  // Consolidation (spec: "replay the last 10,000 stored samples in random order 10 times"): `passes`
-  // passes over the rows of C (N x context_dim), A (N x action_dim), R (N), each pass in a fresh
-  // random order (Fisher-Yates with rng), every row through update(c, a, r, memo, row) (so from
-  // the second pass on its neighbour sets come from memo, which is reset to N slots first). Returns
-  // the mean e^2 of the N x passes updates (0 when there are none). order is scratch (resized).
+  // Consolidation (docs/design/reaching.md §4: "replay the last 10,000 stored samples in random order 10 times"):
+  // `passes` passes over the rows of C (N x context_dim), A (N x action_dim), R (N), each pass in a fresh random order
+  // (Fisher-Yates with rng), every row through update(c, a, r, memo, row) (so from the second pass on its neighbour
+  // sets come from memo, which is reset to N slots first). Returns the mean e^2 of the N x passes updates (0 when there
+  // are none). order is scratch (resized).
   double replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
                 const Eigen::Ref<const Vector>& R, Index passes, RandomStream& rng, ReplayMemo& memo,
                 std::vector<Index>& order);

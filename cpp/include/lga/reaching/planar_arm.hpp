@@ -16,7 +16,7 @@
 
 namespace lga {
 
-// Default geometry of the contact tests, taken from the rendering geometry (spec "Rendering" and
+// Default geometry of the contact tests, taken from the rendering geometry (docs/design/reaching.md §2 and
 // "Evaluation"): 24 pixels per world unit, an object disk of radius 0.1 (2.4 px), a hand disk of
 // radius 2.5 px and 1-px wide segments.
 inline constexpr double kObjectRadius = 0.1;             // world units
@@ -65,10 +65,10 @@ class PlanarArm {
   double segment_distance(const Joints& q, const Point& o) const;
 
   // Hand contact: the hand disk and the object disk overlap, ‖hand − o‖ ≤ object_radius + hand_radius
-  // (spec default 0.1 + 2.5/24).
+  // (default 0.1 + 2.5/24).
   bool hand_contact(const Joints& q, const Point& o, double object_radius = kObjectRadius,
                     double hand_radius = kHandRadius) const;
-  // Arm contact: some segment comes within object_radius + margin of o (spec default
+  // Arm contact: some segment comes within object_radius + margin of o (default
   // 0.1 + 1/48), or the hand touches (hand_contact with hand_radius).
   bool arm_contact(const Joints& q, const Point& o, double object_radius = kObjectRadius,
                    double margin = kSegmentHalfwidth, double hand_radius = kHandRadius) const;

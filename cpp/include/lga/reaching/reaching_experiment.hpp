@@ -10,7 +10,7 @@
 //   x_t        = hand(a_t);  r_t = saliency(render(a_t, o_t))  (the reward, after-action image)
 //   evaluation x̂_t = f̂(a_t) (before the update), a⁰_t = clip(g(x̂*_t)) (noise-free), its hand and
 //              its hand/arm contact with o_t
-//   LGA        OnlineLGA::update(c_t, a_t, r_t)                (spec "Online LGA")
+//   LGA        OnlineLGA::update(c_t, a_t, r_t)                (docs/design/reaching.md §4)
 //   babbling   GoalBabbling::train(f̂(a_t), f̂(a_{t−1}), x̂*_t, x̂*_{t−1}, a_t, a_{t−1})  — the learned
 //              self-detection's outcome (both with the current f̂), never the true hand
 //   replay     (c_t, a_t, r_t) appended to a ring buffer of replay_size samples
@@ -67,7 +67,7 @@ class ByteWriter;
 //          default (so a field is only ever added at the end, with the old behaviour as its default);
 // doc      the docstring of the Python property.
 #define LGA_REACHING_PARAMS(X)                                                                                         \
-  /* --- world (spec "World, arm, object") --- */                                                                      \
+  /* --- world (docs/design/reaching.md §1) --- */                                                                    \
   X(double, object_r_min, 0.4, non_negative, 1, "inner radius of the object's upper half-annulus (0.4 <= |o| <= 0.9)") \
   X(double, object_r_max, 0.9, above_r_min, 1, "outer radius of the object's half-annulus")                            \
   X(double, object_angle_min, 0.0, angle_range_start, 1, "angle range of the object's half-annulus [rad]: start")      \
@@ -75,10 +75,10 @@ class ByteWriter;
   X(double, object_speed, 0.02, positive, 1, "path length of the object per step")                                     \
   X(Index, noise_dims, 2, noise_dims_range, 1, "number of noise dimensions: ε ∈ R^noise_dims in the context")          \
   X(double, noise_std, 0.5, non_negative, 1, "ε_i ~ N(0, noise_std²) (paper: \"N(0.5, 0)\", a typo)")                  \
-  /* --- reward (spec "Saliency reward"); the geometry of SceneRenderer/SaliencyReward defaults --- */                 \
+  /* --- reward (docs/design/reaching.md §3); the geometry of SceneRenderer/SaliencyReward defaults --- */            \
   X(double, reward_normaliser, kSaliencyNormaliser, positive, 1, "C of r = max(Ŝ) / C")                                \
   X(double, saliency_sigma, 10.0, positive, 1, "blur of the visual field [px]")                                        \
-  /* --- online LGA (spec "Online LGA") --- */                                                                         \
+  /* --- online LGA (docs/design/reaching.md §4) --- */                                                               \
   X(Index, latent_dim, 2, latent_plane, 1, "n, the dimension of the latent goal/outcome space")                        \
   X(double, eta_d, 0.015, positive, 1, "η_d")                                                                          \
   X(double, eta_c, 0.005, positive, 1, "η_c")                                                                          \
@@ -89,7 +89,7 @@ class ByteWriter;
   X(double, radius_ea, 0.5, positive, 1, "LLM radius of ê_a")                                                          \
   X(double, init_sd, 0.01, non_negative, 1, "ĥ, f̂ initial parameters N(0, init_sd²)")                                  \
   X(double, cutoff, 3.0, above_one, 1, "LLM neighbour cutoff (units of radius)")                                       \
-  /* --- goal babbling (spec "Goal babbling") --- */                                                                   \
+  /* --- goal babbling (docs/design/reaching.md §6) --- */                                                            \
   X(double, gb_eta, 0.02, positive, 1, "η of goal babbling")                                                           \
   X(double, gb_radius, GoalBabblingParams::kDefaultRadius, positive, 1,                                                \
     "LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)")                                               \
@@ -99,7 +99,7 @@ class ByteWriter;
   X(double, home_q2, kPi / 4, home_joint, 1, "a_home, joint 2 [rad]")                                                  \
   X(double, home_q3, kPi / 4, home_posture, 1, "a_home, joint 3 [rad]")                                                \
   X(double, home_probability, 0.0, probability, 1,                                                                     \
-    "probability of a home return (off by default; spec: 0.1 as option)")                                              \
+    "probability of a home return (off by default; 0.1 as an option, docs/design/reaching.md §6)")                     \
   X(Index, home_interval, 25, count, 1, "steps between home returns")                                                  \
   /* --- epochs and consolidation --- */                                                                               \
   X(Index, epoch_samples, 1000, count, 1, "samples per epoch")                                                         \
