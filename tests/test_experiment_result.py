@@ -36,8 +36,8 @@ def test_write_json_replaces_the_file_atomically(tmp_path):
     assert write_json({"a": np.int64(3), "b": [np.float64(0.5)]}, path) == path
     assert json.loads(path.read_text()) == {"a": 3, "b": [0.5]}
     assert [p.name for p in tmp_path.iterdir()] == ["r.json"]
-    with pytest.raises(NotImplementedError):
-        ExperimentResult().to_dict()
+    with pytest.raises(TypeError, match="abstract"):
+        ExperimentResult()  # a driver's result must say what it records and reports
 
 
 def test_demo_result(tmp_path):

@@ -12,6 +12,7 @@ the tests and a notebook use them alike::
 
 from __future__ import annotations
 
+import abc
 import json
 import os
 import platform
@@ -65,19 +66,19 @@ def write_json(data: dict, path: str | os.PathLike, indent: int = 1) -> Path:
 
 
 @dataclass
-class ExperimentResult:
+class ExperimentResult(abc.ABC):
     """Base of the drivers' results (a dataclass; the subclasses add the fields of their run)."""
 
     json_name: ClassVar[str] = "results.json"  # the file write() puts to_dict() in
     json_indent: ClassVar[int] = 1
 
+    @abc.abstractmethod
     def to_dict(self) -> dict:
         """The JSON-able record of the run."""
-        raise NotImplementedError
 
+    @abc.abstractmethod
     def report(self) -> str:
         """The text summary the CLI prints."""
-        raise NotImplementedError
 
     def write_figures(self, data: dict, out: Path) -> dict[str, Path]:
         """Write the run's figures into `out` (none by default); returns {name: path}."""
