@@ -16,13 +16,9 @@ import warnings
 
 import numpy as np
 
-from ..metrics import object_sectors
-from .trials import evenly_spaced
+from .trials import N_SECTORS, NEAR, sector_samples
 
 __all__ = ["format_latent_consistency", "latent_consistency"]
-
-N_SECTORS = 6
-NEAR = 0.05  # a pool posture is a true reach when ‖hand − o‖ < NEAR
 
 
 def latent_consistency(experiment, record: dict, pool: tuple, per_sector: int = 60) -> dict:
@@ -37,13 +33,8 @@ def latent_consistency(experiment, record: dict, pool: tuple, per_sector: int = 
     x_inv = lga.outcomes(record["inverse_action"])  # f̂(g(ĥ(c)))
     x_pool = lga.outcomes(pool_q)  # f̂(a) over the pool
     spread = float(np.sqrt(((goal - goal.mean(0)) ** 2).sum(1).mean()))
-    sector = object_sectors(o, N_SECTORS)
     rows = []
-    for k in range(N_SECTORS):
-        members = np.flatnonzero(sector == k)
-        if len(members) == 0:
-            continue
-        idx = evenly_spaced(members, per_sector)
+    for k, idx in sector_samples(o, per_sector):
         d_true, d_any = [], []
         for i in idx:
             dist = np.linalg.norm(x_pool - goal[i], axis=1)

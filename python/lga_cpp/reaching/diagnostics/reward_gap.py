@@ -13,13 +13,9 @@ import warnings
 
 import numpy as np
 
-from ..metrics import object_sectors
-from .trials import evenly_spaced
+from .trials import N_SECTORS, NEAR, sector_samples
 
 __all__ = ["format_reward_gap", "reward_gap"]
-
-N_SECTORS = 6
-NEAR = 0.05  # a pool posture puts its hand on the object when ‖hand − o‖ < NEAR
 
 
 def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[dict]:
@@ -35,13 +31,8 @@ def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[
     sal = SaliencyReward(normaliser=params.reward_normaliser, sigma=params.saliency_sigma)
     o, q0 = record["object"], record["inverse_action"]
     hc, ac = record["hand_contact"] > 0, record["arm_contact"] > 0
-    sector = object_sectors(o, N_SECTORS)
     rows = []
-    for k in range(N_SECTORS):
-        members = np.flatnonzero(sector == k)
-        if len(members) == 0:
-            continue
-        idx = evenly_spaced(members, per_sector)
+    for k, idx in sector_samples(o, per_sector):
         r_reach = sal.rewards(q0[idx], o[idx])
         best = np.full(len(idx), np.nan)
         for j, i in enumerate(idx):

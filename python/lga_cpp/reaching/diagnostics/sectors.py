@@ -19,10 +19,10 @@ import numpy as np
 
 from ..figures import _pyplot, _save
 from ..metrics import contact_by_sector, linear_fit_nrmse, linear_fit_residuals, object_sectors
+from .trials import N_SECTORS
 
 __all__ = ["N_SECTORS", "format_sector_diagnosis", "plot_sectors", "sector_diagnosis"]
 
-N_SECTORS = 6
 RADIUS_FROM = np.arange(0.4, 0.9, 0.1)  # lower edges of the object-radius bins, each 0.1 wide
 
 

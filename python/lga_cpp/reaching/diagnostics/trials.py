@@ -19,6 +19,8 @@ from typing import Any
 
 import numpy as np
 
+from ..metrics import object_sectors
+
 __all__ = [
     "ContinuedTrial",
     "continue_trial",
@@ -154,3 +156,19 @@ def evenly_spaced(indices, k: int) -> np.ndarray:
     """At most ``k`` of ``indices``, evenly spaced from the first to the last."""
     indices = np.asarray(indices)
     return indices[np.linspace(0, len(indices) - 1, min(k, len(indices))).astype(int)]
+
+
+N_SECTORS = 6  # object-angle sectors of 30° over the half-annulus
+NEAR = 0.05  # a pool posture reaches the object when ‖hand − o‖ < NEAR
+
+
+def sector_samples(
+    objects: np.ndarray, per_sector: int, n_sectors: int = N_SECTORS
+) -> Iterator[tuple[int, np.ndarray]]:
+    """``(k, idx)`` for every non-empty object-angle sector k of ``objects``: at most ``per_sector``
+    of its sample indices, evenly spaced (the samples the per-sector probes evaluate)."""
+    sector = object_sectors(objects, n_sectors)
+    for k in range(n_sectors):
+        members = np.flatnonzero(sector == k)
+        if len(members):
+            yield k, evenly_spaced(members, per_sector)
