@@ -282,10 +282,14 @@ class MergeResult(ExperimentResult):
         return paths
 
     def write_figures(self, data: dict, out: Path) -> dict[str, Path]:
+        from ..reaching.animation import write_reaching_gif
         from ..reaching.figures import plot_arm_snapshots, plot_curves
 
         paths = {"curves": plot_curves(data, out / "fig5_curves.png")}
         paths.update(plot_arm_snapshots(data, out))
+        gif = write_reaching_gif(data, out / "fig5_reaching.gif")
+        if gif is not None:
+            paths["reaching_gif"] = gif
         return paths
 
 

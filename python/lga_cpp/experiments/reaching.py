@@ -32,7 +32,8 @@ __all__ = ["ReachingResult", "add_parser", "run_reaching", "run_trial"]
 @dataclass
 class ReachingResult(ExperimentResult):
     """The trials of one run (per trial the metrics of every epoch, the Fig. 5a snapshots, timings).
-    ``write(out)``: results.json, fig5_curves.png and fig5_arm_{early,middle,late}.png."""
+    ``write(out)``: results.json, fig5_curves.png, fig5_arm_{early,middle,late}.png and
+    fig5_reaching.gif."""
 
     config: ReachingConfig
     seed: int
@@ -59,10 +60,14 @@ class ReachingResult(ExperimentResult):
         }
 
     def write_figures(self, data: dict, out: Path) -> dict[str, Path]:
+        from ..reaching.animation import write_reaching_gif
         from ..reaching.figures import plot_arm_snapshots, plot_curves
 
         paths = {"curves": plot_curves(data, out / "fig5_curves.png")}
         paths.update(plot_arm_snapshots(data, out, config=self.config))
+        gif = write_reaching_gif(data, out / "fig5_reaching.gif", config=self.config)
+        if gif is not None:
+            paths["reaching_gif"] = gif
         return paths
 
     def report(self) -> str:
@@ -85,7 +90,10 @@ def _snapshot_epochs(n_epochs: int) -> dict:
 
 def _snapshot(exp, rec: dict) -> dict:
     """What a Fig. 5a picture needs (small): the last sample's noise-free posture g(ĥ(c)), the
-    object and the executed action, plus the contacts over the epoch."""
+    object and the executed action, every 50th object and noise-free hand of the epoch, and the
+    frames of fig5_reaching.gif (``lga_cpp.reaching.animation.motion_record``)."""
+    from ..reaching.animation import motion_record
+
     return {
         "epoch": int(rec["epoch"]),
         "inverse_action": rec["inverse_action"][-1].tolist(),
@@ -93,6 +101,7 @@ def _snapshot(exp, rec: dict) -> dict:
         "object": rec["object"][-1].tolist(),
         "objects": rec["object"][::50].tolist(),
         "inverse_hands": rec["inverse_hand"][::50].tolist(),
+        "motion": motion_record(rec),
     }
 
 
@@ -285,7 +294,7 @@ def add_parser(sub) -> None:
         "reach",
         help="reaching experiment (paper Sec. V, Fig. 5): goals from visual saliency",
         description="Online LGA + goal babbling on a 3-joint planar arm with a visual-saliency "
-        "reward. Writes results.json, fig5_curves.png and fig5_arm_*.png. "
+        "reward. Writes results.json, fig5_curves.png, fig5_arm_*.png and fig5_reaching.gif. "
         "Paper reproduction: --trials 5 --samples 1000000 --workers 5 (19 min on 2 cores).",
     )
     p.add_argument("--trials", type=int, default=2, help="independent trials (paper: 5; default 2)")
