@@ -51,6 +51,7 @@ def test_cli_writes_results_and_figures(tmp_path):
     for name in ("fig5_curves.png", "fig5_arm_early.png", "fig5_arm_middle.png", "fig5_arm_late.png"):
         b = (out / name).read_bytes()
         assert b[:8] == b"\x89PNG\r\n\x1a\n" and len(b) > 5000, name
+    assert (out / "fig5_reaching.gif").read_bytes()[:6] == b"GIF89a"
 
 
 def test_cli_rejects_bad_arguments(tmp_path, capsys, monkeypatch):

@@ -160,6 +160,7 @@ def test_merge_joins_trials_and_refuses_other_configs(tmp_path, capsys):
     assert isinstance(result, MergeResult) and isinstance(result, ExperimentResult)
     assert merged == result.to_dict() and result.report() == out
     assert (tmp_path / "m" / "fig5_curves.png").exists() and (tmp_path / "m" / "fig5_arm_late.png").exists()
+    assert (tmp_path / "m" / "fig5_reaching.gif").read_bytes()[:6] == b"GIF89a"  # redrawn from the snapshots
     rc, _, err = _lga(capsys, "reach-merge", tmp_path / "n", a / "results.json", c / "results.json")
     assert rc == 2 and err.startswith(f"lga reach-merge: error: {c / 'results.json'}: another configuration")
     assert "gb_sigma" in err and not (tmp_path / "n").exists()
