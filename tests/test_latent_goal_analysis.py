@@ -319,10 +319,11 @@ def test_bad_inputs_raise_named_errors(rng):
     bad[2, 2] = np.nan
     with pytest.raises(ValueError, match="K contains a non-finite value"):
         LatentGoalAnalysis().fit(bad, p)
-    with pytest.raises(ValueError, match=r"n_context_features must be in \[0, 9\], got 10"):
+    with pytest.raises(ValueError, match=r"n_context_features must be in \[1, 8\] \(K has 9 rows.*got 10"):
         LatentGoalAnalysis().fit(K, 10)
-    with pytest.raises(ValueError, match="n_context_features must be in"):
-        LatentGoalAnalysis().fit(K, -1)
+    for bad_p in (-1, 0, 9):  # no context or no action feature: Kca would be empty
+        with pytest.raises(ValueError, match=rf"n_context_features must be in \[1, 8\].*got {bad_p}$"):
+            LatentGoalAnalysis().fit(K, bad_p)
     with pytest.raises(ValueError, match="n_components must be >= 0, got -1"):
         LatentGoalAnalysis(n_components=-1).fit(K, p)
     with pytest.raises(ValueError, match=r"n_components = 5 exceeds the numerical rank of Kca \(4"):
@@ -386,3 +387,41 @@ def test_multistart_escapes_a_spurious_stationary_point_of_the_default_start():
     assert multi["start_objectives"][0] == pytest.approx(single["objective"], rel=1e-10)
     lhs, rhs = P.stationarity(multi["X"])
     np.testing.assert_allclose(lhs, rhs, atol=1e-8 * np.linalg.norm(rhs))
+
+
+# ----------------------------------------------------------------------------- CSR index checks
+def _bad_csr(indices, indptr=(0, 1), shape=(1, 3)):
+    # scipy's constructor does not check the index values (only check_format(full_check=True) would)
+    return sp.csr_matrix((np.ones(len(indices)), np.array(indices), np.array(indptr)), shape=shape)
+
+
+@pytest.mark.parametrize("col", [10**6, 3, -5, -1])
+def test_sparse_methods_reject_out_of_range_columns(rng, col):
+    p, m = 3, 2
+    lga = LatentGoalAnalysis(n_components=1).fit(random_K(rng, p, m), p)
+    c = _bad_csr([col])
+    calls = [
+        lambda: lga.goals(c),
+        lambda: lga.context_cost(c),
+        lambda: lga.reward(c, np.eye(m)[:1]),
+        lambda: lga.policy_scores(c),
+        lambda: lga.predict(c),
+    ]
+    for call in calls:
+        with pytest.raises(IndexError, match=rf"psi_c has a column index {col} outside 0..2"):
+            call()
+    core = lga._core  # the C++ core checks too (for callers that bypass the Python layer)
+    with pytest.raises(IndexError, match=rf"psi_c has a column index {col} outside 0..2"):
+        core.goals_sparse(c)
+    with pytest.raises(IndexError, match="psi_c has a column index"):
+        core.policy_scores_sparse(c, np.eye(m), True)
+
+
+def test_sparse_methods_reject_bad_row_pointers(rng):
+    p, m = 3, 2
+    lga = LatentGoalAnalysis(n_components=1).fit(random_K(rng, p, m), p)
+    c = _bad_csr([0, 1, 2], indptr=(0, 3, 1), shape=(2, 3))  # decreasing indptr
+    with pytest.raises(ValueError, match="psi_c has decreasing row pointers"):
+        lga.goals(c)
+    good = sp.csr_matrix(np.array([[1.0, 0, 2], [0, 3, 0]]))
+    np.testing.assert_allclose(lga.goals(good), lga.goals(good.toarray()))

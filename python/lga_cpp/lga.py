@@ -43,9 +43,21 @@ def _as_dense(x, name: str) -> np.ndarray:
 
 
 def _as_context(x, name: str = "psi_c"):
-    """Dense C-contiguous float64, or CSR float64 for scipy.sparse input."""
+    """Dense C-contiguous float64, or CSR float64 for scipy.sparse input (its index arrays checked:
+    scipy's constructor accepts out-of-range ones, and the core reads through them)."""
     if sp.issparse(x):
-        return sp.csr_matrix(x, dtype=np.float64)
+        c = sp.csr_matrix(x, dtype=np.float64)
+        indptr, indices = c.indptr, c.indices
+        if indptr.shape != (c.shape[0] + 1,) or indptr[0] != 0 or indptr[-1] != indices.size:
+            raise ValueError(f"{name} has inconsistent row pointers (indptr) for {indices.size} stored entries")
+        if np.any(np.diff(indptr) < 0):
+            raise ValueError(f"{name} has decreasing row pointers (indptr)")
+        if c.data.size != indices.size:
+            raise ValueError(f"{name} has {c.data.size} values but {indices.size} column indices")
+        if indices.size and (indices.min() < 0 or indices.max() >= c.shape[1]):
+            bad = indices[(indices < 0) | (indices >= c.shape[1])][0]
+            raise IndexError(f"{name} has a column index {bad} outside 0..{c.shape[1] - 1}")
+        return c
     return _as_dense(x, name)
 
 

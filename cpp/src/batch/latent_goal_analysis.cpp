@@ -92,8 +92,9 @@ void LatentGoalAnalysis::fit_impl(const Eigen::Ref<const Matrix>& K, Index n_con
   const double asym = (K - K.transpose()).cwiseAbs().maxCoeff();
   require(asym <= 1e-10 * kscale, "K must be symmetric: max |K - K^T| = ", asym,
           " exceeds 1e-10 * max |K| = ", 1e-10 * kscale);
-  require(n_context_features >= 0 && n_context_features <= d, "n_context_features must be in [0, ", d, "], got ",
-          n_context_features);
+  // Kca (p'×m') needs at least one context and one action feature.
+  require(n_context_features >= 1 && n_context_features < d, "n_context_features must be in [1, ", d - 1, "] (K has ",
+          d, " rows: at least one context and one action feature), got ", n_context_features);
   fitted_ = false;
   K_ = 0.5 * (K + K.transpose());
   p_ = n_context_features;
@@ -254,8 +255,24 @@ void check_dense(const Eigen::Ref<const RowMatrix>& x, Index cols, const char* n
   require_finite(x, name);
 }
 
+// A CSR matrix from outside (scipy's constructor accepts any indices) is checked before any product
+// reads through its index arrays: row pointers within [0, nnz] and non-decreasing, columns in [0, cols).
 void check_sparse(const SparseRowMatrix& x, Index cols, const char* name, const char* what) {
   check_cols(x, cols, name, what);
+  if (x.isCompressed()) {
+    const auto* outer = x.outerIndexPtr();
+    require(outer[0] == 0 && outer[x.outerSize()] == x.nonZeros(), name,
+            " has inconsistent row pointers (indptr[0] = ", outer[0], ", indptr[-1] = ", outer[x.outerSize()],
+            ", nnz = ", x.nonZeros(), ")");
+    for (Index i = 0; i < x.outerSize(); ++i)
+      require(outer[i + 1] >= outer[i], name, " has decreasing row pointers at row ", i, " (indptr ", outer[i], " > ",
+              outer[i + 1], ")");
+  }
+  for (Index i = 0; i < x.outerSize(); ++i)
+    for (SparseRowMatrix::InnerIterator it(x, i); it; ++it)
+      if (it.col() < 0 || it.col() >= cols)
+        throw std::out_of_range(
+            msg(name, " has a column index ", it.col(), " outside 0..", cols - 1, " (row ", i, ")"));
   for (Index k = 0; k < x.nonZeros(); ++k)
     require(std::isfinite(x.valuePtr()[k]), name, " contains a non-finite value (", x.valuePtr()[k], ")");
 }
