@@ -92,6 +92,7 @@ units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, too coarse at the lear
           "train",
           [](GoalBabbling& g, const DoubleArray& x_hat, const DoubleArray& x_hat_prev, const DoubleArray& goal,
              const DoubleArray& goal_prev, const DoubleArray& a, const DoubleArray& a_prev) {
+            g.exclusive_use().check_idle("GoalBabbling.train");
             return g.train(as_vector(x_hat, "x_hat"), as_vector(x_hat_prev, "x_hat_prev"), as_vector(goal, "goal"),
                            as_vector(goal_prev, "goal_prev"), as_vector(a, "a"), as_vector(a_prev, "a_prev"));
           },
@@ -108,11 +109,12 @@ units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, too coarse at the lear
             auto Gp = as_matrix(goal_prev, "goal_prev");
             auto Am = as_matrix(a, "a");
             auto Ap = as_matrix(a_prev, "a_prev");
-            return mutating_call_without_gil(g, X.rows() * std::max<lga::Index>(passes, 0), [&](GoalBabbling& gg) {
-              lga::RandomStream rng(seed);
-              std::vector<lga::Index> order;
-              return gg.replay(X, Xp, G, Gp, Am, Ap, passes, rng, order);
-            });
+            return mutating_call_without_gil(g, X.rows() * std::max<lga::Index>(passes, 0), "GoalBabbling.replay",
+                                             [&](GoalBabbling& gg) {
+                                               lga::RandomStream rng(seed);
+                                               std::vector<lga::Index> order;
+                                               return gg.replay(X, Xp, G, Gp, Am, Ap, passes, rng, order);
+                                             });
           },
           py::arg("x_hat"), py::arg("x_hat_prev"), py::arg("goal"), py::arg("goal_prev"), py::arg("a"),
           py::arg("a_prev"), py::arg("passes") = 10, py::arg("seed") = 0,

@@ -112,6 +112,7 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
       .def(
           "update",
           [](OnlineLGA& m, const DoubleArray& c, const DoubleArray& a, double r) {
+            m.exclusive_use().check_idle("OnlineLGA.update");
             return m.update(as_vector(c, "c"), as_vector(a, "a"), r);
           },
           py::arg("c"), py::arg("a"), py::arg("r"), "one online step; returns e = r - r^(c, a) before it")
@@ -121,7 +122,8 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
             auto Cm = as_matrix(C, "C");
             auto Am = as_matrix(A, "A");
             auto Rv = as_vector(R, "r");
-            return mutating_call_without_gil(m, Cm.rows(), [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
+            return mutating_call_without_gil(m, Cm.rows(), "OnlineLGA.update_many",
+                                             [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
           },
           py::arg("C"), py::arg("A"), py::arg("r"), "update with every row in order; returns the errors")
       .def(
@@ -131,12 +133,13 @@ The defaults are the reaching experiment's (context_dim 6, action_dim 3, latent_
             auto Cm = as_matrix(C, "C");
             auto Am = as_matrix(A, "A");
             auto Rv = as_vector(R, "r");
-            return mutating_call_without_gil(m, Cm.rows() * std::max<lga::Index>(passes, 0), [&](OnlineLGA& mm) {
-              lga::RandomStream rng(seed);
-              OnlineLGA::ReplayMemo memo;
-              std::vector<lga::Index> order;
-              return mm.replay(Cm, Am, Rv, passes, rng, memo, order);
-            });
+            return mutating_call_without_gil(m, Cm.rows() * std::max<lga::Index>(passes, 0), "OnlineLGA.replay",
+                                             [&](OnlineLGA& mm) {
+                                               lga::RandomStream rng(seed);
+                                               OnlineLGA::ReplayMemo memo;
+                                               std::vector<lga::Index> order;
+                                               return mm.replay(Cm, Am, Rv, passes, rng, memo, order);
+                                             });
           },
           py::arg("C"), py::arg("A"), py::arg("r"), py::arg("passes") = 10, py::arg("seed") = 0,
           R"doc(Consolidation: ``passes`` passes over the rows of (C, A, r), each in a fresh random order
@@ -149,7 +152,8 @@ mean squared error of the ``len(r) * passes`` updates.)doc")
             auto Cm = as_matrix(C, "C");
             auto Am = as_matrix(A, "A");
             auto Rv = as_vector(R, "r");
-            mutating_call_without_gil(m, Cm.rows(), [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
+            mutating_call_without_gil(m, Cm.rows(), "OnlineLGA.partial_fit",
+                                      [&](OnlineLGA& mm) { return mm.update_many(Cm, Am, Rv); });
             return m;
           },
           py::arg("C"), py::arg("A"), py::arg("r"), py::return_value_policy::reference_internal,

@@ -59,6 +59,8 @@ void bind_r6b_reader(py::module_& m) {
             auto b = std::make_unique<lga::R6BBatch>();
             bool got = false;
             {
+              // entered under the GIL: the calls below that keep the GIL only check it
+              const lga::ExclusiveUse::Scope busy(r.exclusive_use(), "R6BReader.next_batch");
               py::gil_scoped_release release;
               got = r.next(*b);
             }
@@ -67,10 +69,24 @@ void bind_r6b_reader(py::module_& m) {
           },
           "The next batch as a dict of arrays (timestamps, displayed, clicks, feature_indptr, feature_indices, "
           "pool_indptr, pool_indices, line_numbers, file_indices), or None at the end.")
-      .def("article_names", &lga::R6BReader::article_names)
-      .def("article_numbers", &lga::R6BReader::article_numbers)
-      .def("article_index", &lga::R6BReader::article_index, py::arg("token"))
-      .def_property_readonly("n_articles", &lga::R6BReader::n_articles)
+      .def("article_names",
+           [](const lga::R6BReader& r) {
+             r.exclusive_use().check_idle("R6BReader.article_names");
+             return r.article_names();
+           })
+      .def("article_numbers",
+           [](const lga::R6BReader& r) {
+             r.exclusive_use().check_idle("R6BReader.article_numbers");
+             return r.article_numbers();
+           })
+      .def(
+          "article_index",
+          [](const lga::R6BReader& r, const std::string& token) {
+            r.exclusive_use().check_idle("R6BReader.article_index");
+            return r.article_index(token);
+          },
+          py::arg("token"))
+      .def_property_readonly("n_articles", &lga::R6BReader::n_articles)  // scalars: read whatever the state
       .def_property_readonly("paths", &lga::R6BReader::paths)
       .def_property_readonly("bytes_read", &lga::R6BReader::bytes_read)
       .def_property_readonly("total_bytes", &lga::R6BReader::total_bytes)
@@ -79,6 +95,7 @@ void bind_r6b_reader(py::module_& m) {
       .def_property_readonly("malformed_count", &lga::R6BReader::malformed_count)
       .def_property_readonly("malformed_lines",
                              [](const lga::R6BReader& r) {
+                               r.exclusive_use().check_idle("R6BReader.malformed_lines");
                                py::list out;
                                for (const auto& e : r.malformed_lines())
                                  out.append(py::make_tuple(e.file, e.line, e.what));

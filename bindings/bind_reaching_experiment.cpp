@@ -51,6 +51,13 @@ lga::Vector check_len(const DoubleArray& a, lga::Index n, const char* name) {
   return v;
 }
 
+// The experiment, after checking that no run_epoch works on it without the GIL (lga/exclusive_use.hpp).
+template <class E>
+E& idle(E& e, const char* what) {
+  e.exclusive_use().check_idle(what);
+  return e;
+}
+
 }  // namespace
 
 void bind_reaching_experiment(py::module_& m) {
@@ -81,6 +88,7 @@ void bind_reaching_experiment(py::module_& m) {
           [](ReachingExperiment& e) {
             lga::EpochRecord r;
             {
+              const lga::ExclusiveUse::Scope busy(e.exclusive_use(), "ReachingExperiment.run_epoch");
               py::gil_scoped_release release;
               r = e.run_epoch();
             }
@@ -90,29 +98,39 @@ void bind_reaching_experiment(py::module_& m) {
       .def(
           "goal",
           [](const ReachingExperiment& e, const DoubleArray& c) {
-            return e.lga().goal(check_len(c, 4 + e.params().noise_dims, "c"));
+            return idle(e, "ReachingExperiment.goal").lga().goal(check_len(c, 4 + e.params().noise_dims, "c"));
           },
           py::arg("c"), "x̂* = ĥ(c)")
       .def(
           "outcome",
-          [](const ReachingExperiment& e, const DoubleArray& a) { return e.lga().outcome(check_len(a, 3, "a")); },
+          [](const ReachingExperiment& e, const DoubleArray& a) {
+            return idle(e, "ReachingExperiment.outcome").lga().outcome(check_len(a, 3, "a"));
+          },
           py::arg("a"), "x̂ = f̂(a)")
       .def(
           "inverse",
           [](const ReachingExperiment& e, const DoubleArray& g) {
-            return e.babbling().inverse(check_len(g, e.params().latent_dim, "goal"));
+            return idle(e, "ReachingExperiment.inverse")
+                .babbling()
+                .inverse(check_len(g, e.params().latent_dim, "goal"));
           },
           py::arg("goal"), "clip(g(goal)), the noise-free inverse model")
       .def(
           "context_for",
           [](const ReachingExperiment& e, const DoubleArray& o, const DoubleArray& noise) {
-            return e.context_for(check_len(o, 2, "o"), check_len(noise, e.params().noise_dims, "noise"));
+            return idle(e, "ReachingExperiment.context_for")
+                .context_for(check_len(o, 2, "o"), check_len(noise, e.params().noise_dims, "noise"));
           },
           py::arg("o"), py::arg("noise"))
       .def_property_readonly("previous_hand",
-                             [](const ReachingExperiment& e) { return Eigen::Vector2d(e.previous_hand()); })
-      .def_property_readonly("object_position",
-                             [](const ReachingExperiment& e) { return Eigen::Vector2d(e.object().position()); })
+                             [](const ReachingExperiment& e) {
+                               return Eigen::Vector2d(idle(e, "ReachingExperiment.previous_hand").previous_hand());
+                             })
+      .def_property_readonly(
+          "object_position",
+          [](const ReachingExperiment& e) {
+            return Eigen::Vector2d(idle(e, "ReachingExperiment.object_position").object().position());
+          })
       .def(
           "joints",
           [](const ReachingExperiment& e, const DoubleArray& q) {
@@ -125,7 +143,7 @@ void bind_reaching_experiment(py::module_& m) {
           [](ReachingExperiment& e, const DoubleArray& q, const DoubleArray& o) {
             const lga::Vector v = check_len(q, 3, "q");
             const lga::Vector ov = check_len(o, 2, "o");
-            auto& s = e.saliency();
+            auto& s = idle(e, "ReachingExperiment.scene").saliency();
             const double r = s.reward(lga::PlanarArm::Joints(v(0), v(1), v(2)), Eigen::Vector2d(ov(0), ov(1)));
             py::dict d;
             d["reward"] = r;
@@ -137,13 +155,14 @@ void bind_reaching_experiment(py::module_& m) {
           },
           py::arg("q"), py::arg("o"), "Render posture q with the object at o: image, saliency maps, reward.")
       .def_property_readonly(
-          "lga", [](const ReachingExperiment& e) { return e.lga(); },
+          "lga", [](const ReachingExperiment& e) { return idle(e, "ReachingExperiment.lga").lga(); },
           "copy of the online LGA learner (lga_cpp.OnlineLGA)")
       .def_property_readonly(
-          "babbling", [](const ReachingExperiment& e) { return e.babbling(); },
+          "babbling", [](const ReachingExperiment& e) { return idle(e, "ReachingExperiment.babbling").babbling(); },
           "copy of the goal-babbling inverse model (lga_cpp.GoalBabbling)")
       .def("model_counts",
            [](const ReachingExperiment& e) {
+             idle(e, "ReachingExperiment.model_counts");
              py::dict d;
              d["h"] = e.lga().h().size();
              d["f"] = e.lga().f().size();
@@ -153,16 +172,22 @@ void bind_reaching_experiment(py::module_& m) {
              return d;
            })
       .def(
-          "save", [](const ReachingExperiment& e) { return py::bytes(e.save()); }, "The complete state as bytes.")
+          "save", [](const ReachingExperiment& e) { return py::bytes(idle(e, "ReachingExperiment.save").save()); },
+          "The complete state as bytes.")
       .def(
-          "load", [](ReachingExperiment& e, const py::bytes& b) { e.load(std::string(b)); }, py::arg("data"),
-          "Restore a state saved by an experiment with the same params and seed.")
+          "load",
+          [](ReachingExperiment& e, const py::bytes& b) { idle(e, "ReachingExperiment.load").load(std::string(b)); },
+          py::arg("data"), "Restore a state saved by an experiment with the same params and seed.")
       .def_static(
           "from_bytes", [](const py::bytes& b) { return ReachingExperiment::from_bytes(std::string(b)); },
           py::arg("data"))
-      .def("__eq__", [](const ReachingExperiment& a, const ReachingExperiment& b) { return a == b; })
-      .def(py::pickle([](const ReachingExperiment& e) { return py::bytes(e.save()); },
-                      [](const py::bytes& b) { return ReachingExperiment::from_bytes(std::string(b)); }))
+      .def("__eq__",
+           [](const ReachingExperiment& a, const ReachingExperiment& b) {
+             return idle(a, "ReachingExperiment.__eq__") == idle(b, "ReachingExperiment.__eq__");
+           })
+      .def(py::pickle(
+          [](const ReachingExperiment& e) { return py::bytes(idle(e, "ReachingExperiment.__getstate__").save()); },
+          [](const py::bytes& b) { return ReachingExperiment::from_bytes(std::string(b)); }))
       .def("__repr__", [](const ReachingExperiment& e) {
         return lga::msg("ReachingExperiment(seed=", e.seed(), ", epochs=", e.epochs(), ", samples=", e.samples(), ")");
       });

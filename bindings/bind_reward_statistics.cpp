@@ -44,6 +44,8 @@ with to_bytes()/from_bytes() or pickle.)doc")
             ActionHolder ah;
             make_actions(actions, s.n_action_features(), ah);
             auto r = as_vector(rewards, "rewards");
+            // entered under the GIL: the calls that keep it only check it (lga/exclusive_use.hpp)
+            const lga::ExclusiveUse::Scope busy(s.exclusive_use(), "RewardStatistics.accumulate");
             py::gil_scoped_release release;
             s.accumulate(*ch.batch, *ah.batch, r.data(), r.size(), n_threads);
           },
@@ -53,6 +55,7 @@ with to_bytes()/from_bytes() or pickle.)doc")
       .def(
           "bilinear_part",
           [](const S& s) {
+            const lga::ExclusiveUse::Scope busy(s.exclusive_use(), "RewardStatistics.bilinear_part");
             py::gil_scoped_release release;
             return s.bilinear_part();
           },
@@ -61,6 +64,8 @@ with to_bytes()/from_bytes() or pickle.)doc")
       .def(
           "merge",
           [](S& s, const S& other) -> S& {
+            s.exclusive_use().check_idle("RewardStatistics.merge");
+            other.exclusive_use().check_idle("RewardStatistics.merge (other)");
             s.merge(other);
             return s;
           },
@@ -70,6 +75,7 @@ with to_bytes()/from_bytes() or pickle.)doc")
            [](const S& s) {
              std::string b;
              {
+               const lga::ExclusiveUse::Scope busy(s.exclusive_use(), "RewardStatistics.to_bytes");
                py::gil_scoped_release release;
                b = s.to_bytes();
              }
@@ -83,14 +89,27 @@ with to_bytes()/from_bytes() or pickle.)doc")
             return S::from_bytes(str);
           },
           py::arg("data"))
-      .def(py::pickle([](const S& s) { return py::make_tuple(py::bytes(s.to_bytes())); },
-                      [](py::tuple t) {
-                        if (t.size() != 1) throw std::invalid_argument("RewardStatistics: bad pickle state");
-                        return S::from_bytes(t[0].cast<std::string>());
-                      }))
-      .def("__copy__", [](const S& s) { return S(s); })
+      .def(py::pickle(
+          [](const S& s) {
+            s.exclusive_use().check_idle("RewardStatistics.__getstate__");
+            return py::make_tuple(py::bytes(s.to_bytes()));
+          },
+          [](py::tuple t) {
+            if (t.size() != 1) throw std::invalid_argument("RewardStatistics: bad pickle state");
+            return S::from_bytes(t[0].cast<std::string>());
+          }))
+      .def("__copy__",
+           [](const S& s) {
+             s.exclusive_use().check_idle("RewardStatistics.__copy__");
+             return S(s);
+           })
       .def(
-          "__deepcopy__", [](const S& s, py::dict) { return S(s); }, py::arg("memo"))
+          "__deepcopy__",
+          [](const S& s, py::dict) {
+            s.exclusive_use().check_idle("RewardStatistics.__deepcopy__");
+            return S(s);
+          },
+          py::arg("memo"))
       .def_property_readonly("design", [](const S& s) { return lga::to_string(s.design()); })
       .def_property_readonly("n_context_features", &S::n_context_features)
       .def_property_readonly("n_action_features", &S::n_action_features)

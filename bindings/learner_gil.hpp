@@ -6,11 +6,16 @@
 // crash, whatever the user does with threads). A mutating call moves its copy back afterwards
 // (all-or-nothing: on an exception the object is unchanged). Batches below kReleaseRows rows run
 // in place with the GIL held (the copy would cost more than the parallelism gains).
+//
+// A second mutating call while one works on its copy would be lost when the first moves its copy
+// back, so the object is marked busy meanwhile (lga/exclusive_use.hpp): other mutating calls get a
+// RuntimeError naming `what` instead of silently losing their updates.
 #pragma once
 
 #include <utility>
 
 #include "common.hpp"
+#include "lga/exclusive_use.hpp"
 
 namespace lga_py {
 
@@ -25,8 +30,12 @@ auto const_call_without_gil(const T& obj, lga::Index rows, F&& f) {
 }
 
 template <class T, class F>
-auto mutating_call_without_gil(T& obj, lga::Index rows, F&& f) {
-  if (rows < kReleaseRows) return f(obj);
+auto mutating_call_without_gil(T& obj, lga::Index rows, const char* what, F&& f) {
+  if (rows < kReleaseRows) {
+    obj.exclusive_use().check_idle(what);
+    return f(obj);
+  }
+  const lga::ExclusiveUse::Scope busy(obj.exclusive_use(), what);
   T work(obj);
   decltype(f(work)) out;
   {

@@ -25,6 +25,7 @@
 #include <string>
 
 #include "lga/batch/reward_features.hpp"
+#include "lga/exclusive_use.hpp"
 #include "lga/types.hpp"
 
 namespace lga {
@@ -84,7 +85,11 @@ class RewardStatistics {
   Index ca_offset() const noexcept { return design_ == RewardDesign::Quadratic ? p_ * (p_ + 1) / 2 : 0; }
   Index aa_offset() const noexcept { return ca_offset() + p_ * m_; }
 
+  // Busy flag of the one-caller-at-a-time contract of the bindings (lga/exclusive_use.hpp).
+  const ExclusiveUse& exclusive_use() const noexcept { return in_use_; }
+
  private:
+  ExclusiveUse in_use_;
   void accumulate_generic(const ContextBatch& c, const ActionBatch& a, const double* r, int n_threads);
   void accumulate_binary_one_hot(const ContextBatch& c, const ActionBatch& a, const double* r, int n_threads);
   void accumulate_dense_one_hot(const ContextBatch& c, const ActionBatch& a, const double* r, int n_threads);

@@ -34,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include "lga/exclusive_use.hpp"
 #include "lga/online/local_linear_map.hpp"
 #include "lga/random_stream.hpp"
 #include "lga/types.hpp"
@@ -119,7 +120,11 @@ class GoalBabbling {
   static GoalBabbling from_bytes(const std::string& data);
   bool operator==(const GoalBabbling& o) const;
 
+  // Busy flag of the one-caller-at-a-time contract of the bindings (lga/exclusive_use.hpp).
+  const ExclusiveUse& exclusive_use() const noexcept { return in_use_; }
+
  private:
+  ExclusiveUse in_use_;
   void check(const Eigen::Ref<const Vector>& v, Index n, const char* name) const;
   void clip(Vector& a) const;
   // w = w_dir * w_eff (w_dir = 1 on a home step), w_eff clipped to <= 1; the LLM step when w > 0.

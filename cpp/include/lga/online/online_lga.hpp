@@ -27,6 +27,7 @@
 
 #include <vector>
 
+#include "lga/exclusive_use.hpp"
 #include "lga/online/local_linear_map.hpp"
 #include "lga/random_stream.hpp"
 #include "lga/types.hpp"
@@ -143,7 +144,11 @@ class OnlineLGA {
   static OnlineLGA from_bytes(const std::string& data);
   bool operator==(const OnlineLGA& o) const;
 
+  // Busy flag of the one-caller-at-a-time contract of the bindings (lga/exclusive_use.hpp).
+  const ExclusiveUse& exclusive_use() const noexcept { return in_use_; }
+
  private:
+  ExclusiveUse in_use_;
   // The update after its inputs were checked (update() and replay() check them once).
   double step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r);
   double replay_step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r, ReplayMemo& memo,

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "lga/exclusive_use.hpp"
 #include "lga/online/goal_babbling.hpp"
 #include "lga/online/online_lga.hpp"
 #include "lga/random_stream.hpp"
@@ -179,7 +180,11 @@ class ReachingExperiment {
   static ReachingExperiment from_bytes(const std::string& data);
   bool operator==(const ReachingExperiment& o) const;
 
+  // Busy flag of the one-caller-at-a-time contract of the bindings (lga/exclusive_use.hpp).
+  const ExclusiveUse& exclusive_use() const noexcept { return in_use_; }
+
  private:
+  ExclusiveUse in_use_;
   void write(ByteWriter& w) const;
   void read(ByteReader& r);
   void consolidate(EpochRecord& rec);

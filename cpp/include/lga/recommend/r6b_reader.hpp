@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "lga/exclusive_use.hpp"
 #include "lga/recommend/r6b_batch.hpp"
 
 namespace lga {
@@ -74,7 +75,11 @@ class R6BReader {
   // Index into paths() of the file being read (paths().size() at the end).
   std::size_t current_file() const { return file_idx_; }
 
+  // Busy flag of the one-caller-at-a-time contract of the bindings (lga/exclusive_use.hpp).
+  const ExclusiveUse& exclusive_use() const noexcept { return in_use_; }
+
  private:
+  ExclusiveUse in_use_;
   struct Impl;
   std::vector<std::string> paths_;
   R6BReaderOptions opt_;
