@@ -1,6 +1,6 @@
 """atheris fuzz target for the R6B reader: any input bytes (as plain text, and behind a gzip magic /
 inside a real gzip stream) must either parse or raise lga_cpp.ParseError -- never crash, hang or
-raise anything else.
+raise anything else -- and in skip mode every line is counted once (events + malformed == lines).
 
     PYTHONPATH=python python3 tests/fuzz/fuzz_r6b.py -max_total_time=180 [-dict=...] [corpus_dir]
 
@@ -42,9 +42,11 @@ def _check(data: bytes, skip: bool) -> None:
     r = _core.R6BReader(
         [_PATH], batch_size=4, skip_malformed=skip, max_reported=3, buffer_bytes=4096, max_line_bytes=96
     )
+    events = 0
     try:
         while (d := r.next_batch()) is not None:
             n = d["timestamps"].shape[0]
+            events += n
             assert d["pool_indptr"].shape == (n + 1,) and d["feature_indptr"].shape == (n + 1,)
             if d["feature_indices"].size:
                 assert d["feature_indices"].min() >= 0 and d["feature_indices"].max() < 136
@@ -52,6 +54,13 @@ def _check(data: bytes, skip: bool) -> None:
                 assert d["pool_indices"].min() >= 0 and d["pool_indices"].max() < r.n_articles
     except ParseError as e:
         assert e.file == _PATH and e.line >= 1, (e.file, e.line)
+        return
+    # every line is an event or a counted malformed line, once
+    assert events == r.events_read and events + r.malformed_count == r.lines_read, (
+        events,
+        r.malformed_count,
+        r.lines_read,
+    )
 
 
 def test_one_input(data: bytes) -> None:

@@ -68,14 +68,16 @@ std::size_t InputByteFile::read(char* dst, std::size_t cap) {
     }
     return n;
   }
-  // gzip: inflate until some output is produced or the compressed input ends.
+  // gzip: inflate until some output is produced or the compressed input ends. When the stream breaks
+  // (corrupt data, a bad trailer, a damaged next member) the text inflated before the break is still
+  // returned, and error() is set for the next call: what a reader sees does not depend on cap.
   zs_.next_out = reinterpret_cast<Bytef*>(dst);
   zs_.avail_out = static_cast<uInt>(cap > (1u << 30) ? (1u << 30) : cap);
   const uInt out0 = zs_.avail_out;
   for (;;) {
     if (zs_.avail_in == 0) {
       const std::size_t n = refill();
-      if (!error_.empty()) return 0;
+      if (!error_.empty()) return out0 - zs_.avail_out;
       zs_.next_in = in_.data();
       zs_.avail_in = static_cast<uInt>(n);
       if (n == 0) {
@@ -86,7 +88,7 @@ std::size_t InputByteFile::read(char* dst, std::size_t cap) {
     if (need_reset_) {  // another member follows the one that ended
       if (inflateReset(&zs_) != Z_OK) {
         error_ = "corrupt gzip stream (cannot reset inflate)";
-        return 0;
+        return out0 - zs_.avail_out;
       }
       need_reset_ = false;
       in_member_ = true;
@@ -100,11 +102,11 @@ std::size_t InputByteFile::read(char* dst, std::size_t cap) {
       if (ret == Z_BUF_ERROR && zs_.avail_in > 0 && zs_.avail_out > 0 && in_before == zs_.avail_in &&
           out_before == zs_.avail_out) {
         error_ = "corrupt gzip stream (inflate made no progress)";
-        return 0;
+        return out0 - zs_.avail_out;
       }
     } else {
       error_ = std::string("corrupt gzip stream (") + (zs_.msg ? zs_.msg : "zlib error " + std::to_string(ret)) + ")";
-      return 0;
+      return out0 - zs_.avail_out;
     }
     const uInt produced = out0 - zs_.avail_out;
     if (produced > 0 && (zs_.avail_out == 0 || ret == Z_STREAM_END || zs_.avail_in == 0)) return produced;

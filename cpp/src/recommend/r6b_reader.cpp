@@ -226,12 +226,19 @@ bool R6BReader::read_line(const char** begin, const char** end) {
       }
       m.file_eof = true;
       if (const char* err = m.file->error()) {
+        // The stream broke after line_no complete lines (every byte before the break has been
+        // delivered, whatever the buffer size): the line it broke in is line_no + 1, one line.
         const std::string what = err;
-        const long long ln = m.line_no + 1;
-        m.pos = m.end = 0;  // a partial line of a broken stream is never an event
-        skipping = false;
-        report(ln, what);  // throws unless skip_malformed
+        const long long ln = ++m.line_no;
         ++lines_read_;
+        m.pos = m.end = 0;  // a partial line of a broken stream is never an event
+        if (skipping) {     // that line was already counted as over-long: say why it ended, once
+          skipping = false;
+          if (!malformed_.empty() && malformed_.back().line == ln && malformed_.back().file == paths_[file_idx_])
+            malformed_.back().what += "; then " + what;
+          continue;
+        }
+        report(ln, what);  // throws unless skip_malformed
         continue;
       }
     }
