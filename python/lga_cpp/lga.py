@@ -135,8 +135,8 @@ class LatentGoalAnalysis(BaseEstimator):
         seed = self.random_state
         if seed is None:
             seed = 0
-        if not isinstance(seed, numbers.Integral) or seed < 0:
-            raise ValueError(f"random_state must be a non-negative integer, got {self.random_state!r}")
+        if not isinstance(seed, numbers.Integral) or isinstance(seed, bool) or not 0 <= seed < 2**64:
+            raise ValueError(f"random_state must be an integer in 0..2**64-1, got {self.random_state!r}")
         return int(seed)
 
     def fit(self, K, n_context_features):

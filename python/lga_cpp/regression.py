@@ -13,6 +13,8 @@ of click logs) with one-hot actions takes the fast path. Actions: integer indice
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 from sklearn.base import BaseEstimator, clone
 
@@ -78,6 +80,8 @@ def _n_action_features(actions, one_hot, n_actions):
         if actions.size == 0:
             raise ValueError("actions must contain at least one event, got 0")
         return int(actions.max()) + 1
+    if not isinstance(n_actions, numbers.Integral) or isinstance(n_actions, bool):
+        raise ValueError(f"n_actions must be an integer, got {n_actions!r}")
     n_actions = int(n_actions)
     if n_actions < 1:
         raise ValueError(f"n_actions must be >= 1, got {n_actions}")
@@ -85,7 +89,10 @@ def _n_action_features(actions, one_hot, n_actions):
 
 
 def _as_rewards(rewards):
-    r = np.ascontiguousarray(np.asarray(rewards, dtype=np.float64))
+    raw = np.asarray(rewards)
+    if raw.dtype.kind not in "biuf":  # strings, complex numbers, objects: not rewards
+        raise ValueError(f"rewards must be real numbers, got dtype {raw.dtype}")
+    r = np.ascontiguousarray(raw, dtype=np.float64)
     if r.ndim != 1:
         raise ValueError(f"rewards must be a 1-D array, got {r.ndim} dimension(s)")
     return r

@@ -20,8 +20,10 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from ..reaching.checkpoint import list_checkpoints
 from ..reaching.config import ReachingConfig, config_key, make_params, with_added_fields
 from ..reaching.results import summarise_trial
+from .checks import check_count, check_output_dir, check_seed
 from .result import ExperimentResult, versions
 
 CLI_ORDER = 30
@@ -221,11 +223,20 @@ def run_reaching(
     if trials is not None:
         config.trials = trials
     config.validate()
-    if workers < 1:
-        raise ValueError(f"workers must be >= 1, got {workers}")
+    check_seed(seed, n_derived=config.trials)
+    check_count(workers, "workers")
+    check_count(checkpoint_every, "checkpoint_every", minimum=0)
     if checkpoint_every and out is None:
         raise ValueError("checkpoint_every needs an output directory (out)")
+    if out is not None:
+        check_output_dir(out, "out")
     seeds = [int(seed) + i for i in range(config.trials)]
+    if resume:
+        if out is None or not checkpoint_every:
+            raise ValueError("resume needs the output directory and checkpoint_every of the run it continues")
+        found = [s for s in seeds if list_checkpoints(Path(out) / "checkpoints" / f"seed-{s}")]
+        if not found:
+            raise ValueError(f"resume: no checkpoint under {Path(out) / 'checkpoints'}: nothing to resume")
     ck = {
         s: (str(Path(out) / "checkpoints" / f"seed-{s}") if out is not None and checkpoint_every else None)
         for s in seeds
@@ -274,9 +285,21 @@ def _parse_set(items: Sequence[str]) -> dict:
                 raise ValueError(f"--set {k}: expected a boolean, got {v!r}")
             out[k] = v.lower() in ("1", "true", "yes", "on")
         elif isinstance(default, int):
-            out[k] = int(float(v)) if float(v).is_integer() else int(v)
+            try:
+                x = float(v)
+                if not x.is_integer():
+                    raise ValueError
+                n = int(v) if v.strip().lstrip("+-").isdigit() else int(x)
+            except (ValueError, OverflowError):
+                raise ValueError(f"--set {k}: expected an integer, got {v!r}") from None
+            if abs(n) > 2**63 - 1:
+                raise ValueError(f"--set {k}: {v} is out of range (at most {2**63 - 1})")
+            out[k] = n
         else:
-            out[k] = float(v)
+            try:
+                out[k] = float(v)
+            except ValueError:
+                raise ValueError(f"--set {k}: expected a number, got {v!r}") from None
     return out
 
 
@@ -321,10 +344,18 @@ def add_parser(sub) -> None:
 
 
 def _main(args: argparse.Namespace) -> int:
-    overrides = _parse_set(args.set)
+    # --set may name any field, samples and trials included (they override --samples / --trials)
+    fields_ = {"samples": args.samples, "trials": args.trials, **_parse_set(args.set)}
     if args.no_consolidation:
-        overrides["consolidation"] = False
-    config = ReachingConfig(samples=args.samples, trials=args.trials, **overrides)
+        fields_["consolidation"] = False
+    config = ReachingConfig(**fields_)
+    config.validate()
+    check_output_dir(args.out, "--out")
+    check_seed(args.seed, "--seed", n_derived=config.trials)
+    check_count(args.workers, "--workers")
+    check_count(args.checkpoint_every, "--checkpoint-every", minimum=0)
+    if args.resume and not args.checkpoint_every:
+        raise ValueError("--resume needs --checkpoint-every K (the interval of the run it continues)")
     result = run_reaching(
         config,
         args.seed,

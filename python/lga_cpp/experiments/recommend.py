@@ -102,6 +102,7 @@ def _validate(config: RecommendConfig) -> None:
     from ..recommend import _regression as reg
     from ..recommend.evaluation import check_protocol
     from ..recommend.methods import check_methods
+    from .checks import check_count, check_input_files, check_output_dir, check_seed
 
     if not config.protocols:
         raise ValueError("protocols must name at least one protocol")
@@ -116,6 +117,14 @@ def _validate(config: RecommendConfig) -> None:
         raise ValueError(f"components must be >= 0, got {config.components}")
     if config.data is None and config.events < 10:
         raise ValueError(f"events must be >= 10, got {config.events}")
+    check_seed(config.seed, "seed")
+    check_count(config.workers, "workers", allow_none=True)
+    check_count(config.n_shards, "shards", allow_none=True)
+    check_output_dir(config.out, "out")
+    if config.data:
+        from ..recommend.r6b import expand_paths
+
+        check_input_files(expand_paths(config.data), "data")
 
 
 def _data_statistics(log) -> dict:
@@ -146,6 +155,13 @@ def _load(config: RecommendConfig, progress):
     if config.data:
         t0 = time.perf_counter()
         log = read_log(config.data, skip_malformed=config.skip_malformed, progress=progress)
+        skipped = [[f, int(line), what] for f, line, what in getattr(log, "malformed_lines", [])]
+        if log.n_malformed:  # where they are, not only how many (the first ones; results.json too)
+            print(
+                f"lga recommend: warning: skipped {log.n_malformed} malformed line(s); first: "
+                + "; ".join(f"{f}:{line}: {what}" for f, line, what in skipped),
+                file=sys.stderr,
+            )
         return (
             log,
             None,
@@ -154,6 +170,7 @@ def _load(config: RecommendConfig, progress):
                 "files": [os.path.abspath(p) for p in config.data],
                 "read_s": time.perf_counter() - t0,
                 "n_malformed": int(getattr(log, "n_malformed", 0)),
+                "malformed_lines": skipped,
             },
         )
     from ..recommend.simulator import log_probabilities, simulate_r6b

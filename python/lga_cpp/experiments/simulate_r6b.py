@@ -9,7 +9,12 @@ CLI_ORDER = 20
 
 def run(args: argparse.Namespace) -> int:
     from ..recommend.simulator import sidecar_path, simulate_r6b
+    from .checks import check_count, check_output_file, check_seed
 
+    check_count(args.events, "--events")
+    check_seed(args.seed, "--seed")
+    check_output_file(args.out, "--out")
+    check_output_file(sidecar_path(args.out), "--out (its sidecar JSON)")
     truth = simulate_r6b(args.out, n_events=args.events, seed=args.seed, gzip=True if args.gzip else None)
     print(f"wrote {args.events} events ({truth.n_articles} articles) to {args.out}; truth in {sidecar_path(args.out)}")
     return 0

@@ -111,20 +111,34 @@ def random_policy(log: ClickLog, seed: int = 0) -> np.ndarray:
     return log.pool_indices[log.pool_indptr[:-1] + pick]
 
 
+def _index_array(a, name: str) -> np.ndarray:
+    """A 1-D int64 copy/view of integer indices (floats are refused, not truncated)."""
+    arr = np.asarray(a)
+    if arr.size and arr.dtype.kind not in "iu":
+        raise ValueError(f"{name} must be integer indices, got dtype {arr.dtype}")
+    return np.ascontiguousarray(arr, dtype=np.int64)
+
+
+def _check_weights(W, contexts, name: str = "W_") -> None:
+    if W.ndim != 2 or W.shape[0] != contexts.shape[1]:
+        raise ValueError(f"{name} must have one row per context column ({contexts.shape[1]}), got shape {W.shape}")
+
+
 def model_recommend(scores_or_model, pool_indptr, pool_indices, contexts=None) -> np.ndarray:
     """π(c_t) = argmax over the pool A(t) of the score, batched in C++ (ties to the lowest index).
 
     `scores_or_model` is either an (N, m) score matrix, or a fitted policy with an affine score
     (an object with ``W_`` (p', m) and ``bias_`` (m,), e.g. :class:`AffinePolicy`), in which case
     `contexts` (an (N, p') CSR matrix) is required and no N×m matrix is formed."""
-    pool_indptr = np.ascontiguousarray(pool_indptr, dtype=np.int64)
-    pool_indices = np.ascontiguousarray(pool_indices, dtype=np.int64)
+    pool_indptr = _index_array(pool_indptr, "pool_indptr")
+    pool_indices = _index_array(pool_indices, "pool_indices")
     if hasattr(scores_or_model, "W_") and hasattr(scores_or_model, "bias_"):
         if contexts is None:
             raise ValueError("contexts are required to recommend from a fitted model (got contexts=None)")
         import scipy.sparse as sp
 
         c = sp.csr_matrix(contexts)
+        _check_weights(np.asarray(scores_or_model.W_), c)
         data = c.data if not np.all(c.data == 1.0) else np.empty(0)
         return _core.recommend_linear(
             c.indptr, c.indices, data, scores_or_model.W_, scores_or_model.bias_, pool_indptr, pool_indices
@@ -168,6 +182,7 @@ def model_recommend_many(
                 f"models[{k}] has {W.shape} and {b.shape}"
             )
     c = sp.csr_matrix(contexts)
+    _check_weights(Ws[0], c, "models[0].W_")
     data = c.data if not np.all(c.data == 1.0) else np.empty(0)
     out = _core.recommend_linear_many(
         c.indptr.astype(np.int64, copy=False),
@@ -175,8 +190,8 @@ def model_recommend_many(
         data,
         np.concatenate(Ws, axis=0),
         np.stack(bs),
-        np.ascontiguousarray(pool_indptr, dtype=np.int64),
-        np.ascontiguousarray(pool_indices, dtype=np.int64),
+        _index_array(pool_indptr, "pool_indptr"),
+        _index_array(pool_indices, "pool_indices"),
         int(n_threads),
         bool(deduplicate),
     )

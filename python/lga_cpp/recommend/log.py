@@ -152,4 +152,5 @@ def read_log(
     batch = R6BBatch.concatenate(batches, reader.n_articles, reader.articles)
     log = log_from_batch(batch, reader.articles)
     log.n_malformed = int(reader.n_malformed)
+    log.malformed_lines = reader.malformed_reasons  # (file, line, reason) of the first ones
     return log

@@ -17,6 +17,7 @@ in file order): the pool of event t is ``pool_indices[pool_indptr[t]:pool_indptr
 from __future__ import annotations
 
 import glob as _glob
+import numbers
 import os
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -161,6 +162,16 @@ class R6BBatch:
         )
 
 
+def _check_size(value, name: str, minimum: int) -> int:
+    if not isinstance(value, numbers.Integral) or isinstance(value, bool):
+        raise ValueError(f"{name} must be an integer, got {value!r}")
+    if value < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {value}")
+    if value >= 2**63:
+        raise ValueError(f"{name} must be < 2**63, got {value}")
+    return int(value)
+
+
 class R6BReader:
     """Iterate over an R6B log batch by batch (never the whole file in memory).
 
@@ -195,12 +206,17 @@ class R6BReader:
         buffer_bytes: int = 1 << 22,
         max_line_bytes: int = 1 << 20,
     ) -> None:
-        if int(batch_size) < 1:
-            raise ValueError(f"batch_size must be >= 1, got {batch_size}")
+        # sizes the core takes as 64-bit unsigned: checked here (else a bare pybind11 TypeError)
+        batch_size = _check_size(batch_size, "batch_size", 1)
+        max_reported = _check_size(max_reported, "max_reported", 0)
+        buffer_bytes = _check_size(buffer_bytes, "buffer_bytes", 4096)
+        max_line_bytes = _check_size(max_line_bytes, "max_line_bytes", 64)
         self.paths = expand_paths(paths)
         self.batch_size = int(batch_size)
         self.skip_malformed = bool(skip_malformed)
         self._fixed = None if articles is None else [str(a) for a in articles]
+        if self._fixed is not None and not self._fixed:
+            raise ValueError("articles must name at least one article (a fixed vocabulary), or be None")
         self._core = _core.R6BReader(
             self.paths,
             batch_size=self.batch_size,
