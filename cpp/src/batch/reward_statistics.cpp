@@ -18,7 +18,26 @@ namespace lga {
 
 namespace {
 
-constexpr Index kMaxParameters = 40000;  // G would exceed 12.8 GB
+// The q×q Gram matrix G is the statistics' memory: a design whose G would exceed this is refused
+// before anything is allocated (4 GiB: q <= 23170, e.g. p' = 136 context features with 100 actions).
+constexpr double kMaxGramBytes = 4.0 * (1ull << 30);
+
+// q of a design (docs/design/lga_batch.md §4), in double so that absurd sizes cannot overflow.
+double parameter_count(RewardDesign design, double p, double m, bool one_hot) {
+  if (design == RewardDesign::Quadratic) return p * (p + 1) / 2 + p * m + (one_hot ? m : m * (m + 1) / 2);
+  return p * m;
+}
+
+std::string gib(double bytes) { return msg(std::round(bytes / static_cast<double>(1ull << 30) * 10) / 10, " GiB"); }
+
+// Throws std::invalid_argument saying how much memory G of the design would take.
+void require_gram_fits(RewardDesign design, double p, double m, bool one_hot) {
+  const double q = parameter_count(design, p, m, one_hot), bytes = q * q * sizeof(double);
+  require(bytes <= kMaxGramBytes, "the ", to_string(design), " design with n_context_features = ", p, " and ",
+          one_hot ? "n_actions" : "n_action_features", " = ", m, " has ", q,
+          " parameters: its Gram matrix G (q x q) would take ", gib(bytes), " of memory, more than the ",
+          gib(kMaxGramBytes), " allowed; use fewer features or actions");
+}
 
 int thread_count(int requested) {
 #ifdef _OPENMP
@@ -104,12 +123,8 @@ RewardStatistics::RewardStatistics(RewardDesign design, Index n_context_features
     : design_(design), p_(n_context_features), m_(n_action_features), one_hot_(one_hot_actions) {
   require(p_ >= 1, "n_context_features must be >= 1, got ", p_);
   require(m_ >= 1, one_hot_ ? "n_actions" : "n_action_features", " must be >= 1, got ", m_);
-  if (design_ == RewardDesign::Quadratic)
-    q_ = p_ * (p_ + 1) / 2 + p_ * m_ + (one_hot_ ? m_ : m_ * (m_ + 1) / 2);
-  else
-    q_ = p_ * m_;
-  require(q_ <= kMaxParameters, "the ", to_string(design_), " design with n_context_features = ", p_,
-          " and n_action_features = ", m_, " has ", q_, " parameters; at most ", kMaxParameters, " are supported");
+  require_gram_fits(design_, static_cast<double>(p_), static_cast<double>(m_), one_hot_);
+  q_ = static_cast<Index>(parameter_count(design_, static_cast<double>(p_), static_cast<double>(m_), one_hot_));
   // G (q×q, up to GBs) is zeroed by columns in parallel: the first touch of its pages (page faults
   // and clearing) is spread over the threads.
   G_.resize(q_, q_);
@@ -814,11 +829,15 @@ RewardStatistics RewardStatistics::from_bytes(const std::string& bytes) {
   const auto n = r.get<std::int64_t>("n_events");
   require(p >= 1 && p <= 1000000 && m >= 1 && m <= 1000000 && one_hot <= 1 && n >= 0, head,
           "corrupt buffer: dimensions p' = ", p, ", m' = ", m, ", one-hot = ", one_hot, ", N = ", n);
+  // The declared dimensions must match the buffer's length before anything of their size is allocated.
+  const double qd =
+      parameter_count(static_cast<RewardDesign>(design), static_cast<double>(p), static_cast<double>(m), one_hot == 1);
+  const double expected_d =
+      static_cast<double>(r.position()) + 16 + 8 * (qd + qd * (qd + 1) / 2 + p + p * (p + 1) / 2.0) + 8;
+  require(static_cast<double>(bytes.size()) == expected_d, head, "buffer truncated or corrupt: ", bytes.size(),
+          " bytes, but p' = ", p, ", m' = ", m, " declare ", expected_d, " bytes");
   RewardStatistics s(static_cast<RewardDesign>(design), p, m, one_hot == 1);
   const std::size_t q = static_cast<std::size_t>(s.q_);
-  const std::size_t expected = r.position() + 16 + 8 * (q + q * (q + 1) / 2 + p + p * (p + 1) / 2) + 8;
-  require(bytes.size() == expected, head, "buffer truncated or corrupt: ", bytes.size(), " bytes, expected ", expected,
-          " for p' = ", p, ", m' = ", m);
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
   require(stored == fnv1a64(bytes.data(), bytes.size() - 8), head, "checksum mismatch (corrupt buffer)");

@@ -1,5 +1,6 @@
 #include "lga/reaching/reaching_experiment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -37,6 +38,14 @@ void check_fraction(const ReachingParams&, double v, const char* name) {
 }
 void check_count(const ReachingParams&, Index v, const char* name) {
   require(v >= 1, "ReachingParams: ", name, " must be >= 1, got ", v);
+}
+// The replay ring buffer holds (c, a, r) per sample: refused above 4 GiB before it is allocated.
+void check_replay_buffer(const ReachingParams& p, Index v, const char* name) {
+  check_count(p, v, name);
+  const double row = 8.0 * static_cast<double>(4 + std::clamp<Index>(p.noise_dims, 0, 16) + 3 + 1);
+  const double gib = static_cast<double>(v) * row / static_cast<double>(1ull << 30);
+  require(gib <= 4.0, "ReachingParams: ", name, " = ", v, " would need a replay buffer of ", std::round(gib * 10) / 10,
+          " GiB (", row, " bytes per sample), more than the 4 GiB allowed");
 }
 void check_passes(const ReachingParams&, Index v, const char* name) {
   require(v >= 0, "ReachingParams: ", name, " must be >= 0, got ", v);

@@ -105,7 +105,7 @@ class ByteWriter;
   /* --- epochs and consolidation --- */                                                                               \
   X(Index, epoch_samples, 1000, count, 1, "samples per epoch")                                                         \
   X(bool, consolidation, true, flag, 1, "replay the buffer after every epoch")                                         \
-  X(Index, replay_size, 10000, count, 1, "samples of the replay ring buffer")                                          \
+  X(Index, replay_size, 10000, replay_buffer, 1, "samples of the replay ring buffer")                                  \
   X(Index, replay_passes, 10, passes, 1, "replay passes of the LGA update per consolidation")                          \
   X(Index, gb_replay_passes, 0, passes, 2,                                                                             \
     "replay passes of goal babbling per consolidation (0 = off, the paper's); independent of replay_passes")
