@@ -127,13 +127,23 @@ def run_trial(
     exp = None
     if resume and checkpoint_dir:
         ck, rejected = latest_checkpoint(checkpoint_dir)
+        for reason in rejected:  # said, not only recorded in the timings
+            print(f"lga reach: warning: rejected checkpoint {reason}", file=sys.stderr)
+        if ck is None and rejected:
+            raise ValueError(
+                f"no valid checkpoint in {checkpoint_dir} ({len(rejected)} rejected, see the warnings): "
+                "nothing to resume from; remove the directory to start again"
+            )
         if ck is not None:
+            if rejected:
+                print(f"lga reach: warning: seed {seed}: resuming from {ck.path} (epoch {ck.epoch})", file=sys.stderr)
             if with_added_fields(ck.meta.get("config") or {}) != config_key(config) or ck.meta.get("seed") != seed:
                 raise ValueError(
                     f"checkpoint {ck.path} belongs to another configuration or seed; "
                     "use another --out directory or drop --resume"
                 )
             exp = _core.ReachingExperiment.from_bytes(ck.state)
+            _check_checkpoint(ck, exp, params, seed)
             epochs = ck.meta["epochs"]
             snapshots = ck.meta.get("snapshots", {})
             resumed_from = ck.epoch
@@ -191,6 +201,55 @@ def run_trial(
             "s_per_epoch": wall / max(1, n_epochs - resumed_from),
         },
     }
+
+
+def _check_checkpoint(ck, exp, params, seed: int) -> None:
+    """A checkpoint's state must be the one its metadata describes: the parameters of the configuration,
+    the trial's seed, and one epoch record per epoch run (else ValueError naming the file)."""
+    for name in type(params).field_names:
+        want, got = getattr(params, name), getattr(exp.params, name)
+        if want != got:
+            raise ValueError(
+                f"checkpoint {ck.path}: its state has {name} = {got!r} but the configuration has {want!r}; "
+                "the checkpoint is not of this run"
+            )
+    if exp.seed != seed:
+        raise ValueError(f"checkpoint {ck.path}: its state has seed {exp.seed}, the trial has seed {seed}")
+    epochs = ck.meta.get("epochs")
+    n = ck.epoch
+    if not isinstance(epochs, list) or len(epochs) != n or exp.epochs != n or exp.samples != n * params.epoch_samples:
+        raise ValueError(
+            f"checkpoint {ck.path}: inconsistent: epoch {n}, {len(epochs) if isinstance(epochs, list) else 'no'} "
+            f"epoch records, a state after {exp.epochs} epochs ({exp.samples} samples)"
+        )
+    if [e.get("epoch") if isinstance(e, dict) else None for e in epochs] != list(range(1, n + 1)):
+        raise ValueError(f"checkpoint {ck.path}: inconsistent: the epoch records are not epochs 1..{n}")
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    """Initializer of a worker process: end it when the parent process dies (SIGKILL included), so
+    that no orphaned trial keeps running and writing checkpoints. Linux: PR_SET_PDEATHSIG; elsewhere a
+    watchdog thread that polls the parent's pid."""
+    import signal
+    import threading
+
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        if libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) != 0:
+            raise OSError(ctypes.get_errno(), "prctl failed")
+    except (OSError, AttributeError):
+
+        def watch():
+            while os.getppid() == parent_pid:
+                time.sleep(0.2)
+            os._exit(1)
+
+        threading.Thread(target=watch, daemon=True).start()
+    if os.getppid() != parent_pid:  # the parent died before the signal was armed
+        os._exit(1)
 
 
 def _trial_job(args):
@@ -253,7 +312,12 @@ def run_reaching(
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn")) as pool:
+        with ProcessPoolExecutor(
+            max_workers=min(workers, len(jobs)),
+            mp_context=mp.get_context("spawn"),
+            initializer=_die_with_parent,
+            initargs=(os.getpid(),),
+        ) as pool:
             trials_out = list(pool.map(_trial_job, jobs))
     else:
         trials_out = [_trial_job(j) for j in jobs]
