@@ -96,6 +96,14 @@ def test_declared_sizes_are_checked_before_allocation():
     assert int(out.stdout.split()[-1]) < 50_000  # KiB of peak growth (a G of this size: 2,000,000)
 
 
+def test_online_lga_dimensions_are_checked_before_the_maps_are_built():
+    blob = bytearray(BLOBS[OnlineLGA])
+    at = blob.index(b"OnlineLGA") + len("OnlineLGA") + 4 + 8  # tag, version, context_dim -> action_dim
+    blob[at : at + 8] = struct.pack("<q", 936_302_870_531)  # a flipped byte of a real fuzz input
+    with pytest.raises(ValueError, match=r"OnlineLGA.from_bytes: .*implausible dimensions \(6, 936302870531, 2\)"):
+        OnlineLGA.from_bytes(bytes(blob))
+
+
 def test_parameter_cap_is_stated_in_memory():
     with pytest.raises(ValueError, match=r"38001 parameters: its Gram matrix G \(q x q\) would take 10.8 GiB"):
         RewardStatistics("quadratic", 1, 19000)

@@ -273,6 +273,9 @@ void OnlineLGA::load(ByteReader& r) {
        {&p.radius_h, &p.radius_f, &p.radius_ec, &p.radius_ea, &p.eta_d, &p.eta_c, &p.epsilon, &p.init_sd, &p.cutoff})
     *v = r.get<double>("params");
   p.seed = r.get<std::uint64_t>("seed");
+  // The maps are built from these before their own (bounded) loads: a corrupt count must not allocate.
+  if (p.context_dim > 4096 || p.action_dim > 4096 || p.latent_dim > 4096)
+    r.fail("params", msg("implausible dimensions (", p.context_dim, ", ", p.action_dim, ", ", p.latent_dim, ")"));
   try {
     p.validate();
   } catch (const std::invalid_argument& e) {
