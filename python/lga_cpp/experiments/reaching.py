@@ -20,8 +20,10 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from ..reaching.checkpoint import list_checkpoints
 from ..reaching.config import ReachingConfig, config_key, make_params, with_added_fields
 from ..reaching.results import summarise_trial
+from .checks import check_count, check_output_dir, check_seed
 from .result import ExperimentResult, versions
 
 CLI_ORDER = 30
@@ -134,13 +136,23 @@ def run_trial(
     exp = None
     if resume and checkpoint_dir:
         ck, rejected = latest_checkpoint(checkpoint_dir)
+        for reason in rejected:  # said, not only recorded in the timings
+            print(f"lga reach: warning: rejected checkpoint {reason}", file=sys.stderr)
+        if ck is None and rejected:
+            raise ValueError(
+                f"no valid checkpoint in {checkpoint_dir} ({len(rejected)} rejected, see the warnings): "
+                "nothing to resume from; remove the directory to start again"
+            )
         if ck is not None:
+            if rejected:
+                print(f"lga reach: warning: seed {seed}: resuming from {ck.path} (epoch {ck.epoch})", file=sys.stderr)
             if with_added_fields(ck.meta.get("config") or {}) != config_key(config) or ck.meta.get("seed") != seed:
                 raise ValueError(
                     f"checkpoint {ck.path} belongs to another configuration or seed; "
                     "use another --out directory or drop --resume"
                 )
             exp = _core.ReachingExperiment.from_bytes(ck.state)
+            _check_checkpoint(ck, exp, params, seed)
             epochs = ck.meta["epochs"]
             snapshots = ck.meta.get("snapshots", {})
             resumed_from = ck.epoch
@@ -200,6 +212,55 @@ def run_trial(
     }
 
 
+def _check_checkpoint(ck, exp, params, seed: int) -> None:
+    """A checkpoint's state must be the one its metadata describes: the parameters of the configuration,
+    the trial's seed, and one epoch record per epoch run (else ValueError naming the file)."""
+    for name in type(params).field_names:
+        want, got = getattr(params, name), getattr(exp.params, name)
+        if want != got:
+            raise ValueError(
+                f"checkpoint {ck.path}: its state has {name} = {got!r} but the configuration has {want!r}; "
+                "the checkpoint is not of this run"
+            )
+    if exp.seed != seed:
+        raise ValueError(f"checkpoint {ck.path}: its state has seed {exp.seed}, the trial has seed {seed}")
+    epochs = ck.meta.get("epochs")
+    n = ck.epoch
+    if not isinstance(epochs, list) or len(epochs) != n or exp.epochs != n or exp.samples != n * params.epoch_samples:
+        raise ValueError(
+            f"checkpoint {ck.path}: inconsistent: epoch {n}, {len(epochs) if isinstance(epochs, list) else 'no'} "
+            f"epoch records, a state after {exp.epochs} epochs ({exp.samples} samples)"
+        )
+    if [e.get("epoch") if isinstance(e, dict) else None for e in epochs] != list(range(1, n + 1)):
+        raise ValueError(f"checkpoint {ck.path}: inconsistent: the epoch records are not epochs 1..{n}")
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    """Initializer of a worker process: end it when the parent process dies (SIGKILL included), so
+    that no orphaned trial keeps running and writing checkpoints. Linux: PR_SET_PDEATHSIG; elsewhere a
+    watchdog thread that polls the parent's pid."""
+    import signal
+    import threading
+
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        if libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) != 0:
+            raise OSError(ctypes.get_errno(), "prctl failed")
+    except (OSError, AttributeError):
+
+        def watch():
+            while os.getppid() == parent_pid:
+                time.sleep(0.2)
+            os._exit(1)
+
+        threading.Thread(target=watch, daemon=True).start()
+    if os.getppid() != parent_pid:  # the parent died before the signal was armed
+        os._exit(1)
+
+
 def _trial_job(args):
     # Top-level (picklable) entry of a worker process.
     # One BLAS thread: trials already run one per process, and the per-epoch fits are 1000 x 2, so
@@ -230,11 +291,20 @@ def run_reaching(
     if trials is not None:
         config.trials = trials
     config.validate()
-    if workers < 1:
-        raise ValueError(f"workers must be >= 1, got {workers}")
+    check_seed(seed, n_derived=config.trials)
+    check_count(workers, "workers")
+    check_count(checkpoint_every, "checkpoint_every", minimum=0)
     if checkpoint_every and out is None:
         raise ValueError("checkpoint_every needs an output directory (out)")
+    if out is not None:
+        check_output_dir(out, "out")
     seeds = [int(seed) + i for i in range(config.trials)]
+    if resume:
+        if out is None or not checkpoint_every:
+            raise ValueError("resume needs the output directory and checkpoint_every of the run it continues")
+        found = [s for s in seeds if list_checkpoints(Path(out) / "checkpoints" / f"seed-{s}")]
+        if not found:
+            raise ValueError(f"resume: no checkpoint under {Path(out) / 'checkpoints'}: nothing to resume")
     ck = {
         s: (str(Path(out) / "checkpoints" / f"seed-{s}") if out is not None and checkpoint_every else None)
         for s in seeds
@@ -251,7 +321,12 @@ def run_reaching(
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn")) as pool:
+        with ProcessPoolExecutor(
+            max_workers=min(workers, len(jobs)),
+            mp_context=mp.get_context("spawn"),
+            initializer=_die_with_parent,
+            initargs=(os.getpid(),),
+        ) as pool:
             trials_out = list(pool.map(_trial_job, jobs))
     else:
         trials_out = [_trial_job(j) for j in jobs]
@@ -283,9 +358,21 @@ def _parse_set(items: Sequence[str]) -> dict:
                 raise ValueError(f"--set {k}: expected a boolean, got {v!r}")
             out[k] = v.lower() in ("1", "true", "yes", "on")
         elif isinstance(default, int):
-            out[k] = int(float(v)) if float(v).is_integer() else int(v)
+            try:
+                x = float(v)
+                if not x.is_integer():
+                    raise ValueError
+                n = int(v) if v.strip().lstrip("+-").isdigit() else int(x)
+            except (ValueError, OverflowError):
+                raise ValueError(f"--set {k}: expected an integer, got {v!r}") from None
+            if abs(n) > 2**63 - 1:
+                raise ValueError(f"--set {k}: {v} is out of range (at most {2**63 - 1})")
+            out[k] = n
         else:
-            out[k] = float(v)
+            try:
+                out[k] = float(v)
+            except ValueError:
+                raise ValueError(f"--set {k}: expected a number, got {v!r}") from None
     return out
 
 
@@ -330,10 +417,18 @@ def add_parser(sub) -> None:
 
 
 def _main(args: argparse.Namespace) -> int:
-    overrides = _parse_set(args.set)
+    # --set may name any field, samples and trials included (they override --samples / --trials)
+    fields_ = {"samples": args.samples, "trials": args.trials, **_parse_set(args.set)}
     if args.no_consolidation:
-        overrides["consolidation"] = False
-    config = ReachingConfig(samples=args.samples, trials=args.trials, **overrides)
+        fields_["consolidation"] = False
+    config = ReachingConfig(**fields_)
+    config.validate()
+    check_output_dir(args.out, "--out")
+    check_seed(args.seed, "--seed", n_derived=config.trials)
+    check_count(args.workers, "--workers")
+    check_count(args.checkpoint_every, "--checkpoint-every", minimum=0)
+    if args.resume and not args.checkpoint_every:
+        raise ValueError("--resume needs --checkpoint-every K (the interval of the run it continues)")
     result = run_reaching(
         config,
         args.seed,

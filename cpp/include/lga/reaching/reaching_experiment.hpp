@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "lga/exclusive_use.hpp"
 #include "lga/online/goal_babbling.hpp"
 #include "lga/online/online_lga.hpp"
 #include "lga/random_stream.hpp"
@@ -104,7 +105,7 @@ class ByteWriter;
   /* --- epochs and consolidation --- */                                                                               \
   X(Index, epoch_samples, 1000, count, 1, "samples per epoch")                                                         \
   X(bool, consolidation, true, flag, 1, "replay the buffer after every epoch")                                         \
-  X(Index, replay_size, 10000, count, 1, "samples of the replay ring buffer")                                          \
+  X(Index, replay_size, 10000, replay_buffer, 1, "samples of the replay ring buffer")                                  \
   X(Index, replay_passes, 10, passes, 1, "replay passes of the LGA update per consolidation")                          \
   X(Index, gb_replay_passes, 0, passes, 2,                                                                             \
     "replay passes of goal babbling per consolidation (0 = off, the paper's); independent of replay_passes")
@@ -179,7 +180,11 @@ class ReachingExperiment {
   static ReachingExperiment from_bytes(const std::string& data);
   bool operator==(const ReachingExperiment& o) const;
 
+  // Busy flag of the one-caller-at-a-time contract of the bindings (lga/exclusive_use.hpp).
+  const ExclusiveUse& exclusive_use() const noexcept { return in_use_; }
+
  private:
+  ExclusiveUse in_use_;
   void write(ByteWriter& w) const;
   void read(ByteReader& r);
   void consolidate(EpochRecord& rec);
