@@ -2,21 +2,30 @@
 // solve on (G, b) and the numerical rank that LatentGoalAnalysis checks on Kca.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common.hpp"
 #include "lga/batch/reward_solver.hpp"
+#include "lga/batch/reward_statistics.hpp"
 
 namespace lga_py {
 
 void bind_reward_solver(py::module_& m) {
   m.def(
       "solve_min_norm",
-      [](const DoubleArray& G, const DoubleArray& b, double ridge) {
+      [](const DoubleArray& G, const DoubleArray& b, double ridge, std::optional<DoubleArray> penalty, double rtol) {
         const auto Gm = as_matrix(G, "G");
         const auto bv = as_vector(b, "b");
         lga::require(Gm.rows() == Gm.cols(), "G must be square, got ", Gm.rows(), "x", Gm.cols());
         lga::require(bv.size() == Gm.rows(), "b must have one entry per row of G (", Gm.rows(), "), got ", bv.size());
         lga::require(std::isfinite(ridge) && ridge >= 0.0, "ridge must be a finite number >= 0, got ", ridge);
+        lga::Vector w;
+        if (penalty) {
+          const auto wv = as_vector(*penalty, "penalty");
+          lga::require(wv.size() == Gm.rows(), "penalty must have one entry per row of G (", Gm.rows(), "), got ",
+                       wv.size());
+          w = wv;
+        }
         lga::Vector theta;
         {
           py::gil_scoped_release release;  // G and b stay alive: the caller holds the arrays
@@ -27,17 +36,32 @@ void bind_reward_solver(py::module_& m) {
           lga::require(asym <= 1e-10 * scale, "G must be symmetric: max |G - G^T| = ", asym,
                        " exceeds 1e-10 * max |G| = ", 1e-10 * scale);
           const lga::Matrix Gc = Gm;
-          theta = lga::solve_min_norm(Gc, lga::Vector(bv), ridge).theta;
+          theta = lga::solve_min_norm(Gc, lga::Vector(bv), ridge, {}, w, rtol).theta;
         }
         DoubleArray out(theta.size());
         std::copy(theta.data(), theta.data() + theta.size(), out.mutable_data());
         return out;
       },
-      py::arg("G"), py::arg("b"), py::arg("ridge") = 0.0,
-      "θ minimising ½θᵀGθ − bᵀθ + (ridge/2)‖θ‖² for symmetric PSD G (e.g. G = ZᵀZ, b = Zᵀr): with ridge\n"
-      "below 1e-8·λmax(G) the minimum-norm least-squares solution (docs/design/lga_batch.md §4), the solve of\n"
-      "solver='exact'. Parameters with G_tt = 0 are 0. ValueError for bad shapes or non-finite input,\n"
-      "RuntimeError if the factorisation breaks down.");
+      py::arg("G"), py::arg("b"), py::arg("ridge") = 0.0, py::arg("penalty") = py::none(),
+      py::arg("rtol") = lga::kRankRtol,
+      "The minimum-norm θ minimising ½θᵀGθ − bᵀθ + (ridge/2)Σ_t w_t θ_t² for symmetric PSD G (e.g. G = ZᵀZ,\n"
+      "b = Zᵀr; w = penalty, default all 1): the minimum-norm least-squares solution of H = G + ridge·diag(w)\n"
+      "with a relative rank cut-off (docs/design/lga_batch.md §4), the solve of solver='exact'. A pivoted\n"
+      "Cholesky keeps a parameter in the basis while its Schur diagonal exceeds rtol·max_t H_tt; the\n"
+      "directions below are null (0), the others are solved exactly. Parameters with G_tt = 0 are 0.\n"
+      "ValueError for bad shapes or non-finite input, RuntimeError if the factorisation breaks down.");
+  m.def(
+      "ridge_penalty",
+      [](const lga::RewardStatistics& stats, lga::Index constant_feature) {
+        const lga::Vector w = lga::ridge_penalty(stats, constant_feature);
+        DoubleArray out(w.size());
+        std::copy(w.data(), w.data() + w.size(), out.mutable_data());
+        return out;
+      },
+      py::arg("statistics"), py::arg("constant_feature") = -1,
+      "The ridge weights w (one per parameter, in the layout of the statistics) of solver='exact' and\n"
+      "'paper': 0 for the per-article terms (Kaa[a,a], Kca[c0,a]; bilinear B[c0,a]) and the constant\n"
+      "feature's terms (Kcc[c0,i]), 1 otherwise (docs/design/lga_batch.md §4). constant_feature -1: none.");
   m.def(
       "numerical_rank",
       [](const DoubleArray& A, double rtol) {

@@ -342,12 +342,14 @@ def test_estimator_contract(rng):
     again = pickle.loads(pickle.dumps(reg))
     np.testing.assert_array_equal(again.predict(X, A), reg.predict(X, A))
     assert again.statistics_.n_events == 200
-    # ridge > 0 is the ridge solution: (G + ridge·N·I)θ = b
+    # ridge > 0 is the minimum-norm ridge solution of (G + ridge·N·diag(w))θ = b, w sparing the
+    # per-article and the constant feature's terms (docs/design/lga_batch.md §4)
     s = reg.statistics_
     G, b = np.asarray(s.gram), np.asarray(s.moment)
-    theta = np.linalg.solve(G + 0.1 * 200 * np.eye(len(b)), b)
-    mn = QuadraticRewardRegressor(ridge=0.1).fit(X, A, r)
-    np.testing.assert_allclose(K_to_theta(mn.K_, 6, 4), theta, rtol=1e-9, atol=1e-12)
+    w = _core.ridge_penalty(s, s.constant_feature)
+    theta = np.linalg.lstsq(G + 0.1 * 200 * np.diag(w), b, rcond=None)[0]
+    mn = QuadraticRewardRegressor(ridge=0.1, gauge="minimum-norm").fit(X, A, r)
+    np.testing.assert_allclose(K_to_theta(mn.K_, 6, 4), theta, rtol=0, atol=1e-9 * np.abs(theta).max())
 
 
 # ---- errors ------------------------------------------------------------------------------------------
@@ -503,14 +505,18 @@ def test_dense_min_norm_solve_equals_the_statistics_solve(rng):
     G, b = np.asarray(s.gram), np.asarray(s.moment)
     theta = _core.solve_min_norm(G, b)  # dense: no block elimination of the actions
     ref = K_to_theta(reg.K_, 6, 4)
-    # (G + λI with λ = 1e-8·λmax has condition ~1e8: the two factorisations agree to ~1e-8)
-    np.testing.assert_allclose(theta, ref, rtol=0, atol=1e-7 * np.abs(ref).max())
+    # (the dense solve pivots without the block elimination of the actions: the same solution)
+    np.testing.assert_allclose(theta, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
     lstsq = np.linalg.lstsq(design(X, A, 4), r, rcond=None)[0]
-    np.testing.assert_allclose(theta, lstsq, rtol=0, atol=1e-7 * np.abs(lstsq).max())
-    # a ridge in units of G (the statistics path passes ridge·N)
-    ridge = QuadraticRewardRegressor(ridge=0.1).fit(X, A, r)
+    np.testing.assert_allclose(theta, lstsq, rtol=0, atol=1e-9 * np.abs(lstsq).max())
+    # a ridge in units of G (the statistics path passes ridge·N and the penalty weights)
+    ridge = QuadraticRewardRegressor(ridge=0.1, gauge="minimum-norm").fit(X, A, r)
+    w = _core.ridge_penalty(s, s.constant_feature)
     np.testing.assert_allclose(
-        _core.solve_min_norm(G, b, 0.1 * len(r)), K_to_theta(ridge.K_, 6, 4), rtol=1e-9, atol=1e-12
+        _core.solve_min_norm(G, b, 0.1 * len(r), w),
+        K_to_theta(ridge.K_, 6, 4),
+        rtol=0,
+        atol=1e-9 * np.abs(ridge.K_).max(),
     )
     # parameters invisible to the data (G_tt = 0) are 0
     G0, b0 = np.zeros((3, 3)), np.zeros(3)

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_matches', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -1449,6 +1449,12 @@ class SceneRenderer:
     @property
     def size(self) -> int:
         ...
+def ridge_penalty(statistics: RewardStatistics, constant_feature: typing.SupportsInt | typing.SupportsIndex = -1) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The ridge weights w (one per parameter, in the layout of the statistics) of solver='exact' and
+    'paper': 0 for the per-article terms (Kaa[a,a], Kca[c0,a]; bilinear B[c0,a]) and the constant
+    feature's terms (Kcc[c0,i]), 1 otherwise (docs/design/lga_batch.md §4). constant_feature -1: none.
+    """
 def numerical_rank(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> int:
     """
     number of singular values of A above rtol·σ₁ (0 for a zero or empty A): the rank check of
@@ -1499,12 +1505,14 @@ def solve_goal_space_paper(problem: GoalSpaceProblem, step: typing.SupportsFloat
     """
     The paper's solver: v = s = I, fixed step on (v, s), polar re-orthonormalisation of v; divergence is reported in the dict (diverged, message), never as NaNs
     """
-def solve_min_norm(G: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+def solve_min_norm(G: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, penalty: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> numpy.typing.NDArray[numpy.float64]:
     """
-    θ minimising ½θᵀGθ − bᵀθ + (ridge/2)‖θ‖² for symmetric PSD G (e.g. G = ZᵀZ, b = Zᵀr): with ridge
-    below 1e-8·λmax(G) the minimum-norm least-squares solution (docs/design/lga_batch.md §4), the solve of
-    solver='exact'. Parameters with G_tt = 0 are 0. ValueError for bad shapes or non-finite input,
-    RuntimeError if the factorisation breaks down.
+    The minimum-norm θ minimising ½θᵀGθ − bᵀθ + (ridge/2)Σ_t w_t θ_t² for symmetric PSD G (e.g. G = ZᵀZ,
+    b = Zᵀr; w = penalty, default all 1): the minimum-norm least-squares solution of H = G + ridge·diag(w)
+    with a relative rank cut-off (docs/design/lga_batch.md §4), the solve of solver='exact'. A pivoted
+    Cholesky keeps a parameter in the basis while its Schur diagonal exceeds rtol·max_t H_tt; the
+    directions below are null (0), the others are solved exactly. Parameters with G_tt = 0 are 0.
+    ValueError for bad shapes or non-finite input, RuntimeError if the factorisation breaks down.
     """
 HAND_RADIUS: float = 0.10416666666666667
 OBJECT_RADIUS: float = 0.1

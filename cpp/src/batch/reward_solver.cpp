@@ -40,108 +40,212 @@ double estimate_lambda_max(const Matrix& G, int iterations) {
 
 namespace {
 
-// Factorisation of G + λI restricted to the active parameters: independent blocks (eliminated first)
-// and the rest (Schur complement S, factorised densely).
-struct BlockFactor {
-  std::vector<std::vector<Index>> blocks;
-  std::vector<Index> rest;
-  std::vector<Index> block_row;       // first row of block a in W
-  std::vector<Eigen::LLT<Matrix>> L;  // D_a + λI = L_a L_aᵀ
-  Matrix W;                           // rows of block a: L_a⁻¹ C_a, C_a = G[I_a, R]
-  Eigen::LLT<Matrix> S;               // G[R,R] + λI − WᵀW
+// Swaps parameters j < p of a symmetric matrix kept in its lower triangle (rows and columns), as in
+// LAPACK's pivoted Cholesky: the rows of the factor already computed move with them.
+void swap_lower(Matrix& A, Index j, Index p) {
+  const Index n = A.rows();
+  std::swap(A(j, j), A(p, p));
+  A.row(j).head(j).swap(A.row(p).head(j));
+  if (p + 1 < n) A.col(j).tail(n - p - 1).swap(A.col(p).tail(n - p - 1));
+  for (Index i = j + 1; i < p; ++i) std::swap(A(i, j), A(p, i));
+}
 
-  bool factorise(const Matrix& G, double lam) {
-    const Index nb = static_cast<Index>(blocks.size()), nr = static_cast<Index>(rest.size());
-    block_row.assign(nb + 1, 0);
-    for (Index a = 0; a < nb; ++a) block_row[a + 1] = block_row[a] + static_cast<Index>(blocks[a].size());
-    W.resize(block_row[nb], nr);
+// Pivoted Cholesky (diagonal pivoting) of the symmetric PSD A, read from and overwritten in its lower
+// triangle: A[piv, piv] = L Lᵀ on the first r pivots, stopping when the largest remaining Schur
+// diagonal is ≤ cut. Returns r; piv receives the permutation, the first r entries being the basis. The
+// factor L (r×r, lower) is A.topLeftCorner(r, r). Blocked: left-looking within a panel of nb columns,
+// then one parallel rank-nb update of the trailing matrix.
+Index pivoted_cholesky(Matrix& A, std::vector<Index>& piv, double cut) {
+  const Index n = A.rows();
+  piv.resize(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i) piv[static_cast<std::size_t>(i)] = i;
+  Vector d = A.diagonal();  // the Schur diagonal of the not-yet-chosen parameters
+  const Index nb = 64;
+  for (Index j0 = 0; j0 < n; j0 += nb) {
+    const Index jb = std::min(nb, n - j0);
+    for (Index j = j0; j < j0 + jb; ++j) {
+      Index p = j;
+      d.tail(n - j).maxCoeff(&p);
+      p += j;
+      if (!(d[p] > cut)) {
+        return j;  // every remaining direction is numerically null
+      }
+      if (p != j) {
+        swap_lower(A, j, p);
+        std::swap(d[j], d[p]);
+        std::swap(piv[static_cast<std::size_t>(j)], piv[static_cast<std::size_t>(p)]);
+      }
+      if (j > j0)  // the panel's earlier columns (earlier panels are already in the trailing matrix)
+        A.col(j).tail(n - j).noalias() -= A.block(j, j0, n - j, j - j0) * A.row(j).segment(j0, j - j0).transpose();
+      const double ljj = std::sqrt(d[j]);
+      A(j, j) = ljj;
+      if (j + 1 < n) {
+        A.col(j).tail(n - j - 1) /= ljj;
+        d.tail(n - j - 1) -= A.col(j).tail(n - j - 1).cwiseAbs2();
+      }
+    }
+    const Index t0 = j0 + jb, t = n - t0;
+    if (t == 0) break;
+    // lower triangle of the trailing matrix −= Lp Lpᵀ, in column panels (one GEMM each)
+    const auto Lp = A.block(t0, j0, t, jb);
+    const Index panel = 192, np = (t + panel - 1) / panel;
+#pragma omp parallel for schedule(dynamic) if (t > 256)
+    for (Index k = 0; k < np; ++k) {
+      const Index c0 = k * panel, w = std::min(panel, t - c0);
+      A.block(t0 + c0, t0 + c0, t - c0, w).noalias() -= Lp.middleRows(c0, t - c0) * Lp.middleRows(c0, w).transpose();
+    }
+  }
+  return n;
+}
+
+// Factorisation of H = G + diag(shift) on a basis of the active parameters: independent blocks
+// (eliminated first) and the rest (Schur complement S). Within each block, then within the Schur
+// complement, a pivoted Cholesky picks the basis; a parameter whose Schur diagonal is ≤ cut is not
+// in it (its direction is numerically null). H[J, J] (J: the basis) is then positive definite.
+struct BlockFactor {
+  std::vector<std::vector<Index>> blocks;  // in: the active parameters of each block; out: the basis, pivot order
+  std::vector<Index> rest;                 // likewise for the rest
+  std::vector<Index> dropped;              // active parameters outside the basis
+  std::vector<Index> block_row;            // first row of block a in W
+  std::vector<Matrix> L;                   // H[J_a, J_a] = L_a L_aᵀ (lower triangles)
+  Matrix W;                                // rows of block a: L_a⁻¹ C_a, C_a = H[J_a, R]
+  Matrix S;                                // lower triangle: H[R,R] − WᵀW = L_S L_Sᵀ
+
+  void factorise(const Matrix& G, const Vector& shift, double cut) {
+    const Index nb = static_cast<Index>(blocks.size());
     L.clear();
-    L.resize(nb);  // default-constructed in place (copying an unfactorised LLT reads its unset info)
-    bool ok = true;
-#pragma omp parallel for schedule(dynamic) reduction(&& : ok)
+    L.resize(nb);
+    std::vector<std::vector<Index>> lost(nb);
+#pragma omp parallel for schedule(dynamic)
     for (Index a = 0; a < nb; ++a) {
-      const auto& I = blocks[a];
+      auto& I = blocks[a];
       const Index na = static_cast<Index>(I.size());
       if (na == 0) continue;  // an action never seen: its parameters are all invisible
       Matrix D(na, na);
       for (Index c = 0; c < na; ++c)
-        for (Index r = 0; r < na; ++r) D(r, c) = G(I[r], I[c]);
-      D.diagonal().array() += lam;
-      L[a].compute(D);
-      if (L[a].info() != Eigen::Success) {
-        ok = false;
-        continue;
+        for (Index r = c; r < na; ++r) D(r, c) = G(I[r], I[c]) + (r == c ? shift[I[r]] : 0.0);
+      std::vector<Index> piv;
+      const Index rank = pivoted_cholesky(D, piv, cut);
+      std::vector<Index> J(static_cast<std::size_t>(rank));
+      for (Index k = 0; k < na; ++k) {
+        const Index t = I[piv[static_cast<std::size_t>(k)]];
+        if (k < rank)
+          J[static_cast<std::size_t>(k)] = t;
+        else
+          lost[a].push_back(t);
       }
+      L[a] = D.topLeftCorner(rank, rank).triangularView<Eigen::Lower>();
+      I = std::move(J);
+    }
+    for (const auto& l : lost) dropped.insert(dropped.end(), l.begin(), l.end());
+    block_row.assign(nb + 1, 0);
+    for (Index a = 0; a < nb; ++a) block_row[a + 1] = block_row[a] + static_cast<Index>(blocks[a].size());
+    const Index nr = static_cast<Index>(rest.size());
+    W.resize(block_row[nb], nr);
+#pragma omp parallel for schedule(dynamic)
+    for (Index a = 0; a < nb; ++a) {
+      const auto& I = blocks[a];
+      const Index na = static_cast<Index>(I.size());
       if (nr == 0 || na == 0) continue;  // (bilinear one-hot: G is fully block-diagonal)
       Matrix C(na, nr);
       for (Index c = 0; c < nr; ++c)
         for (Index r = 0; r < na; ++r) C(r, c) = G(I[r], rest[c]);
-      L[a].matrixL().solveInPlace(C);
+      L[a].triangularView<Eigen::Lower>().solveInPlace(C);
       W.middleRows(block_row[a], na) = C;
     }
-    if (!ok) return false;
-    if (nr == 0) return true;
-    Matrix Sm(nr, nr);
+    if (nr == 0) return;
+    S.resize(nr, nr);
 #pragma omp parallel for schedule(static)
     for (Index c = 0; c < nr; ++c)
-      for (Index r = c; r < nr; ++r) Sm(r, c) = G(rest[r], rest[c]);
-    Sm.diagonal().array() += lam;
+      for (Index r = c; r < nr; ++r) S(r, c) = G(rest[r], rest[c]);
+    for (Index r = 0; r < nr; ++r) S(r, r) += shift[rest[r]];
     if (W.rows() > 0) {
       // Lower triangle of S −= WᵀW in column panels (parallel over panels, one GEMM each).
       const Index panel = 192, np = (nr + panel - 1) / panel;
 #pragma omp parallel for schedule(dynamic)
       for (Index k = 0; k < np; ++k) {
         const Index j0 = k * panel, w = std::min(panel, nr - j0);
-        Sm.block(j0, j0, nr - j0, w).noalias() -= W.middleCols(j0, nr - j0).transpose() * W.middleCols(j0, w);
+        S.block(j0, j0, nr - j0, w).noalias() -= W.middleCols(j0, nr - j0).transpose() * W.middleCols(j0, w);
       }
     }
-    S.compute(Sm);  // reads the lower triangle
-    return S.info() == Eigen::Success;
+    std::vector<Index> piv;
+    const Index rank = pivoted_cholesky(S, piv, cut);
+    std::vector<Index> R(static_cast<std::size_t>(rank));
+    Matrix Wr(W.rows(), rank);
+    for (Index k = 0; k < nr; ++k) {
+      const Index t = rest[piv[static_cast<std::size_t>(k)]];
+      if (k < rank) {
+        R[static_cast<std::size_t>(k)] = t;
+        Wr.col(k) = W.col(piv[static_cast<std::size_t>(k)]);
+      } else {
+        dropped.push_back(t);
+      }
+    }
+    rest = std::move(R);
+    W = std::move(Wr);
+    S.conservativeResize(rank, rank);
   }
 
-  // Solves (G + λI) x = rhs on the active parameters (x is 0 elsewhere).
-  Vector solve(const Vector& rhs, Index q) const {
-    const Index nb = static_cast<Index>(blocks.size()), nr = static_cast<Index>(rest.size());
-    Vector y(W.rows());
-    for (Index a = 0; a < nb; ++a) {
-      const auto& I = blocks[a];
-      if (I.empty()) continue;
-      Vector v(static_cast<Index>(I.size()));
-      for (Index r = 0; r < v.size(); ++r) v[r] = rhs[I[r]];
-      L[a].matrixL().solveInPlace(v);
-      y.segment(block_row[a], v.size()) = v;
-    }
-    Vector xr(nr);
-    if (nr > 0) {
-      Vector rr(nr);
-      for (Index r = 0; r < nr; ++r) rr[r] = rhs[rest[r]];
-      if (W.rows() > 0) rr.noalias() -= W.transpose() * y;
-      xr = S.solve(rr);
-    }
-    Vector x = Vector::Zero(q);
-    for (Index r = 0; r < nr; ++r) x[rest[r]] = xr[r];
+  Index rank() const { return static_cast<Index>(rest.size()) + W.rows(); }
+
+  // Solves H[J, J] X[J] = RHS[J] column by column (X is 0 outside the basis J).
+  Matrix solve(const Matrix& rhs) const {
+    const Index nb = static_cast<Index>(blocks.size()), nr = static_cast<Index>(rest.size()), k = rhs.cols();
+    Matrix Y(W.rows(), k);
     for (Index a = 0; a < nb; ++a) {
       const auto& I = blocks[a];
       const Index na = static_cast<Index>(I.size());
       if (na == 0) continue;
-      Vector v = y.segment(block_row[a], na);
-      if (nr > 0) v.noalias() -= W.middleRows(block_row[a], na) * xr;
-      L[a].matrixU().solveInPlace(v);
-      for (Index r = 0; r < na; ++r) x[I[r]] = v[r];
+      Matrix v(na, k);
+      for (Index r = 0; r < na; ++r) v.row(r) = rhs.row(I[r]);
+      L[a].triangularView<Eigen::Lower>().solveInPlace(v);
+      Y.middleRows(block_row[a], na) = v;
     }
-    return x;
+    Matrix xr(nr, k);
+    if (nr > 0) {
+      for (Index r = 0; r < nr; ++r) xr.row(r) = rhs.row(rest[r]);
+      if (W.rows() > 0) xr.noalias() -= W.transpose() * Y;
+      S.triangularView<Eigen::Lower>().solveInPlace(xr);
+      S.triangularView<Eigen::Lower>().transpose().solveInPlace(xr);
+    }
+    Matrix X = Matrix::Zero(rhs.rows(), k);
+    for (Index r = 0; r < nr; ++r) X.row(rest[r]) = xr.row(r);
+    for (Index a = 0; a < nb; ++a) {
+      const auto& I = blocks[a];
+      const Index na = static_cast<Index>(I.size());
+      if (na == 0) continue;
+      Matrix v = Y.middleRows(block_row[a], na);
+      if (nr > 0) v.noalias() -= W.middleRows(block_row[a], na) * xr;
+      L[a].triangularView<Eigen::Lower>().transpose().solveInPlace(v);
+      for (Index r = 0; r < na; ++r) X.row(I[r]) = v.row(r);
+    }
+    return X;
   }
 };
+
+// (H x)_t = (G x)_t + shift_t x_t.
+Vector shifted_matvec(const Matrix& G, const Vector& shift, const Vector& x) {
+  Vector y = symmetric_matvec(G, x);
+  y.array() += shift.array() * x.array();
+  return y;
+}
 
 }  // namespace
 
 MinNormSolution solve_min_norm(const Matrix& G, const Vector& b, double ridge,
-                               const std::vector<std::vector<Index>>& blocks) {
+                               const std::vector<std::vector<Index>>& blocks, const Vector& penalty, double rtol) {
   require(G.rows() == G.cols(), "G must be square, got ", G.rows(), "x", G.cols());
   require(b.size() == G.rows(), "b must have one entry per row of G (", G.rows(), "), got ", b.size());
   require(std::isfinite(ridge) && ridge >= 0.0, "ridge must be a finite number >= 0, got ", ridge);
+  require(std::isfinite(rtol) && rtol > 0.0 && rtol < 1.0, "rtol must be a number in (0, 1), got ", rtol);
   const Index q = G.rows();
-  auto active = [&](Index t) { return G(t, t) > 0.0; };
+  require(penalty.size() == 0 || penalty.size() == q, "penalty must be empty or have one entry per row of G (", q,
+          "), got ", penalty.size());
+  if (penalty.size() > 0)
+    require(penalty.allFinite() && penalty.minCoeff() >= 0.0, "penalty must hold finite weights >= 0");
+  // H = G + ridge·diag(w): the ridge of (1/2)θᵀGθ − bᵀθ + (ridge/2)Σ_t w_t θ_t² (w = 1 if not given)
+  Vector shift = penalty.size() > 0 ? Vector(ridge * penalty) : Vector::Constant(q, ridge);
+  auto active = [&](Index t) { return G(t, t) > 0.0; };  // a parameter no event ever moves stays 0
 
   BlockFactor f;
   std::vector<char> in_block(static_cast<std::size_t>(q), 0);
@@ -156,42 +260,76 @@ MinNormSolution solve_min_norm(const Matrix& G, const Vector& b, double ridge,
   for (Index t = 0; t < q; ++t)
     if (!in_block[static_cast<std::size_t>(t)] && active(t)) f.rest.push_back(t);
   MinNormSolution out;
+  out.lambda = ridge;
   out.n_active = static_cast<Index>(f.rest.size());
   for (const auto& B : f.blocks) out.n_active += static_cast<Index>(B.size());
-  if (out.n_active == 0) {
-    out.theta = Vector::Zero(q);
-    return out;
+  out.theta = Vector::Zero(q);
+  if (out.n_active == 0) return out;
+  double scale = 0.0;
+  for (Index t = 0; t < q; ++t)
+    if (active(t)) scale = std::max(scale, G(t, t) + shift[t]);
+  const double cut = rtol * scale;  // the relative rank cut-off (docs/design/lga_batch.md §4)
+  f.factorise(G, shift, cut);
+  out.rank = f.rank();
+  // The basic solution: H[J,J] θ_J = b_J, θ = 0 elsewhere; one step of iterative refinement.
+  Vector bj = Vector::Zero(q);
+  for (const auto& B : f.blocks)
+    for (Index t : B) bj[t] = b[t];
+  for (Index t : f.rest) bj[t] = b[t];
+  Vector theta = f.solve(bj);
+  {
+    const Vector res = bj - shifted_matvec(G, shift, theta);
+    Vector rj = Vector::Zero(q);
+    for (const auto& B : f.blocks)
+      for (Index t : B) rj[t] = res[t];
+    for (Index t : f.rest) rj[t] = res[t];
+    theta += f.solve(rj);
   }
-  const double floor = 1e-8 * estimate_lambda_max(G, 8);
-  double lam = std::max(ridge, floor);
-  const bool min_norm = ridge < floor;
-  bool ok = false;
-  for (int attempt = 0; attempt < 4 && !ok; ++attempt) {
-    ok = f.factorise(G, lam);
-    if (!ok) lam *= 100.0;
-  }
-  if (!ok)
-    throw std::runtime_error(msg("solver='exact': the Cholesky factorisation of G + λN·I failed even with λN = ", lam,
-                                 " (statistics not positive semi-definite: corrupt or non-finite?)"));
-  out.lambda = lam;
-  out.theta = f.solve(b, q);
-  if (min_norm) {
-    // Iterated Tikhonov: θ += (G + λI)⁻¹(b − Gθ) converges to the minimum-norm solution; the error along
-    // an eigenvalue μ of G shrinks by λ/(λ+μ) per step.
-    for (int k = 0; k < 2; ++k) {
-      Vector res = b - symmetric_matvec(G, out.theta);
+  // The minimum-norm solution: project the basic one onto the orthogonal complement of the numerical
+  // null space, spanned by n_f = e_f − H[J,J]⁻¹H[J,f] for every active parameter f outside the basis.
+  const Index k = static_cast<Index>(f.dropped.size());
+  if (k > 0) {
+    Matrix Hf = Matrix::Zero(q, k);
+    std::vector<char> basis(static_cast<std::size_t>(q), 0);
+    for (const auto& B : f.blocks)
+      for (Index t : B) basis[static_cast<std::size_t>(t)] = 1;
+    for (Index t : f.rest) basis[static_cast<std::size_t>(t)] = 1;
+#pragma omp parallel for schedule(static)
+    for (Index j = 0; j < k; ++j)
       for (Index t = 0; t < q; ++t)
-        if (!active(t)) res[t] = 0.0;
-      out.theta += f.solve(res, q);
-      ++out.refinements;
-    }
+        if (basis[static_cast<std::size_t>(t)]) Hf(t, j) = G(t, f.dropped[static_cast<std::size_t>(j)]);
+    Matrix N = -f.solve(Hf);
+    for (Index j = 0; j < k; ++j) N(f.dropped[static_cast<std::size_t>(j)], j) = 1.0;
+    Matrix NtN = Matrix::Zero(k, k);
+    NtN.selfadjointView<Eigen::Lower>().rankUpdate(N.transpose());
+    Eigen::LLT<Matrix> llt(NtN.selfadjointView<Eigen::Lower>());  // NᵀN ⪰ I: well conditioned
+    if (llt.info() != Eigen::Success)
+      throw std::runtime_error("solver='exact': the null-space projection failed (numerical breakdown)");
+    theta -= N * llt.solve(N.transpose() * theta);
   }
+  out.theta = std::move(theta);
   if (!out.theta.allFinite())
     throw std::runtime_error("solver='exact': the solution is not finite (numerical breakdown)");
   return out;
 }
 
-MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge) {
+Vector ridge_penalty(const RewardStatistics& stats, Index constant_feature) {
+  const Index p = stats.n_context_features(), m = stats.n_action_features();
+  Vector w = Vector::Ones(stats.n_parameters());
+  const bool quadratic = stats.design() == RewardDesign::Quadratic;
+  if (quadratic && stats.one_hot_actions())
+    for (Index a = 0; a < m; ++a) w[stats.aa_index(a, a)] = 0.0;  // the per-article terms Kaa[a,a]
+  if (constant_feature >= 0) {
+    require(constant_feature < p, "constant_feature must be < n_context_features (", p, "), got ", constant_feature);
+    for (Index a = 0; a < m; ++a) w[stats.ca_index(constant_feature, a)] = 0.0;  // Kca[c0,a] / B[c0,a]
+    if (quadratic)
+      for (Index i = 0; i < p; ++i)  // Kcc[c0,i]: the context-only linear terms and the constant
+        w[stats.cc_index(std::min(i, constant_feature), std::max(i, constant_feature))] = 0.0;
+  }
+  return w;
+}
+
+MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge, Index constant_feature, double rtol) {
   require(std::isfinite(ridge) && ridge >= 0.0, "ridge must be a finite number >= 0, got ", ridge);
   require(stats.n_events() > 0, "cannot fit: the statistics are empty (no events accumulated)");
   const Index p = stats.n_context_features(), m = stats.n_action_features();
@@ -206,7 +344,8 @@ MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge) {
       if (stats.design() == RewardDesign::Quadratic) blocks[a].push_back(stats.aa_index(a, a));
     }
   }
-  return solve_min_norm(stats.gram(), stats.moment(), ridge * N, blocks);
+  const Vector w = ridge > 0.0 ? ridge_penalty(stats, constant_feature) : Vector();
+  return solve_min_norm(stats.gram(), stats.moment(), ridge * N, blocks, w, rtol);
 }
 
 Index rank_of_singular_values(const Vector& sigma, double rtol) {
@@ -230,7 +369,7 @@ Index numerical_rank(const Matrix& A, double rtol) {
 
 Vector gradient_descent(const RewardStatistics& stats, Vector theta, double step, long epochs, double ridge,
                         const std::function<void(Vector&)>& precondition, std::vector<double>* losses,
-                        const std::string& phase) {
+                        const std::string& phase, const Vector& penalty) {
   require(std::isfinite(step) && step > 0.0, "step must be a finite number > 0, got ", step);
   require(epochs >= 0, "epochs must be >= 0, got ", epochs);
   require(std::isfinite(ridge) && ridge >= 0.0, "ridge must be a finite number >= 0, got ", ridge);
@@ -238,14 +377,18 @@ Vector gradient_descent(const RewardStatistics& stats, Vector theta, double step
   const Matrix& G = stats.gram();
   const Vector& b = stats.moment();
   const double N = static_cast<double>(stats.n_events());
+  require(penalty.size() == 0 || penalty.size() == b.size(), "penalty must be empty or have one entry per parameter (",
+          b.size(), "), got ", penalty.size());
+  const Vector w = penalty.size() > 0 ? penalty : Vector::Ones(b.size());
   auto objective = [&](const Vector& th, const Vector& Gth) {
-    return (th.dot(Gth) - 2.0 * b.dot(th) + stats.sum_squared_rewards()) / (2.0 * N) + 0.5 * ridge * th.squaredNorm();
+    return (th.dot(Gth) - 2.0 * b.dot(th) + stats.sum_squared_rewards()) / (2.0 * N) +
+           0.5 * ridge * th.dot(w.cwiseProduct(th));
   };
   Vector Gt = symmetric_matvec(G, theta);
   double prev = objective(theta, Gt);
   const double scale = std::max(std::abs(prev), 1e-300);
   for (long e = 0; e < epochs; ++e) {
-    Vector grad = (Gt - b) / N + ridge * theta;  // ∇θ of (1/2N)‖Zθ − r‖² + (ridge/2)‖θ‖²
+    Vector grad = (Gt - b) / N + ridge * w.cwiseProduct(theta);  // ∇θ of (1/2N)‖Zθ − r‖² + (ridge/2)Σ w_t θ_t²
     if (precondition) precondition(grad);
     theta -= step * grad;
     Gt = symmetric_matvec(G, theta);
@@ -342,18 +485,19 @@ ParameterFit fit_parameters(const RewardStatistics& stats, const RewardFitOption
   ParameterFit fit;
   fit.n_active = stats.n_parameters();
   if (opt.solver == "exact") {
-    MinNormSolution sol = solve_min_norm(stats, opt.ridge);
+    MinNormSolution sol = solve_min_norm(stats, opt.ridge, constant_feature);
     fit.theta = std::move(sol.theta);
     fit.lambda = sol.lambda;
     fit.n_active = sol.n_active;
     return fit;
   }
+  const Vector w = ridge_penalty(stats, constant_feature);
   fit.theta = gradient_descent(stats, Vector::Zero(stats.n_parameters()), opt.step, opt.epochs, opt.ridge, {},
-                               &fit.losses, msg("first phase (", opt.epochs, " epochs, step ", opt.step, ")"));
+                               &fit.losses, msg("first phase (", opt.epochs, " epochs, step ", opt.step, ")"), w);
   fit.whitening = context_whitening(stats, constant_feature);
-  fit.theta = gradient_descent(stats, fit.theta, opt.whitened_step, opt.whitened_epochs, opt.ridge,
-                               make_precondition(fit.whitening), &fit.losses,
-                               msg("whitened phase (", opt.whitened_epochs, " epochs, step ", opt.whitened_step, ")"));
+  fit.theta = gradient_descent(
+      stats, fit.theta, opt.whitened_step, opt.whitened_epochs, opt.ridge, make_precondition(fit.whitening),
+      &fit.losses, msg("whitened phase (", opt.whitened_epochs, " epochs, step ", opt.whitened_step, ")"), w);
   return fit;
 }
 
