@@ -40,6 +40,9 @@ from .evaluation import model_recommend
 from .log import ClickLog
 
 METHODS = ("lga", "lga-no-cost", "blr-svd", "pca-qr", "pca-blr")
+# ridge="auto": the λ tried on the validation split (the last quarter of the time-ordered fit part)
+RIDGE_GRID = (0.0, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1)
+VALIDATION_FRACTION = 0.25
 REFERENCES = ("random", "popularity", "oracle")
 LGA_METHODS = ("lga", "lga-no-cost")
 
@@ -144,13 +147,36 @@ def statistics_kinds(methods: Iterable[str]) -> tuple[str, ...]:
     return kinds + (("bilinear",) if "blr-svd" in methods else ())
 
 
+def accumulate_statistics(log: ClickLog, X, kinds) -> dict:
+    """{kind: statistics} of `kinds` on (X, the log's displayed articles and clicks)."""
+    m, statistics = log.n_articles, {}
+    if "quadratic" in kinds:
+        statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
+    if "bilinear" in kinds and "quadratic" in kinds and X.nnz and np.all(X.data == 1.0):
+        # binary contexts: the bilinear statistics are a scaled sub-block of the quadratic
+        # ones (bit-identical to accumulating them, one pass over the events less)
+        statistics["bilinear"] = statistics["quadratic"].bilinear_part()
+    elif "bilinear" in kinds:
+        statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
+    return statistics
+
+
+def _policy_key(k):
+    method, gauge, solver, n = k
+    return (method, gauge or "", solver or "", n)
+
+
 class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are CSR
     """Fit every method of Fig. 3 for every n on one click log (fit K once, reuse it for all n).
 
     Parameters: n_components (N: n = 0..N, or a list of n), methods, solvers (regression solvers,
     "exact" default, "paper" optional), gauges (of the quadratic regression, used by LGA; the
-    other methods' predictions do not depend on it), ridge, lga_norm / lga_solver (LGA's search for
-    v, s), constant_feature (the context column that is 1 on every visit), random_state.
+    other methods' predictions do not depend on it), ridge (λ of every method's regression, None or 0:
+    minimum-norm least squares; the penalty spares the per-article and the constant feature's terms,
+    docs/design/lga_batch.md §4; "auto": chosen from `ridge_grid` by the mean nCTR of all policies
+    on a time-ordered validation split, the last `validation_fraction` of the log, then refitted on all
+    of it from the merged statistics), lga_norm / lga_solver (LGA's search for v, s), constant_feature
+    (the context column that is 1 on every visit), random_state.
 
     ``fit(log, statistics=None, active_columns=None)``: `statistics` ({kind: RewardStatistics}, see
     :func:`statistics_kinds`) accumulated elsewhere (e.g. sharded on a cluster) on the context columns
@@ -160,7 +186,8 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
     ``ranks_`` {(gauge, solver): rank of Kca}, ``skipped_`` (n beyond a rank, with the reason),
     ``warnings_`` (messages of the LGA search, recorded instead of raised), ``active_columns_`` (the
     context columns fitted), ``statistics_``, ``models_`` (the fitted regressors), ``timings_``,
-    ``n_features_in_`` (context columns of the log), ``n_articles_``.
+    ``n_features_in_`` (context columns of the log), ``n_articles_``, ``ridge_`` (the λ used),
+    ``ridge_search_`` (ridge="auto": the grid, the validation nCTR per λ and the choice; else None).
     """
 
     def __init__(
@@ -175,6 +202,8 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         constant_feature=0,
         random_state=0,
         progress=False,
+        ridge_grid=RIDGE_GRID,
+        validation_fraction=VALIDATION_FRACTION,
     ):
         self.n_components = n_components
         self.methods = methods
@@ -186,6 +215,8 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         self.constant_feature = constant_feature
         self.random_state = random_state
         self.progress = progress
+        self.ridge_grid = ridge_grid
+        self.validation_fraction = validation_fraction
 
     def fit(self, log: ClickLog, statistics=None, active_columns=None):
         # The BLAS calls of the fit are small (SVDs of p'×m' matrices, the PCA of the contexts): one
@@ -195,7 +226,86 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         from threadpoolctl import threadpool_limits
 
         with threadpool_limits(limits=1, user_api="blas"):
+            if isinstance(self.ridge, str):
+                if self.ridge != "auto":
+                    raise ValueError(f"ridge must be None, a number >= 0 or 'auto', got {self.ridge!r}")
+                return self._fit_auto(log, statistics, active_columns)
+            if self.ridge is not None and not (np.isfinite(float(self.ridge)) and float(self.ridge) >= 0):
+                raise ValueError(f"ridge must be None, a number >= 0 or 'auto', got {self.ridge!r}")
+            self.ridge_, self.ridge_search_ = self._ridge_value(), None
             return self._fit(log, statistics, active_columns)
+
+    def _fit_auto(self, log: ClickLog, statistics, columns):
+        """ridge="auto": fit every λ of the grid on the first part of the log, score all policies on the
+        rest (nCTR), pick the λ with the best mean; refit on the whole log from the merged statistics."""
+        from sklearn.base import clone
+
+        from .evaluation import log_nctr, model_recommend_many
+
+        if statistics is not None and not (isinstance(statistics, tuple) and len(statistics) == 2):
+            raise ValueError(
+                "ridge='auto' takes statistics=None (it accumulates its validation split itself) or the pair "
+                "(statistics of the first part, statistics of the last part) of the time-ordered log"
+            )
+        grid = [float(g) for g in self.ridge_grid]
+        if not grid or any(not (np.isfinite(g) and g >= 0) for g in grid):
+            raise ValueError(f"ridge_grid must be a non-empty list of numbers >= 0, got {self.ridge_grid!r}")
+        f = float(self.validation_fraction)
+        n_val = int(round(len(log) * f)) if 0 < f < 1 else 0
+        if statistics is not None:  # the split is the one of the given statistics
+            given = [st for part in statistics for st in (part or {}).values()]
+            n_val = next(iter(statistics[1].values())).n_events if given else n_val
+            if columns is None:
+                raise ValueError("ridge='auto' with given statistics needs their active_columns")
+        if n_val < 1 or n_val >= len(log):
+            raise ValueError(
+                f"validation_fraction must leave both parts of the {len(log)} events non-empty, got {self.validation_fraction!r}"
+            )
+        methods = check_methods(self.methods)
+        constant_column(log.contexts, self.constant_feature)
+        cols = (
+            active_columns(log.contexts, self.constant_feature)
+            if columns is None
+            else _check_columns(columns, log.n_features, self.constant_feature)
+        )
+        train = log.subset(np.arange(len(log) - n_val))
+        val = log.subset(np.arange(len(log) - n_val, len(log)))
+        kinds = statistics_kinds(methods)
+        if statistics is not None and kinds:
+            st_train, st_val = statistics
+        else:
+            st_train = accumulate_statistics(train, train.contexts[:, cols].tocsr(), kinds)
+            st_val = accumulate_statistics(val, val.contexts[:, cols].tocsr(), kinds)
+        search = []
+        for lam in grid:
+            sub = clone(self).set_params(ridge=lam, progress=False)
+            sub.fit(train, statistics=st_train, active_columns=cols)
+            items = sorted(sub.policies_.items(), key=lambda kv: _policy_key(kv[0]))
+            chosen = model_recommend_many([p for _, p in items], val.pool_indptr, val.pool_indices, val.contexts)
+            by_method: dict[str, list[float]] = {}
+            for k, (key, _) in enumerate(items):
+                by_method.setdefault(key[0], []).append(log_nctr(val, chosen[k]).nctr)
+            scores = [x for v in by_method.values() for x in v]
+            search.append(
+                {
+                    "ridge": lam,
+                    "mean_nctr": float(np.mean(scores)) if scores else float("nan"),
+                    "mean_nctr_by_method": {mm: float(np.mean(v)) for mm, v in by_method.items()},
+                }
+            )
+        best = max(search, key=lambda e: (np.nan_to_num(e["mean_nctr"], nan=-np.inf), -e["ridge"]))
+        self.ridge_ = best["ridge"]
+        self.ridge_search_ = {
+            "grid": grid,
+            "validation_fraction": f,
+            "n_train_events": len(train),
+            "n_validation_events": len(val),
+            "criterion": "mean validation nCTR over every fitted policy (method, gauge, solver, n)",
+            "validation": search,
+            "chosen": self.ridge_,
+        }
+        merged = {k: reg.merge(st_train[k], st_val[k]) for k in st_train}
+        return self._fit(log, merged or None, cols)
 
     def _fit(self, log: ClickLog, statistics, columns):
         methods, ns, solvers, gauges = self._check_params()
@@ -219,6 +329,12 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
             self._fit_pca(log, X, c0, ns, solvers, pca_methods, bar)
         bar.close()
         return self
+
+    def _ridge_value(self) -> float:
+        """The λ of the fit (None: 0; "auto": the chosen one)."""
+        if isinstance(self.ridge, str):
+            return float(self.ridge_)
+        return 0.0 if self.ridge is None else float(self.ridge)
 
     def _check_params(self):
         """(methods, the n, solvers, gauges), each checked."""
@@ -257,15 +373,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         t0 = time.perf_counter()
         m, pa = log.n_articles, X.shape[1]
         if kinds and statistics is None:
-            statistics = {}
-            if "quadratic" in kinds:
-                statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
-            if "bilinear" in kinds and "quadratic" in kinds and X.nnz and np.all(X.data == 1.0):
-                # binary contexts: the bilinear statistics are a scaled sub-block of the quadratic
-                # ones (bit-identical to accumulating them, one pass over the events less)
-                statistics["bilinear"] = statistics["quadratic"].bilinear_part()
-            elif "bilinear" in kinds:
-                statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
+            statistics = accumulate_statistics(log, X, kinds)
         for kind, st in (statistics or {}).items():
             if st.n_context_features != pa or st.n_action_features != m:
                 raise ValueError(
@@ -290,7 +398,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                         self.statistics_["quadratic"],
                         solver=solver,
                         gauge=gauge if len(set(gauges)) == 1 else "minimum-norm",
-                        ridge=self.ridge,
+                        ridge=self._ridge_value(),
                     )
                 q = solved.with_gauge(gauge)
                 self.timings_[f"quadratic[{solver},{gauge}]"] = time.perf_counter() - t0
@@ -323,7 +431,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         """The bilinear regression B once per solver, truncated to every n."""
         for solver in solvers:
             t0 = time.perf_counter()
-            bl = reg.fit_bilinear(self.statistics_["bilinear"], solver=solver, ridge=self.ridge)
+            bl = reg.fit_bilinear(self.statistics_["bilinear"], solver=solver, ridge=self._ridge_value())
             self.models_[("bilinear", None, solver)] = bl
             B = np.asarray(bl.B_)
             for n in ns:
@@ -383,17 +491,17 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                 Wn = axes[:, :n]
                 for solver in solvers:
                     if solver == "exact":
-                        lin, b = _prefix_solve(stats_max, kind, n + 1, m)
+                        lin, b = _prefix_solve(stats_max, kind, n + 1, m, self._ridge_value())
                     else:  # the paper's gradient descent needs its own statistics (and whitening) per n
                         stats = reg.statistics(
                             kind, np.ascontiguousarray(x_max[:, : n + 1]), log.displayed, log.clicks, m
                         )
                         if kind == "quadratic":
-                            K = np.asarray(reg.fit_quadratic(stats, solver=solver, ridge=self.ridge).K_)
+                            K = np.asarray(reg.fit_quadratic(stats, solver=solver, ridge=self._ridge_value()).K_)
                             lin, b = 2.0 * K[: n + 1, n + 1 :], np.diag(K)[n + 1 :].copy()
                         else:
                             lin, b = (
-                                np.asarray(reg.fit_bilinear(stats, solver=solver, ridge=self.ridge).B_),
+                                np.asarray(reg.fit_bilinear(stats, solver=solver, ridge=self._ridge_value()).B_),
                                 np.zeros(m),
                             )
                     # back to ψc-space: x = [1; Wᵀ(ψc − μ)] → bias += lin[0] − μᵀW lin[1:], W_ψ = W lin[1:]
@@ -424,9 +532,12 @@ def pca_covariance_eigh(X, n_components: int, gram) -> tuple[np.ndarray, np.ndar
     return np.asarray(Vt[:n_components, :], copy=True).T, mean
 
 
-def _prefix_solve(stats, kind: str, k: int, m: int):
-    """Exact (minimum-norm) fit on the first k context features of `stats`; returns (lin, bias)
-    with the score xᵀ lin[:, a] + bias[a]: quadratic 2xᵀKca e_a + Kaa[a,a], bilinear xᵀB e_a."""
+def _prefix_solve(stats, kind: str, k: int, m: int, ridge: float = 0.0):
+    """Exact fit on the first k context features of `stats` (feature 0 the constant): the
+    minimum-norm least-squares solution, or with `ridge` the ridge solution whose penalty spares the
+    per-article and the constant feature's terms, as the regressors' (docs/design/lga_batch.md §4).
+    Returns (lin, bias) with the score xᵀ lin[:, a] + bias[a]: quadratic 2xᵀKca e_a + Kaa[a,a],
+    bilinear xᵀB e_a."""
     ca = np.array([[stats.ca_index(i, a) for a in range(m)] for i in range(k)], dtype=np.int64)
     if kind == "quadratic":
         cc = np.array([stats.cc_index(i, j) for i in range(k) for j in range(i, k)], dtype=np.int64)
@@ -437,7 +548,12 @@ def _prefix_solve(stats, kind: str, k: int, m: int):
     G = np.asarray(stats.gram)[np.ix_(idx, idx)]
     b = np.asarray(stats.moment)[idx]
     theta = np.zeros(np.asarray(stats.moment).shape[0])
-    theta[idx] = reg.solve_min_norm(G, b)  # minimum-norm least squares (docs/design/lga_batch.md §4)
+    penalty = np.ones(idx.size)  # w = 0: Kcc[0, j], Kca[0, a] (B[0, a]), Kaa[a, a]
+    penalty[np.isin(idx, ca[0])] = 0.0
+    if kind == "quadratic":
+        penalty[np.isin(idx, cc[:k])] = 0.0  # cc_index(0, j) are the first k entries of cc
+        penalty[np.isin(idx, aa)] = 0.0
+    theta[idx] = reg.solve_min_norm(G, b, ridge * stats.n_events, penalty)
     if kind == "quadratic":
         return 2.0 * theta[ca], theta[aa]  # θ of Kca, Kaa entries (z_ij = 2φiφj off the diagonal)
     return theta[ca], np.zeros(m)
