@@ -155,3 +155,58 @@ def test_cli(tmp_path, capsys):
     batch, _ = read_r6b(str(out))
     assert len(batch) == 500
     assert "wrote 500 events" in capsys.readouterr().out
+
+
+def _visitor_ctr(truth, n=20000):
+    """Contexts of n visitors, their propensity term and their CTR averaged over the noon pool."""
+    from lga_cpp.recommend.simulator import _draw_contexts
+
+    X, logged = _draw_contexts(truth, n, np.random.default_rng(42))
+    noon = START + 43_200
+    live = truth.live([noon])[0]
+    ctr = truth.click_probabilities(X, None, np.full(n, noon))[:, live].mean(axis=1)
+    return X, logged, truth.user_propensity(X), ctr
+
+
+def _tenths_ratio(ctr):
+    lo, hi = np.quantile(ctr, [0.1, 0.9])
+    return ctr[ctr >= hi].mean() / ctr[ctr <= lo].mean()
+
+
+def test_user_propensity_spread():
+    truth = make_truth(seed=0)
+    X, logged, prop, ctr = _visitor_ctr(truth)
+    # logged-in visitors: mean 0, standard deviation user_propensity = 0.45 logit units
+    assert abs(prop[logged].mean()) < 0.03 and abs(prop[logged].std() - 0.45) < 0.03
+    # anonymous visitors (feature 1 only): their own level 0.45 * -0.5
+    np.testing.assert_allclose(prop[~logged], -0.225, atol=1e-12)
+    # the most active tenth of visitors clicks ~3.5x as often as the least active tenth
+    assert 3.0 <= _tenths_ratio(ctr) <= 4.2
+    # and the calibration still hits the day's CTR and the article spread
+    assert abs(ctr.mean() - 0.036) < 0.004
+
+
+def test_zero_user_propensity_restores_the_model_without_it(tmp_path):
+    from lga_cpp.recommend.simulator import SimulatorConfig, _sigmoid
+
+    truth = make_truth(seed=0, config=SimulatorConfig(user_propensity=0.0))
+    assert not np.any(truth.propensity)
+    X, logged, prop, ctr = _visitor_ctr(truth)
+    assert not np.any(prop) and _tenths_ratio(ctr) < 2.5  # only the interests spread the visitors
+    ts = np.full(X.shape[0], START + 3600)
+    a = np.arange(truth.n_articles)
+    want = _sigmoid(
+        truth.b0
+        + truth.pop[None, :]
+        + truth.freshness(a[None, :], ts[:, None])
+        + truth.gamma * (truth.interests(X) @ truth.V.T)
+    )
+    np.testing.assert_array_equal(truth.click_probabilities(X, None, ts), want)
+    # the sidecar holds the term (the oracle is exact); a sidecar without it loads with none
+    on = make_truth(seed=0)
+    on.save(tmp_path / "t.json")
+    np.testing.assert_array_equal(SimulatorTruth.load(tmp_path / "t.json").propensity, on.propensity)
+    d = json.loads((tmp_path / "t.json").read_text())
+    del d["propensity"]
+    (tmp_path / "old.json").write_text(json.dumps(d))
+    assert not np.any(SimulatorTruth.load(tmp_path / "old.json").propensity)

@@ -8,9 +8,12 @@ CLI_ORDER = 20
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..recommend.simulator import sidecar_path, simulate_r6b
+    from ..recommend.simulator import SimulatorConfig, sidecar_path, simulate_r6b
 
-    truth = simulate_r6b(args.out, n_events=args.events, seed=args.seed, gzip=True if args.gzip else None)
+    config = SimulatorConfig(user_propensity=args.user_propensity)
+    truth = simulate_r6b(
+        args.out, n_events=args.events, seed=args.seed, gzip=True if args.gzip else None, config=config
+    )
     print(f"wrote {args.events} events ({truth.n_articles} articles) to {args.out}; truth in {sidecar_path(args.out)}")
     return 0
 
@@ -26,4 +29,11 @@ def add_parser(sub) -> None:
     p.add_argument("--out", required=True, metavar="FILE", help="output file (.gz: gzip)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--gzip", action="store_true", help="gzip even if FILE does not end in .gz")
+    p.add_argument(
+        "--user-propensity",
+        type=float,
+        default=0.45,
+        help="standard deviation (logit units) of the context-only click term over logged-in visitors "
+        "(default 0.45; 0: every visitor clicks at the same base rate)",
+    )
     p.set_defaults(func=run)

@@ -13,8 +13,12 @@ The model (symbols of docs/design/recommender.md §2):
   pool      49 articles, ids id-5xxxxx increasing with publication; 26 live at the start; each
             new article replaces the oldest live one with probability ``p_replace``, the pool size
             kept in [20, 30]; the displayed article a_t is uniform over A(t).
-  clicks    logit p = b0 + pop_a + fresh(age_a) + gamma * u(x)^T v_a,
-            u(x) = W^T x / sqrt(|x|) (rank r = 4, W tied to the segments), fresh(age) = phi exp(-age/tau).
+  clicks    logit p = b0 + pop_a + fresh(age_a) + prop(x) + gamma * u(x)^T v_a,
+            u(x) = W^T x / sqrt(|x|) (rank r = 4, W tied to the segments), fresh(age) = phi exp(-age/tau),
+            prop(x) = omega^T x the user propensity: a context-only term tied to the segments (over
+            logged-in visitors mean 0 and standard deviation ``user_propensity`` logit units) with its
+            own level ``user_propensity * anonymous_propensity`` for anonymous visitors (feature 1 only);
+            ``user_propensity = 0`` is the model without it (the same bytes as before it existed).
             pop_a is solved per article so that its mean CTR over its displays hits a target
             spread evenly from 1.3% to 6.9% (shape chosen so that the display-weighted mean is 3.6%),
             gamma by bisection so that the oracle beats the best context-free policy by
@@ -74,6 +78,11 @@ class SimulatorConfig:
     fresh_tau: float = 6 * 3600.0  # its decay time (s)
     n_calibration: int = 8_000
     hot_rank: float = 5.0
+    # prop(x): its standard deviation over logged-in visitors (logit units; 0: no propensity) and the
+    # anonymous visitors' level in units of it. 0.45 puts the mean CTR of the most active tenth of
+    # visitors about 3.5x that of the least active tenth (docs/design/recommender.md §2).
+    user_propensity: float = 0.45
+    anonymous_propensity: float = -0.5
 
 
 def sidecar_path(path: str | os.PathLike) -> str:
@@ -106,6 +115,7 @@ class SimulatorTruth:
     b0: float
     gamma: float
     target_article_ctr: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    propensity: np.ndarray = field(default_factory=lambda: np.zeros(n_features))  # omega (row k-1: id k)
 
     # ---- persistence -------------------------------------------------------------------------
     def to_json(self) -> dict:
@@ -114,7 +124,8 @@ class SimulatorTruth:
             d[k] = v.tolist() if isinstance(v, np.ndarray) else v
         d["format"] = "lga_cpp.simulator/1"
         d["click_model"] = (
-            "logit p = b0 + pop[a] + fresh_phi*exp(-(t-publish[a])/fresh_tau) + gamma*(W^T x/sqrt|x|)^T V[a]"
+            "logit p = b0 + pop[a] + fresh_phi*exp(-(t-publish[a])/fresh_tau) + propensity^T x"
+            " + gamma*(W^T x/sqrt|x|)^T V[a]"
         )
         return d
 
@@ -145,9 +156,12 @@ class SimulatorTruth:
             "V",
             "pop",
             "target_article_ctr",
+            "propensity",
         }
         kw = {}
         for k in cls.__dataclass_fields__:
+            if k == "propensity" and k not in d:  # a sidecar written before the term existed
+                continue
             v = d[k]
             kw[k] = np.asarray(v) if k in arrays else v
         return cls(**kw)
@@ -169,6 +183,13 @@ class SimulatorTruth:
         cnt = np.asarray(X.getnnz(axis=1), dtype=float)
         return np.asarray(X @ self.W) / np.sqrt(np.maximum(cnt, 1.0))[:, None]
 
+    def user_propensity(self, contexts) -> np.ndarray:
+        """prop(x) = omega^T x, the context-only logit term, for each row x of ``contexts``."""
+        X = sp.csr_matrix(contexts) if not sp.issparse(contexts) else contexts.tocsr()
+        if X.shape[1] != n_features:
+            raise ValueError(f"contexts must have {n_features} columns, got {X.shape[1]}")
+        return np.asarray(X @ self.propensity).reshape(-1)
+
     def freshness(self, articles, timestamps) -> np.ndarray:
         cfg = self.cfg
         age = np.maximum(np.asarray(timestamps, float) - self.publish[articles], 0.0)
@@ -184,11 +205,18 @@ class SimulatorTruth:
         to get the same indices).
         """
         U = self.interests(contexts)
+        prop = self.user_propensity(contexts)
         n = U.shape[0]
         ts = np.broadcast_to(np.asarray(timestamps if timestamps is not None else self.cfg.start, np.int64), (n,))
         if articles is None:
             a = np.arange(self.n_articles)
-            z = self.b0 + self.pop[None, :] + self.freshness(a[None, :], ts[:, None]) + self.gamma * (U @ self.V.T)
+            z = (
+                self.b0
+                + self.pop[None, :]
+                + self.freshness(a[None, :], ts[:, None])
+                + prop[:, None]
+                + self.gamma * (U @ self.V.T)
+            )
             return _sigmoid(z)
         if isinstance(articles, tuple):
             indptr, idx = (np.asarray(x, np.int64) for x in articles)
@@ -206,6 +234,7 @@ class SimulatorTruth:
             self.b0
             + self.pop[idx]
             + self.freshness(idx, ts[rows])
+            + prop[rows]
             + self.gamma * np.einsum("ij,ij->i", U[rows], self.V[idx])
         )
         return _sigmoid(z)
@@ -223,7 +252,7 @@ class SimulatorTruth:
         uniq, inv = np.unique(ts, return_inverse=True)
         a = np.arange(self.n_articles)
         out = np.empty((uniq.shape[0], self.n_articles))
-        inter = self.gamma * (U @ self.V.T)
+        inter = self.gamma * (U @ self.V.T) + self.user_propensity(X)[:, None]
         for i, t in enumerate(uniq):
             out[i] = _sigmoid(self.b0 + self.pop + self.freshness(a, t) + inter).mean(axis=0)
         return out[inv]
@@ -339,8 +368,39 @@ def _build_truth(cfg: SimulatorConfig, seed: int) -> SimulatorTruth:
     X, logged = _draw_contexts(truth, 4000, np.random.default_rng([seed, 2]))
     U = truth.interests(X)[logged]
     truth.W = W / max(float(U.std(axis=0).mean()), 1e-9)
+    if cfg.user_propensity != 0.0:
+        truth.propensity = _propensity(truth, cfg, mu, np.random.default_rng([seed, 4]))
     _calibrate(truth, cfg, np.random.default_rng([seed, 3]))
     return truth
+
+
+def _propensity(truth: SimulatorTruth, cfg: SimulatorConfig, mu: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """omega of prop(x) = omega^T x: each segment s has a propensity level rho_s; feature j weighs
+    sum_s (P[s,j] - m_j) rho_s (plus noise), as W does for the interests. Scaled and shifted (through
+    features 11 and 12, one of which every logged-in line carries) to mean 0 and standard deviation
+    ``user_propensity`` over logged-in visitors; omega[0] (feature 1, the only one of anonymous lines)
+    is the anonymous level."""
+    common, P, pi = truth.common_ids, truth.P, truth.segment_probs
+    m = pi @ P
+    rho = rng.standard_normal(P.shape[0])
+    z = np.zeros(n_features)
+    z[common - 1] = (P - m[None, :]).T @ rho / np.maximum(np.sqrt(m * (1 - m)), 1e-3) + 0.3 * rng.standard_normal(
+        common.shape[0]
+    )
+    z[13], z[21] = z[12], z[20]  # the duplicated ids
+    z[10] = (truth.p11 - truth.p11.mean()) @ rho
+    z[truth.rare_ids - 1] = 0.5 * rng.standard_normal(truth.rare_ids.shape[0])
+    X, logged = _draw_contexts(truth, 4000, np.random.default_rng([truth.seed, 5]))
+    s = np.asarray(X[logged] @ z).reshape(-1)
+    z *= cfg.user_propensity / max(float(s.std()), 1e-12)
+    shift = float(np.mean(X[logged] @ z))
+    z[10] -= shift  # exactly one of 11, 12 on every logged-in line: the logged-in mean -> 0
+    z[11] -= shift
+    omega = z.copy()
+    omega[0] = cfg.user_propensity * cfg.anonymous_propensity
+    omega[10] -= omega[0]  # feature 1 is on for logged-in lines too: keep their mean at 0
+    omega[11] -= omega[0]
+    return omega
 
 
 def _calibrate(truth: SimulatorTruth, cfg: SimulatorConfig, rng: np.random.Generator) -> None:
@@ -377,7 +437,7 @@ def _calibrate(truth: SimulatorTruth, cfg: SimulatorConfig, rng: np.random.Gener
     tgt = targets(0.5 * (lo + hi))
     truth.target_article_ctr = tgt
     a = np.arange(nA)
-    fresh = truth.freshness(a[None, :], ts[:, None])
+    fresh = truth.freshness(a[None, :], ts[:, None]) + truth.user_propensity(X)[:, None]
     inter_unit = U @ truth.V.T
 
     def solve_pop(gamma, pop0, iters=5):
