@@ -3,6 +3,9 @@
 With no arguments: simulate a quick seeded day of R6B-format events into the output directory, fit
 every method for n = 0..N, evaluate nCTR (in-sample and held-out), write ``results.json`` and
 ``fig3_nctr.png`` and print a table. ``--data FILE...`` runs on real R6B files instead.
+``--protocol progressive`` refits every ``--refit-every`` seconds of the time-ordered log on all
+earlier events (their statistics merged block by block) and scores the next block; ``--protocol all``
+runs in-sample, held-out and progressive.
 ``run_recommend(config)`` returns a :class:`RecommendResult`; ``result.write(out)`` writes the files.
 """
 
@@ -20,6 +23,7 @@ import numpy as np
 from .result import ExperimentResult, jsonable, versions
 
 CLI_ORDER = 10
+PROTOCOLS = ("in-sample", "held-out", "progressive")
 
 __all__ = ["RecommendConfig", "RecommendResult", "add_parser", "run_recommend"]
 
@@ -28,16 +32,19 @@ __all__ = ["RecommendConfig", "RecommendResult", "add_parser", "run_recommend"]
 class RecommendConfig:
     """Parameters of one run (the paper's values as defaults where it has them)."""
 
-    data: list[str] | None = None  # R6B files; None: simulate
+    data: list[str] | None = None  # R6B or OBD files; None: simulate
+    format: str = "auto"  # of data: "r6b", "obd" (Open Bandit Dataset CSV) or "auto" (by the first line)
     events: int = 200_000  # simulated events (the paper's day 1: 1,607,525)
     components: int = 20  # N: n = 0..N
     protocols: Sequence[str] = ("in-sample", "held-out")
     fit_fraction: float = 2.0 / 3.0  # held-out: fit on this first part of the time-ordered log
+    refit_every: float = 3600.0  # progressive: seconds of log per block (refit before each block)
     methods: Sequence[str] = ("lga", "lga-no-cost", "blr-svd", "pca-qr", "pca-blr")
     solvers: Sequence[str] = ("exact",)
     gauges: Sequence[str] = ("ranking", "minimum-norm")
-    ridge: float | None = None
+    ridge: float | str | None = None  # λ of every method; None/0: least squares; "auto": chosen on validation
     seed: int = 0
+    user_propensity: float | None = None  # simulated data: the simulator's user_propensity (None: its default)
     out: str = "out/recommend"
     scheduler: str | None = None  # dask scheduler address
     workers: int | None = None  # LocalCluster size
@@ -100,20 +107,28 @@ class RecommendResult(ExperimentResult):
 
 def _validate(config: RecommendConfig) -> None:
     from ..recommend import _regression as reg
-    from ..recommend.evaluation import check_protocol
     from ..recommend.methods import check_methods
 
     if not config.protocols:
         raise ValueError("protocols must name at least one protocol")
     for p in config.protocols:
-        check_protocol(p)
+        if p not in PROTOCOLS:
+            raise ValueError(f"unknown protocol {p!r}: the protocol must be one of {PROTOCOLS}")
+    if not (np.isfinite(config.refit_every) and config.refit_every > 0):
+        raise ValueError(f"refit_every must be a number of seconds > 0, got {config.refit_every!r}")
     check_methods(config.methods)
     for s in config.solvers:
         reg.check_solver(s)
     for g in config.gauges:
         reg.check_gauge(g)
+    if isinstance(config.ridge, str) and config.ridge != "auto":
+        raise ValueError(f"ridge must be a number >= 0 or 'auto', got {config.ridge!r}")
+    if not isinstance(config.ridge, str) and config.ridge is not None and not float(config.ridge) >= 0:
+        raise ValueError(f"ridge must be a number >= 0 or 'auto', got {config.ridge!r}")
     if config.components < 0:
         raise ValueError(f"components must be >= 0, got {config.components}")
+    if config.format not in ("auto", "r6b", "obd"):
+        raise ValueError(f"format must be 'auto', 'r6b' or 'obd', got {config.format!r}")
     if config.data is None and config.events < 10:
         raise ValueError(f"events must be >= 10, got {config.events}")
 
@@ -144,24 +159,36 @@ def _load(config: RecommendConfig, progress):
     from ..recommend.log import read_log
 
     if config.data:
+        from ..recommend.obd import is_obd_file, read_obd
+
         t0 = time.perf_counter()
-        log = read_log(config.data, skip_malformed=config.skip_malformed, progress=progress)
+        fmt = config.format
+        if fmt == "auto":
+            fmt = "obd" if is_obd_file(config.data[0]) else "r6b"
+        if fmt == "obd":
+            log = read_obd(config.data, skip_malformed=config.skip_malformed)
+        else:
+            log = read_log(config.data, skip_malformed=config.skip_malformed, progress=progress)
         return (
             log,
             None,
             {
-                "source": "r6b",
+                "source": fmt,
                 "files": [os.path.abspath(p) for p in config.data],
                 "read_s": time.perf_counter() - t0,
                 "n_malformed": int(getattr(log, "n_malformed", 0)),
             },
         )
-    from ..recommend.simulator import log_probabilities, simulate_r6b
+    from ..recommend.simulator import SimulatorConfig, log_probabilities, simulate_r6b
 
     os.makedirs(config.out, exist_ok=True)
-    path = os.path.join(config.out, f"simulated_r6b_seed{config.seed}_{config.events}.txt.gz")
+    sim = SimulatorConfig()
+    if config.user_propensity is not None:
+        sim = SimulatorConfig(user_propensity=float(config.user_propensity))
+    tag = "" if config.user_propensity is None else f"_prop{config.user_propensity:g}"
+    path = os.path.join(config.out, f"simulated_r6b_seed{config.seed}_{config.events}{tag}.txt.gz")
     t0 = time.perf_counter()
-    truth = simulate_r6b(path, int(config.events), seed=int(config.seed))
+    truth = simulate_r6b(path, int(config.events), seed=int(config.seed), config=sim)
     sim_path = path
     sim_s = time.perf_counter() - t0
     t0 = time.perf_counter()
@@ -174,6 +201,7 @@ def _load(config: RecommendConfig, progress):
             "file": os.path.abspath(sim_path),
             "seed": config.seed,
             "events": config.events,
+            "user_propensity": sim.user_propensity,
             "simulate_s": sim_s,
             "read_s": time.perf_counter() - t0,
             "n_malformed": 0,
@@ -185,12 +213,6 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
     """Run the experiment; returns the result (``result.write()`` writes ``<out>/results.json`` and
     the figure). A simulated log is written into ``config.out``."""
     from ..recommend import (
-        RecommenderMethods,
-        log_nctr,
-        model_recommend,
-        model_recommend_many,
-        oracle_policy,
-        random_policy,
         split_log,
     )
     from ..recommend.distributed import dask_client, methods_statistics
@@ -208,62 +230,24 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
     with dask_client(config.scheduler, config.workers) as client:
         n_shards = config.n_shards or (2 * len(client.scheduler_info()["workers"]) if client is not None else 1)
         for protocol in config.protocols:
+            if protocol == "progressive":
+                _run_progressive(config, log, prob_fn, result, say)
+                continue
             fit_log, eval_log = split_log(log, protocol, config.fit_fraction)
             t0 = time.perf_counter()
-            columns, statistics = methods_statistics(fit_log, config.methods, n_shards, client)
+            if config.ridge == "auto":  # the validation split accumulates its own statistics per part
+                columns, statistics = None, None
+            else:
+                columns, statistics = methods_statistics(fit_log, config.methods, n_shards, client)
             t_stats = time.perf_counter() - t0
-            model = RecommenderMethods(
-                n_components=config.components,
-                methods=tuple(config.methods),
-                solvers=tuple(config.solvers),
-                gauges=tuple(config.gauges),
-                ridge=config.ridge,
-                random_state=config.seed,
-                progress=not config.quiet,
-            )
+            model = _model(config)
             t0 = time.perf_counter()
             model.fit(fit_log, statistics=statistics, active_columns=columns)
             t_fit = time.perf_counter() - t0
             t0 = time.perf_counter()
-            items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
-            # every policy in one shared C++ pass (the same choices as model_recommend per policy)
-            all_chosen = (
-                model_recommend_many(
-                    [pol for _, pol in items] + [model.popularity_],
-                    eval_log.pool_indptr,
-                    eval_log.pool_indices,
-                    eval_log.contexts,
-                )
-                if items
-                else None
-            )
-            for k, ((method, gauge, solver, n), _pol) in enumerate(items):
-                r = log_nctr(eval_log, all_chosen[k])
-                result.rows.append(
-                    {
-                        "method": method,
-                        "protocol": protocol,
-                        "gauge": gauge,
-                        "solver": solver,
-                        "n": int(n),
-                        "nctr": r.nctr,
-                        "ci_low": r.ci_low,
-                        "ci_high": r.ci_high,
-                    }
-                )
-            ref = {}
-            ref["random"] = _ref(log_nctr(eval_log, random_policy(eval_log, config.seed)))
-            pop_chosen = (
-                all_chosen[-1]
-                if all_chosen is not None
-                else model_recommend(
-                    model.popularity_, eval_log.pool_indptr, eval_log.pool_indices, contexts=eval_log.contexts
-                )
-            )
-            ref["popularity"] = _ref(log_nctr(eval_log, pop_chosen))
-            del all_chosen
-            ref["oracle"] = _ref(log_nctr(eval_log, oracle_policy(eval_log, prob_fn))) if prob_fn else None
-            result.references[protocol] = ref
+            chosen, pop_chosen = _choices(model, eval_log)
+            _add_rows(result, protocol, eval_log, chosen)
+            result.references[protocol] = _references(config, eval_log, pop_chosen, prob_fn)
             t_eval = time.perf_counter() - t0
             result.timings[protocol] = {
                 "statistics_s": t_stats,
@@ -274,13 +258,165 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
                 "n_eval_events": len(eval_log),
                 "n_shards": n_shards,
             }
-            result.fits[protocol] = {
-                "ranks": {f"{g},{s}": int(k) for (g, s), k in model.ranks_.items()},
-                "skipped": [list(map(jsonable, s)) for s in model.skipped_],
-            }
+            result.fits[protocol] = _fit_info(model)
             say(f"  {protocol}: fit {t_fit + t_stats:.1f} s, evaluate {t_eval:.1f} s")
     result.timings["total_s"] = time.perf_counter() - t_start
     return result
+
+
+def _model(config: RecommendConfig):
+    from ..recommend import RecommenderMethods
+
+    return RecommenderMethods(
+        n_components=config.components,
+        methods=tuple(config.methods),
+        solvers=tuple(config.solvers),
+        gauges=tuple(config.gauges),
+        ridge=config.ridge,
+        random_state=config.seed,
+        progress=not config.quiet,
+    )
+
+
+def _choices(model, eval_log) -> tuple[dict, np.ndarray]:
+    """({(method, gauge, solver, n): chosen articles}, popularity's choices) on eval_log, every policy
+    in one shared C++ pass (the same choices as model_recommend per policy)."""
+    from ..recommend import model_recommend_many
+
+    items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
+    chosen = model_recommend_many(
+        [pol for _, pol in items] + [model.popularity_], eval_log.pool_indptr, eval_log.pool_indices, eval_log.contexts
+    )
+    return {key: chosen[k] for k, (key, _) in enumerate(items)}, chosen[-1]
+
+
+def _add_rows(result, protocol: str, eval_log, chosen: dict) -> None:
+    from ..recommend import log_nctr
+
+    for method, gauge, solver, n in sorted(chosen, key=_key):
+        r = log_nctr(eval_log, chosen[(method, gauge, solver, n)])
+        result.rows.append(
+            {
+                "method": method,
+                "protocol": protocol,
+                "gauge": gauge,
+                "solver": solver,
+                "n": int(n),
+                "nctr": r.nctr,
+                "ci_low": r.ci_low,
+                "ci_high": r.ci_high,
+            }
+        )
+
+
+def _references(config, eval_log, pop_chosen, prob_fn) -> dict:
+    from ..recommend import log_nctr, oracle_policy, random_policy
+
+    return {
+        "random": _ref(log_nctr(eval_log, random_policy(eval_log, config.seed))),
+        "popularity": _ref(log_nctr(eval_log, pop_chosen)),
+        "oracle": _ref(log_nctr(eval_log, oracle_policy(eval_log, prob_fn))) if prob_fn else None,
+    }
+
+
+def _fit_info(model) -> dict:
+    return {
+        "ranks": {f"{g},{s}": int(k) for (g, s), k in model.ranks_.items()},
+        "skipped": [list(map(jsonable, s)) for s in model.skipped_],
+        "ridge": model.ridge_,
+        "ridge_search": model.ridge_search_,
+    }
+
+
+def _run_progressive(config: RecommendConfig, log, prob_fn, result, say) -> None:
+    """The progressive protocol: the time-ordered log cut into blocks of ``refit_every`` seconds; before
+    each block (from the second on) every method is refitted on all earlier events, from the running
+    sum of the blocks' statistics (each block accumulated once, never re-read), and scores the block.
+    nCTR over all scored blocks. With ridge="auto" each refit validates on the latest earlier block."""
+    from ..recommend.methods import accumulate_statistics, active_columns, statistics_kinds
+    from ..recommend.progressive import time_blocks
+
+    t_start = time.perf_counter()
+    log = log if np.all(np.diff(log.timestamps) >= 0) else log.subset(np.argsort(log.timestamps, kind="stable"))
+    blocks = time_blocks(log.timestamps, config.refit_every)
+    if len(blocks) < 2:
+        raise ValueError(
+            f"progressive: refit_every = {config.refit_every:g} s leaves one block of a log spanning "
+            f"{int(log.timestamps[-1] - log.timestamps[0])} s; use a smaller --refit-every"
+        )
+    cols = active_columns(log.contexts, 0)
+    kinds = statistics_kinds(config.methods)
+    auto = config.ridge == "auto"
+    # total: the statistics of every block so far; with ridge="auto" kept as train (all but the latest
+    # block) and last (the latest block), the validation split of the next refit
+    total = train = last = None
+    first_scored = blocks[1][0]
+    parts: dict = {}
+    pop_parts, ridges, n_refits = [], [], 0
+    t_stats = t_fit = t_eval = 0.0
+    for k, (lo, hi) in enumerate(blocks):
+        block = log.subset(np.arange(lo, hi))
+        if k > 0:
+            model = _model(config).set_params(progress=False)
+            t0 = time.perf_counter()
+            fit_log = log.subset(np.arange(0, lo))
+            if auto and train is not None:
+                model.fit(fit_log, statistics=(train, last), active_columns=cols)
+            elif auto:  # one earlier block: its own time-ordered split
+                model.fit(fit_log, active_columns=cols)
+            else:
+                model.fit(fit_log, statistics=total or None, active_columns=cols)
+            t_fit += time.perf_counter() - t0
+            n_refits += 1
+            ridges.append(model.ridge_)
+            del fit_log, model.statistics_
+            t0 = time.perf_counter()
+            chosen, pop_chosen = _choices(model, block)
+            for key, c in chosen.items():
+                parts.setdefault(key, {})[k] = c
+            pop_parts.append(pop_chosen)
+            t_eval += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        st = accumulate_statistics(block, block.contexts[:, cols].tocsr(), kinds)
+        if auto:
+            train = _merge_into(train, last)
+            last = st
+        else:
+            total = _merge_into(total, st)
+        t_stats += time.perf_counter() - t0
+    scored = list(range(1, len(blocks)))
+    eval_log = log.subset(np.arange(first_scored, len(log)))
+    complete = {key: np.concatenate([v[k] for k in scored]) for key, v in parts.items() if len(v) == len(scored)}
+    partial = sorted((key for key in parts if key not in complete), key=_key)
+    t0 = time.perf_counter()
+    _add_rows(result, "progressive", eval_log, complete)
+    result.references["progressive"] = _references(config, eval_log, np.concatenate(pop_parts), prob_fn)
+    t_eval += time.perf_counter() - t0
+    result.timings["progressive"] = {
+        "statistics_s": t_stats,
+        "fit_s": t_fit,
+        "evaluate_s": t_eval,
+        "total_s": time.perf_counter() - t_start,
+        "refit_every_s": float(config.refit_every),
+        "n_blocks": len(blocks),
+        "n_refits": n_refits,
+        "n_fit_events": int(first_scored),  # events of the first fit (the fit part grows block by block)
+        "n_eval_events": len(eval_log),
+    }
+    result.fits["progressive"] = {
+        "ridge_per_refit": ridges,
+        "not_in_every_block": [list(map(jsonable, key)) for key in partial],
+    }
+    say(f"  progressive: {n_refits} refits {t_fit:.1f} s, evaluate {t_eval:.1f} s")
+
+
+def _merge_into(total: dict | None, part: dict | None) -> dict | None:
+    """total += part, statistics kind by kind, in place (None: nothing yet)."""
+    if total is None or part is None:
+        return part if total is None else total
+    for kind in total:
+        total[kind].merge(part[kind])
+    return total
 
 
 def _ref(r) -> dict:
@@ -296,15 +432,51 @@ def add_parser(sub) -> None:
     p = sub.add_parser(
         "recommend", help="news recommendation (paper Sec. IV, Fig. 3): nCTR of LGA and baselines", description=__doc__
     )
-    p.add_argument("--data", nargs="+", metavar="FILE", help="R6B files (plain or .gz); default: simulate a day")
+    p.add_argument(
+        "--data",
+        nargs="+",
+        metavar="FILE",
+        help="R6B files (plain or .gz) or Open Bandit Dataset CSV files (e.g. random/all/all.csv); "
+        "default: simulate a day",
+    )
+    p.add_argument(
+        "--format",
+        choices=("auto", "r6b", "obd"),
+        default="auto",
+        help="format of --data (default auto: OBD if the first line is its header, else R6B)",
+    )
     p.add_argument("--events", type=int, default=200_000, help="simulated events (default 200000; a full day 1607525)")
     p.add_argument("--components", type=int, default=20, help="N: evaluate n = 0..N (default 20)")
-    p.add_argument("--protocol", choices=("in-sample", "held-out", "both"), default="both")
+    p.add_argument(
+        "--protocol",
+        choices=("in-sample", "held-out", "progressive", "both", "all"),
+        default="both",
+        help="both: in-sample and held-out (default); all: in-sample, held-out and progressive",
+    )
     p.add_argument("--fit-fraction", type=float, default=2.0 / 3.0, help="held-out: fitted part (default 2/3)")
+    p.add_argument(
+        "--refit-every",
+        type=float,
+        default=3600.0,
+        metavar="SECONDS",
+        help="progressive: refit on all earlier events before each block of SECONDS (default 3600)",
+    )
+    p.add_argument(
+        "--user-propensity",
+        type=float,
+        default=None,
+        help="simulated day: the simulator's user propensity (default 0.45; 0: the model without it)",
+    )
     p.add_argument("--methods", nargs="+", default=None, help="subset of lga lga-no-cost blr-svd pca-qr pca-blr")
     p.add_argument("--solver", choices=("exact", "paper", "both"), default="exact")
     p.add_argument("--gauge", choices=("ranking", "minimum-norm", "both"), default="both")
-    p.add_argument("--ridge", type=float, default=None)
+    p.add_argument(
+        "--ridge",
+        type=_ridge_arg,
+        default=None,
+        help="λ of every method's regression (default 0: minimum-norm least squares), or 'auto': chosen by "
+        "validation nCTR on the last quarter of the time-ordered fit part",
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default="out/recommend", help="output directory (default out/recommend)")
     p.add_argument("--scheduler", default=None, help="address of a running dask.distributed scheduler")
@@ -316,16 +488,35 @@ def add_parser(sub) -> None:
     p.set_defaults(func=_main)
 
 
+def _ridge_arg(text: str):
+    import argparse
+
+    if text == "auto":
+        return "auto"
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number >= 0 or 'auto', got {text!r}") from None
+    if not value >= 0:
+        raise argparse.ArgumentTypeError(f"must be a number >= 0 or 'auto', got {text!r}")
+    return value
+
+
 def _main(args) -> int:
     def both(v, pair):
         return list(pair) if v == "both" else [v]
 
+    protocols = list(PROTOCOLS) if args.protocol == "all" else both(args.protocol, ("in-sample", "held-out"))
+
     config = RecommendConfig(
         data=args.data,
+        format=args.format,
         events=args.events,
         components=args.components,
-        protocols=both(args.protocol, ("in-sample", "held-out")),
+        protocols=protocols,
         fit_fraction=args.fit_fraction,
+        refit_every=args.refit_every,
+        user_propensity=args.user_propensity,
         methods=tuple(args.methods) if args.methods else RecommendConfig.methods,
         solvers=both(args.solver, ("exact", "paper")),
         gauges=both(args.gauge, ("ranking", "minimum-norm")),
