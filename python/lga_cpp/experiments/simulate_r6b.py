@@ -8,14 +8,17 @@ CLI_ORDER = 20
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..recommend.simulator import sidecar_path, simulate_r6b
+    from ..recommend.simulator import SimulatorConfig, sidecar_path, simulate_r6b
     from .checks import check_count, check_output_file, check_seed
 
     check_count(args.events, "--events")
     check_seed(args.seed, "--seed")
     check_output_file(args.out, "--out")
     check_output_file(sidecar_path(args.out), "--out (its sidecar JSON)")
-    truth = simulate_r6b(args.out, n_events=args.events, seed=args.seed, gzip=True if args.gzip else None)
+    config = SimulatorConfig(user_propensity=args.user_propensity)
+    truth = simulate_r6b(
+        args.out, n_events=args.events, seed=args.seed, gzip=True if args.gzip else None, config=config
+    )
     print(f"wrote {args.events} events ({truth.n_articles} articles) to {args.out}; truth in {sidecar_path(args.out)}")
     return 0
 
@@ -31,4 +34,11 @@ def add_parser(sub) -> None:
     p.add_argument("--out", required=True, metavar="FILE", help="output file (.gz: gzip)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--gzip", action="store_true", help="gzip even if FILE does not end in .gz")
+    p.add_argument(
+        "--user-propensity",
+        type=float,
+        default=0.45,
+        help="standard deviation (logit units) of the context-only click term over logged-in visitors "
+        "(default 0.45; 0: every visitor clicks at the same base rate)",
+    )
     p.set_defaults(func=run)
