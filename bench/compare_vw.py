@@ -32,6 +32,9 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from recommend_steps import machine_peaks, run_steps, step_table, step_work
 
 from lga_cpp.recommend import (
     RecommenderMethods,
@@ -264,13 +267,10 @@ def main(argv=None) -> int:
     vw_pass_s = time.perf_counter() - t0
 
     # ---- LGA over the whole file (reading + exact fit + evaluating all methods) for the ratio ----
-    t0 = time.perf_counter()
     del log, fit_log
-    full = read_log(path)
-    mfull = RecommenderMethods(n_components=args.components, solvers=("exact",), gauges=("ranking",)).fit(full)
-    chosen = model_recommend_many(list(mfull.policies_.values()), full.pool_indptr, full.pool_indices, full.contexts)
-    lga_full_s = time.perf_counter() - t0
-    del chosen
+    peaks = machine_peaks()
+    lga_full_s, step_s, full, mfull = run_steps(path, args.components)
+    steps = step_table(step_s, step_work(full, mfull, os.path.getsize(path), len(mfull.policies_)), peaks)
 
     def at(method, n):
         r = res.get((method, "ranking" if method.startswith("lga") else None, "exact", n))
@@ -299,6 +299,7 @@ def main(argv=None) -> int:
         f"ratio: lga_cpp (read + exact fit + evaluate all methods n=0..{args.components}, {len(full)} events) "
         f"{lga_full_s:.2f} s / VW single -q ua pass {vw_pass_s:.2f} s = {ratio:.2f}"
     )
+    print(f"steps of the lga_cpp side of the ratio (bound: the step's work at the machine's peak):\n{steps}")
     summary = {
         "file": path,
         "n_events": len(full),
@@ -326,6 +327,7 @@ def main(argv=None) -> int:
             "vw_full_pass_s": vw_pass_s,
             "lga_full_s": lga_full_s,
             "ratio": ratio,
+            "steps_s": step_s,
         },
     }
     with open(os.path.join(args.out, "compare_vw.json"), "w") as f:

@@ -124,15 +124,25 @@ def log_from_batch(batch, articles=None) -> ClickLog:
 
 
 def read_log(
-    paths, skip_malformed: bool = False, articles=None, progress: bool = False, batch_size: int | None = None
+    paths,
+    skip_malformed: bool = False,
+    articles=None,
+    progress: bool = False,
+    batch_size: int | None = None,
+    timings: dict | None = None,
 ) -> ClickLog:
     """Read R6B files into one ClickLog (the C++ reader of :mod:`lga_cpp.recommend.r6b`; a tqdm bar over the
     bytes read with `progress`). The malformed-line count is ``log.n_malformed``.
 
     batch_size: events per reader batch; None reads everything as one batch (no concatenation
     of batches afterwards: on a full day that was half of the reading time) unless `progress` asks
-    for a bar, which then advances every 500,000 events."""
+    for a bar, which then advances every 500,000 events. `timings` (a dict) receives ``parse_s``
+    (the C++ reader) and ``assembly_s`` (the ClickLog from its batches)."""
+    import time
+
     from .r6b import R6BBatch, R6BReader
+
+    t0 = time.perf_counter()
 
     if batch_size is None:
         batch_size = 500_000 if progress else 1 << 40
@@ -149,7 +159,11 @@ def read_log(
             bar.update(reader.bytes_read - bar.n)
     if bar is not None:
         bar.close()
+    t1 = time.perf_counter()
     batch = R6BBatch.concatenate(batches, reader.n_articles, reader.articles)
     log = log_from_batch(batch, reader.articles)
     log.n_malformed = int(reader.n_malformed)
+    if timings is not None:
+        timings["parse_s"] = t1 - t0
+        timings["assembly_s"] = time.perf_counter() - t1
     return log

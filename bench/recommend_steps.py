@@ -1,0 +1,159 @@
+"""The steps of the news pipeline (read, statistics, exact solve, LGA, BLR-SVD, PCA, PCA&QR, PCA&BLR,
+evaluation) on one log, each beside its bound: the step's unavoidable work (bytes moved or flops) at
+the machine's peak measured in the same run (a NumPy copy for bytes/s, a NumPy GEMM on every core for
+flop/s). A step far above its bound is where the next speed-up is; one near it is done.
+
+    PYTHONPATH=python python3 bench/recommend_steps.py --events 1607525 --out /tmp/steps
+
+``compare_vw.py`` prints the same table for its ratio run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+
+
+def machine_peaks(n_bytes: int = 1 << 28, gemm: int = 2048) -> dict:
+    """{"bytes_per_s": best of 3 NumPy copies of n_bytes (read + write counted),
+    "flops_per_s": best of 3 NumPy GEMMs gemm × gemm × gemm (2 gemm³ flops), every BLAS thread}."""
+    a = np.ones(n_bytes // 8)
+    b = np.empty_like(a)
+    bw = 0.0
+    for _ in range(3):
+        t0 = time.perf_counter()
+        np.copyto(b, a)
+        bw = max(bw, 2.0 * a.nbytes / (time.perf_counter() - t0))
+    del a, b
+    x = np.random.default_rng(0).random((gemm, gemm))
+    fl = 0.0
+    for _ in range(3):
+        t0 = time.perf_counter()
+        x @ x
+        fl = max(fl, 2.0 * gemm**3 / (time.perf_counter() - t0))
+    return {"bytes_per_s": bw, "flops_per_s": fl}
+
+
+def step_work(log, model, n_file_bytes: int, n_policies: int) -> dict:
+    """{step: (bytes, flops)} of the unavoidable work of each step (the bound is the larger of
+    bytes / bandwidth and flops / peak):
+    - parse: the file read once; assembly: the ClickLog arrays written once;
+    - statistics: G (q² doubles) written once; bilinear statistics / LGA / BLR-SVD: none counted;
+    - exact solve: the Schur complement S −= WᵀW (lower half: nr²·nw multiply-adds = 2·nr²·nw/2 flops)
+      and its Cholesky (nr³/3), nr = the Kcc parameters seen, nw = the others seen;
+    - PCA: the projection Xr·W (2·nnz·n flops) and x written;
+    - PCA&QR / PCA&BLR: one rank-1 update of the dense statistics per event (z_t² flops, z_t the
+      features of an event: the Kcc and Kca (or Bca) entries of its article);
+    - evaluate: one comparison per pool entry and policy (P·Σ|A(t)|)."""
+    st = model.statistics_["quadratic"]
+    pa = model.active_columns_.shape[0]
+    q = int(np.asarray(st.moment).shape[0])
+    diag = np.diag(np.asarray(st.gram)) > 0
+    cc = np.array([st.cc_index(i, j) for i in range(pa) for j in range(i, pa)], dtype=np.int64)
+    nr = int(np.count_nonzero(diag[cc]))
+    nw = int(np.count_nonzero(diag)) - nr
+    n = len(log)
+    nmax = model.pca_axes_.shape[1]
+    x = nmax + 1
+    nnz = log.contexts.nnz
+    clog_bytes = (
+        log.timestamps.nbytes
+        + log.displayed.nbytes
+        + log.clicks.nbytes
+        + log.pool_indptr.nbytes
+        + log.pool_indices.nbytes
+        + log.contexts.data.nbytes
+        + log.contexts.indices.nbytes
+        + log.contexts.indptr.nbytes
+    )
+    return {
+        "parse": (n_file_bytes, 0.0),
+        "assembly": (clog_bytes, 0.0),
+        "statistics": (8.0 * q * q, 0.0),
+        "exact solve": (8.0 * q * q, float(nr) * nr * nw + nr**3 / 3.0),
+        "pca": (8.0 * n * x, 2.0 * nnz * nmax),
+        "pca-qr": (0.0, float(n) * (x * (x + 1) // 2 + x + 1) ** 2),
+        "pca-blr": (0.0, float(n) * x**2),
+        "evaluate": (0.0, float(n_policies) * log.pool_indices.shape[0]),
+    }
+
+
+def step_table(times: dict, work: dict, peaks: dict) -> str:
+    """A text table: step, measured s, bound s (work at the peaks), measured / bound."""
+    lines = [f"{'step':<22}{'s':>9}{'bound s':>10}{'x bound':>9}   work"]
+    for step, t in times.items():
+        b, f = work.get(step, (0.0, 0.0))
+        bound = max(b / peaks["bytes_per_s"], f / peaks["flops_per_s"])
+        what = ", ".join(w for w in (f"{b / 1e9:.2f} GB" if b else "", f"{f / 1e9:.1f} Gflop" if f else "") if w)
+        ratio = f"{t / bound:9.1f}" if bound > 0 else f"{'-':>9}"
+        lines.append(f"{step:<22}{t:9.2f}{bound:10.3f}{ratio}   {what}")
+    lines.append(
+        f"machine: {peaks['bytes_per_s'] / 1e9:.1f} GB/s (NumPy copy), {peaks['flops_per_s'] / 1e9:.1f} Gflop/s (NumPy GEMM)"
+    )
+    return "\n".join(lines)
+
+
+def run_steps(path: str, components: int = 20) -> tuple[float, dict, object, object]:
+    """Read `path`, fit every method (exact, ranking gauge) for n = 0..components and evaluate every
+    policy, as compare_vw.py's ratio run; returns (total s, {step: s}, log, model)."""
+    from lga_cpp.recommend import RecommenderMethods, model_recommend_many
+    from lga_cpp.recommend.log import read_log
+
+    t_all = time.perf_counter()
+    read_t: dict = {}
+    log = read_log(path, timings=read_t)
+    model = RecommenderMethods(n_components=components, solvers=("exact",), gauges=("ranking",)).fit(log)
+    t0 = time.perf_counter()
+    chosen = model_recommend_many(list(model.policies_.values()), log.pool_indptr, log.pool_indices, log.contexts)
+    t_eval = time.perf_counter() - t0
+    total = time.perf_counter() - t_all
+    del chosen
+    tm = model.timings_
+    times = {
+        "parse": read_t["parse_s"],
+        "assembly": read_t["assembly_s"],
+        "statistics": tm["statistics"],
+        "exact solve": tm["quadratic[exact,ranking]"],
+        "lga n=0..N": tm["lga[exact,ranking]"],
+        "blr-svd": tm["blr-svd[exact]"],
+        "pca": tm["pca"],
+        "pca-qr": tm["pca-qr"],
+        "pca-blr": tm["pca-blr"],
+        "evaluate": t_eval,
+    }
+    times["(rest)"] = total - sum(times.values())
+    return total, times, log, model
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", help="an R6B file (default: simulate --events events with --seed)")
+    ap.add_argument("--events", type=int, default=1_607_525)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--components", type=int, default=20)
+    ap.add_argument("--out", default="out/recommend_steps")
+    args = ap.parse_args(argv)
+    path = args.data
+    if path is None:
+        from lga_cpp.recommend.simulator import simulate_r6b
+
+        os.makedirs(args.out, exist_ok=True)
+        path = os.path.join(args.out, f"sim_seed{args.seed}_{args.events}.txt")
+        if not os.path.exists(path):
+            simulate_r6b(path, args.events, seed=args.seed)
+    peaks = machine_peaks()
+    total, times, log, model = run_steps(path, args.components)
+    work = step_work(log, model, os.path.getsize(path), len(model.policies_))
+    print(f"file {path}: {len(log)} events, {len(model.policies_)} policies; total {total:.2f} s")
+    print(step_table(times, work, peaks))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
