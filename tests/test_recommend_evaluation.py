@@ -204,3 +204,22 @@ def test_model_recommend_many_ties_valued_contexts_and_errors(rng):
         model_recommend_many([bad], log.pool_indptr, log.pool_indices, C)
     with pytest.raises(IndexError, match="pool_indices"):
         model_recommend_many(pols, log.pool_indptr, log.pool_indices + m, C)
+
+
+def test_log_nctr_many_in_chunks_equals_log_nctr_of_the_whole_log():
+    from lga_cpp.recommend.evaluation import log_nctr_many
+
+    log, _ = tiny_log(n=3000, p=8, m=6, pool=4, seed=4)
+    model = RecommenderMethods(n_components=2, methods=("lga", "blr-svd")).fit(log)
+    pols = list(model.policies_.values()) + [model.popularity_]
+    ref = [log_nctr(log, model_recommend(p, log.pool_indptr, log.pool_indices, contexts=log.contexts)) for p in pols]
+    for chunk in (1000, 777, 5000):
+        got = log_nctr_many(pols, log, chunk=chunk)
+        assert len(got) == len(ref)
+        for g, r in zip(got, ref):
+            assert g.matched_clicks == r.matched_clicks and g.n_events == r.n_events
+            assert g.nctr == pytest.approx(r.nctr, rel=1e-12)
+            assert g.ci_low == pytest.approx(r.ci_low, rel=1e-9)
+            assert g.ci_high == pytest.approx(r.ci_high, rel=1e-9)
+    with pytest.raises(ValueError, match="chunk"):
+        log_nctr_many(pols, log, chunk=0)

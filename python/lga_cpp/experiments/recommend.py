@@ -187,13 +187,12 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
     from ..recommend import (
         RecommenderMethods,
         log_nctr,
-        model_recommend,
-        model_recommend_many,
         oracle_policy,
         random_policy,
         split_log,
     )
     from ..recommend.distributed import dask_client, methods_statistics
+    from ..recommend.evaluation import log_nctr_many
 
     config = config or RecommendConfig()
     _validate(config)
@@ -225,20 +224,12 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
             model.fit(fit_log, statistics=statistics, active_columns=columns)
             t_fit = time.perf_counter() - t0
             t0 = time.perf_counter()
+            model.statistics_ = model.models_ = None  # G (1.25 GB for a full day) is not needed to evaluate
             items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
-            # every policy in one shared C++ pass (the same choices as model_recommend per policy)
-            all_chosen = (
-                model_recommend_many(
-                    [pol for _, pol in items] + [model.popularity_],
-                    eval_log.pool_indptr,
-                    eval_log.pool_indices,
-                    eval_log.contexts,
-                )
-                if items
-                else None
-            )
-            for k, ((method, gauge, solver, n), _pol) in enumerate(items):
-                r = log_nctr(eval_log, all_chosen[k])
+            # every policy in one shared C++ pass per chunk of visits (the choices of model_recommend
+            # per policy), reduced to nCTR sums at once: no policies × visits matrix of choices
+            scored = log_nctr_many([pol for _, pol in items] + [model.popularity_], eval_log)
+            for ((method, gauge, solver, n), _pol), r in zip(items, scored):
                 result.rows.append(
                     {
                         "method": method,
@@ -253,15 +244,7 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
                 )
             ref = {}
             ref["random"] = _ref(log_nctr(eval_log, random_policy(eval_log, config.seed)))
-            pop_chosen = (
-                all_chosen[-1]
-                if all_chosen is not None
-                else model_recommend(
-                    model.popularity_, eval_log.pool_indptr, eval_log.pool_indices, contexts=eval_log.contexts
-                )
-            )
-            ref["popularity"] = _ref(log_nctr(eval_log, pop_chosen))
-            del all_chosen
+            ref["popularity"] = _ref(scored[-1])
             ref["oracle"] = _ref(log_nctr(eval_log, oracle_policy(eval_log, prob_fn))) if prob_fn else None
             result.references[protocol] = ref
             t_eval = time.perf_counter() - t0

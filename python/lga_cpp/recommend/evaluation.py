@@ -183,6 +183,44 @@ def model_recommend_many(
     return out.T
 
 
+def log_nctr_many(models, log: ClickLog, chunk: int = 250_000, z: float = 1.959963984540054) -> list[NCTR]:
+    """nCTR of several fitted affine policies on `log`, scored chunk by chunk: the choices of
+    :func:`model_recommend_many` on `chunk` visits at a time, reduced at once to the sums of the
+    replay estimator (ΣX, ΣY, ΣX², ΣXY, ΣY² per policy), so that no len(models)×N matrix of
+    choices is held. The nCTR equals :func:`log_nctr` of the whole log's choices up to the
+    rounding of ΣY (summed per chunk); the interval uses Σ(X − R·Y)² = ΣX² − 2RΣXY + R²ΣY²."""
+    models = list(models)
+    if int(chunk) < 1:
+        raise ValueError(f"chunk must be >= 1, got {chunk}")
+    n = len(log)
+    if n == 0:
+        raise ValueError("nctr needs at least one visit, got 0")
+    P = len(models)
+    sx, sxx, sxy = np.zeros(P), np.zeros(P), np.zeros(P)
+    sy = syy = 0.0
+    ptr, X = log.pool_indptr, log.contexts
+    for a in range(0, n, int(chunk)):
+        b = min(a + int(chunk), n)
+        chosen = model_recommend_many(models, ptr[a : b + 1] - ptr[a], log.pool_indices[ptr[a] : ptr[b]], X[a:b])
+        r = log.clicks[a:b]
+        y = r / np.diff(ptr[a : b + 1])  # Y_t = r_t / |A(t)|
+        x = (chosen == log.displayed[a:b]) * r  # X_t = r_t·1[a_t = π(c_t)], one row per policy
+        sx += x.sum(axis=1)
+        sxx += (x * x).sum(axis=1)
+        sxy += x @ y
+        sy += float(y.sum())
+        syy += float(y @ y)
+    if sy <= 0:
+        raise ValueError("nctr is undefined on a log without clicks (Σ r_t = 0)")
+    out = []
+    for k in range(P):
+        R = float(sx[k]) / sy
+        ss = max(float(sxx[k]) - 2.0 * R * float(sxy[k]) + R * R * syy, 0.0)
+        half = z * float(np.sqrt(ss)) / sy
+        out.append(NCTR(R, R - half, R + half, int(round(sx[k])), sy, n))
+    return out
+
+
 def expected_nctr(probabilities, chosen, pool_indptr, pool_indices) -> float:
     """Noise-free nCTR of a policy when the true click probabilities are known (simulated data):
     Σ_t P[t, π(c_t)] / Σ_t mean_{a ∈ A(t)} P[t, a] (what the replay estimate estimates)."""
