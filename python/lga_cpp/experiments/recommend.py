@@ -233,6 +233,7 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
         split_log,
     )
     from ..recommend.distributed import dask_client, methods_statistics
+    from ..recommend.evaluation import log_nctr_many
 
     config = config or RecommendConfig()
     _validate(config)
@@ -262,9 +263,14 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
             model.fit(fit_log, statistics=statistics, active_columns=columns)
             t_fit = time.perf_counter() - t0
             t0 = time.perf_counter()
-            chosen, pop_chosen = _choices(model, eval_log)
-            _add_rows(result, protocol, eval_log, chosen)
-            result.references[protocol] = _references(config, eval_log, pop_chosen, prob_fn)
+            model.statistics_ = model.models_ = None  # G (1.25 GB for a full day) is not needed to evaluate
+            items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
+            # every policy in one shared C++ pass per chunk of visits (the choices of model_recommend
+            # per policy), reduced to nCTR sums at once: no policies x visits matrix of choices
+            scored = log_nctr_many([pol for _, pol in items] + [model.popularity_], eval_log)
+            for (key, _pol), r in zip(items, scored):
+                _append_row(result, protocol, key, r)
+            result.references[protocol] = _references(config, eval_log, scored[-1], prob_fn)
             t_eval = time.perf_counter() - t0
             result.timings[protocol] = {
                 "statistics_s": t_stats,
@@ -310,28 +316,36 @@ def _choices(model, eval_log) -> tuple[dict, np.ndarray]:
 def _add_rows(result, protocol: str, eval_log, chosen: dict) -> None:
     from ..recommend import log_nctr
 
-    for method, gauge, solver, n in sorted(chosen, key=_key):
-        r = log_nctr(eval_log, chosen[(method, gauge, solver, n)])
-        result.rows.append(
-            {
-                "method": method,
-                "protocol": protocol,
-                "gauge": gauge,
-                "solver": solver,
-                "n": int(n),
-                "nctr": r.nctr,
-                "ci_low": r.ci_low,
-                "ci_high": r.ci_high,
-            }
-        )
+    for key in sorted(chosen, key=_key):
+        _append_row(result, protocol, key, log_nctr(eval_log, chosen[key]))
 
 
-def _references(config, eval_log, pop_chosen, prob_fn) -> dict:
+def _append_row(result, protocol: str, key, r) -> None:
+    """One row of ``results.json``: policy ``key`` = (method, gauge, solver, n) and its nCTR ``r``."""
+    method, gauge, solver, n = key
+    result.rows.append(
+        {
+            "method": method,
+            "protocol": protocol,
+            "gauge": gauge,
+            "solver": solver,
+            "n": int(n),
+            "nctr": r.nctr,
+            "ci_low": r.ci_low,
+            "ci_high": r.ci_high,
+        }
+    )
+
+
+def _references(config, eval_log, popularity, prob_fn) -> dict:
+    """random, popularity and oracle on eval_log; ``popularity``: its choices or its nCTR already."""
     from ..recommend import log_nctr, oracle_policy, random_policy
 
+    if isinstance(popularity, np.ndarray):
+        popularity = log_nctr(eval_log, popularity)
     return {
         "random": _ref(log_nctr(eval_log, random_policy(eval_log, config.seed))),
-        "popularity": _ref(log_nctr(eval_log, pop_chosen)),
+        "popularity": _ref(popularity),
         "oracle": _ref(log_nctr(eval_log, oracle_policy(eval_log, prob_fn))) if prob_fn else None,
     }
 
