@@ -11,23 +11,25 @@ void bind_object_motion(py::module_& m) {
   py::class_<ObjectMotion>(m, "ObjectMotion",
                            "Continuous object path: straight segments at constant speed between random targets\n"
                            "uniform by area in the annulus sector r_min <= |o| <= r_max, angle_min..angle_max.")
-      .def(py::init(
-               [](double r_min, double r_max, double angle_min, double angle_max, double speed, std::uint64_t seed) {
-                 ObjectMotionParams p;
-                 p.r_min = r_min;
-                 p.r_max = r_max;
-                 p.angle_min = angle_min;
-                 p.angle_max = angle_max;
-                 p.speed = speed;
-                 return ObjectMotion(p, seed);
-               }),
+      .def(py::init([](double r_min, double r_max, double angle_min, double angle_max, double speed, std::uint64_t seed,
+                       double angle_exponent) {
+             ObjectMotionParams p;
+             p.r_min = r_min;
+             p.r_max = r_max;
+             p.angle_min = angle_min;
+             p.angle_max = angle_max;
+             p.speed = speed;
+             p.angle_exponent = angle_exponent;
+             return ObjectMotion(p, seed);
+           }),
            py::arg("r_min") = 0.4, py::arg("r_max") = 0.9, py::arg("angle_min") = 0.0, py::arg("angle_max") = lga::kPi,
-           py::arg("speed") = 0.02, py::arg("seed") = 0)
+           py::arg("speed") = 0.02, py::arg("seed") = 0, py::arg("angle_exponent") = 1.0)
       .def_property_readonly("r_min", [](const ObjectMotion& o) { return o.params().r_min; })
       .def_property_readonly("r_max", [](const ObjectMotion& o) { return o.params().r_max; })
       .def_property_readonly("angle_min", [](const ObjectMotion& o) { return o.params().angle_min; })
       .def_property_readonly("angle_max", [](const ObjectMotion& o) { return o.params().angle_max; })
       .def_property_readonly("speed", [](const ObjectMotion& o) { return o.params().speed; })
+      .def_property_readonly("angle_exponent", [](const ObjectMotion& o) { return o.params().angle_exponent; })
       .def_property_readonly(
           "position", [](const ObjectMotion& o) { return Eigen::Vector2d(o.position()); }, "o_t, the current position")
       .def_property_readonly("target", [](const ObjectMotion& o) { return Eigen::Vector2d(o.target()); })

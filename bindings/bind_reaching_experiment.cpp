@@ -76,6 +76,12 @@ void bind_reaching_experiment(py::module_& m) {
       .def_property_readonly("samples", &ReachingExperiment::samples)
       .def_property_readonly("epochs", &ReachingExperiment::epochs)
       .def_property_readonly("replay_stored", &ReachingExperiment::replay_stored)
+      .def_property_readonly(
+          "joint_limits",
+          [](const ReachingExperiment& e) {
+            return py::make_tuple(Eigen::Vector3d(e.arm().params().lower), Eigen::Vector3d(e.arm().params().upper));
+          },
+          "(lower, upper) joint limits of the arm: q1 in [-pi, pi], q2, q3 in [-distal_limit, distal_limit]")
       .def(
           "run_epoch",
           [](ReachingExperiment& e) {

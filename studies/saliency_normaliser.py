@@ -1,11 +1,13 @@
 """Measure the saliency normaliser C of SaliencyReward (the constant kSaliencyNormaliser).
 
-Procedure (docs/saliency.md): objects uniform by area in the upper half-annulus 0.4 <= |o| <= 0.9,
-postures uniform within the joint limits; C is the 99th percentile of max Ŝ (the unnormalised
+Procedure (docs/saliency.md): objects uniform by area in the object region (default the scene of
+``lga reach``: angles -90° ... 90°, 0.4 <= |o| <= 0.9), postures uniform within the joint limits
+(q1 in [-pi, pi], q2, q3 in [-distal_limit, distal_limit]); C is the 99th percentile of max Ŝ (the unnormalised
 reward) over the scenes with hand contact (‖hand − o‖ <= 0.1 + 2.5/24), so that hand-contact
 rewards lie in [0, 1] up to the top percent. Also prints the overall maximum of max Ŝ / C.
 
     PYTHONPATH=python python3 studies/saliency_normaliser.py [--objects 100] [--postures 2000] [--seed 0]
+        [--angle-min A --angle-max B] [--distal-limit L]
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import argparse
 import numpy as np
 
 from lga_cpp import PlanarArm, SaliencyReward
+from lga_cpp.reaching.config import ReachingConfig
 from lga_cpp.reaching.perception import sample_objects
 
 
@@ -24,11 +27,16 @@ def main() -> None:
     ap.add_argument("--postures", type=int, default=2000)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--percentile", type=float, default=99.0)
+    cfg = ReachingConfig()
+    ap.add_argument("--angle-min", type=float, default=cfg.object_angle_min)
+    ap.add_argument("--angle-max", type=float, default=cfg.object_angle_max)
+    ap.add_argument("--distal-limit", type=float, default=cfg.distal_limit)
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
-    arm = PlanarArm()
+    lim = args.distal_limit
+    arm = PlanarArm(lower=[-np.pi, -lim, -lim], upper=[np.pi, lim, lim])
     raw = SaliencyReward(normaliser=1.0)  # rewards = max Ŝ
-    objs = sample_objects(args.objects, rng)
+    objs = sample_objects(args.objects, rng, angle_min=args.angle_min, angle_max=args.angle_max)
     sal_contact, sal_all = [], []
     for o in objs:
         Q = rng.uniform(arm.lower, arm.upper, size=(args.postures, 3))

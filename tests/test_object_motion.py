@@ -52,3 +52,35 @@ def test_angle_range_parameter():
 def test_bad_parameters_raise(kwargs, match):
     with pytest.raises(ValueError, match=match):
         lga_cpp.ObjectMotion(**kwargs)
+
+
+def _end_share(path, lo=-math.pi / 2, hi=math.pi / 2):
+    from lga_cpp.reaching.metrics import object_sectors
+
+    s = object_sectors(path, 6, lo, hi)
+    return float(np.mean((s == 0) | (s == 5)))
+
+
+def test_angle_exponent_puts_more_samples_at_the_ends_of_the_turned_region():
+    lo, hi = -math.pi / 2, math.pi / 2
+    uniform = lga_cpp.ObjectMotion(angle_min=lo, angle_max=hi, seed=2)
+    ends = lga_cpp.ObjectMotion(angle_min=lo, angle_max=hi, seed=2, angle_exponent=0.5)
+    assert ends.angle_exponent == 0.5 and uniform.angle_exponent == 1.0
+    P, Q = uniform.path(50_000), ends.path(50_000)
+    for path in (P, Q):
+        r = np.linalg.norm(path, axis=1)
+        assert r.min() >= 0.4 - 1e-9 and r.max() <= 0.9 + 1e-9 and path[:, 0].min() >= -1e-9
+    assert _end_share(Q) > 1.3 * _end_share(P), (_end_share(P), _end_share(Q))
+
+
+def test_angle_exponent_is_part_of_the_state():
+    a = lga_cpp.ObjectMotion(seed=5, angle_exponent=0.6)
+    a.path(100)
+    b = lga_cpp.ObjectMotion(seed=5, angle_exponent=0.6)
+    b.load(a.save())
+    assert a == b and a != lga_cpp.ObjectMotion(seed=5)
+    np.testing.assert_array_equal(a.path(50), b.path(50))
+    with pytest.raises(ValueError, match="different parameters"):
+        lga_cpp.ObjectMotion(seed=5).load(a.save())
+    with pytest.raises(ValueError, match="angle_exponent"):
+        lga_cpp.ObjectMotion(angle_exponent=0.0)

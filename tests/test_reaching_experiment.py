@@ -32,7 +32,10 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     )
     assert (cfg.eta_d, cfg.eta_c, cfg.epsilon, cfg.gb_eta, cfg.gb_sigma) == (0.015, 0.005, 0.05, 0.02, 0.15)
     assert (cfg.radius_h, cfg.radius_f, cfg.radius_ec, cfg.radius_ea) == (2.0, 0.25, 0.5, 0.5)
-    assert cfg.consolidation is True and cfg.object_angle_max == pytest.approx(math.pi)
+    assert cfg.consolidation is True
+    # The turned scene with its home posture and the distal limits ±3π/4 (docs/design/reaching.md §1)
+    assert (cfg.object_angle_min, cfg.object_angle_max, cfg.home_q1) == (-math.pi / 2, math.pi / 2, -math.pi / 2)
+    assert cfg.distal_limit == 3 * math.pi / 4 and cfg.object_angle_exponent == 0.5
     assert cfg.gb_replay_passes == 0  # g is not consolidated (the paper; an option, see docs/reaching.md)
 
 
@@ -97,6 +100,8 @@ def test_epoch_arrays_and_state_round_trip():
         ({"samples": 0}, "samples must be a positive"),
         ({"samples": 10, "epoch_samples": 100}, "at least one epoch"),
         ({"trials": 0}, "trials"),
+        ({"distal_limit": 0.0}, "distal_limit"),
+        ({"object_angle_exponent": -1.0}, "object_angle_exponent"),
     ],
 )
 def test_bad_parameters_raise(override, match):
@@ -146,3 +151,63 @@ def test_resume_from_a_checkpoint_that_predates_a_config_field(tmp_path):
     assert resumed["epochs"] == run_trial(longer, 5)["epochs"]
     with pytest.raises(ValueError, match="another configuration"):
         run_trial(dataclasses.replace(longer, gb_replay_passes=1), 5, str(ck), checkpoint_every=1, resume=True)
+
+
+def test_distal_limit_bounds_the_executed_actions_and_the_clipped_share():
+    cfg = ReachingConfig(samples=2 * 250, trials=1, epoch_samples=250, replay_size=500, replay_passes=1)
+    for limit in (math.pi / 4, 3 * math.pi / 4):
+        c = dataclasses.replace(cfg, distal_limit=limit)
+        exp = lga_cpp.ReachingExperiment(make_params(c), 4)
+        lower, upper = exp.joint_limits
+        np.testing.assert_allclose(lower, [-math.pi, -limit, -limit])
+        np.testing.assert_allclose(upper, [math.pi, limit, limit])
+        a = exp.run_epoch()["action"]
+        assert np.all(np.abs(a[:, 1:]) <= limit + 1e-15)
+    tight = run_trial(dataclasses.replace(cfg, distal_limit=math.pi / 4), 4)["epochs"]
+    wide = run_trial(dataclasses.replace(cfg, distal_limit=3 * math.pi / 4), 4)["epochs"]
+    # a_home = (., π/4, π/4) lies on the limits ±π/4: most explored actions leave them there.
+    assert all(e["clipped_share"] > 0.5 for e in tight), tight
+    assert all(e["clipped_share"] < 0.1 for e in wide), wide
+    assert all(sum(e["sector_samples"]) == 250 for e in wide)
+
+
+def _as_format_2(state: bytes) -> bytes:
+    """A format-3 state of an experiment with the legacy distal_limit and object_angle_exponent,
+    rewritten as the format-2 state the same experiment gave before those fields existed: tags
+    ReachingExperiment/2 and ObjectMotion/1, without the two fields."""
+    import struct
+
+    def tag(t: str) -> bytes:
+        return struct.pack("<Q", len(t)) + t.encode()
+
+    assert state.startswith(tag("ReachingExperiment/3"))
+    sizes = [1 if isinstance(getattr(ReachingConfig(), n), bool) else 8 for n in lga_cpp.ReachingParams.field_names]
+    p0 = len(tag("ReachingExperiment/3"))
+    p1 = p0 + sum(sizes)  # end of the params; the new fields are the last two doubles
+    om = p1 + 8  # after the seed: ObjectMotion/2, then r_min, r_max, angle_min, angle_max, speed, angle_exponent
+    assert state[om:].startswith(tag("ObjectMotion/2"))
+    body = om + len(tag("ObjectMotion/2"))
+    return (
+        tag("ReachingExperiment/2")
+        + state[p0 : p1 - 16]
+        + state[p1:om]
+        + tag("ObjectMotion/1")
+        + state[body : body + 40]
+        + state[body + 48 :]
+    )
+
+
+def test_a_state_of_format_2_loads_with_the_legacy_arm_and_motion():
+    # A state saved before distal_limit and object_angle_exponent existed is one of the ±π/2 arm
+    # and the uniform target angle: it loads with those values, and only into such an experiment.
+    cfg = ReachingConfig(**FAST, distal_limit=math.pi / 2, object_angle_exponent=1.0)
+    exp = lga_cpp.ReachingExperiment(make_params(cfg), 2)
+    exp.run_epoch()
+    old = _as_format_2(exp.save())
+    loaded = lga_cpp.ReachingExperiment.from_bytes(old)
+    assert loaded.params.distal_limit == math.pi / 2 and loaded.params.object_angle_exponent == 1.0
+    assert loaded.save() == exp.save()
+    np.testing.assert_array_equal(loaded.run_epoch()["goal"], exp.run_epoch()["goal"])
+    wide = lga_cpp.ReachingExperiment(make_params(dataclasses.replace(cfg, distal_limit=3 * math.pi / 4)), 2)
+    with pytest.raises(ValueError, match="different ReachingParams"):
+        wide.load(old)

@@ -112,3 +112,35 @@ def test_linear_fit_residuals_agree_with_the_nrmse(rng):
     var = np.mean(np.sum((noisy - noisy.mean(0)) ** 2, axis=1))
     assert r.shape == (400,)
     assert np.isclose(np.sqrt(np.mean(r**2) / var), linear_fit_nrmse(x, noisy), rtol=1e-12)
+
+
+def test_sectors_of_the_turned_region_and_their_minimum():
+    from lga_cpp.reaching.metrics import N_SECTORS, object_sectors
+
+    # Turned region -90° ... 90°: -80° is sector 0, -10° sector 2, 10° sector 3, 89° sector 5.
+    deg = np.radians([-80.0, -80.0, -10.0, 10.0, 89.0, 89.0, 89.0, 89.0])
+    o = 0.6 * np.c_[np.cos(deg), np.sin(deg)]
+    assert object_sectors(o, N_SECTORS, -np.pi / 2, np.pi / 2).tolist() == [0, 0, 2, 3, 5, 5, 5, 5]
+    # The default range is the upper half-annulus: -80° lies outside and maps to the nearest end.
+    assert object_sectors(o[2:4], N_SECTORS).tolist() == [5, 0]
+    hit = np.array([1, 0, 1, 1, 1, 1, 1, 0], dtype=bool)
+    rec = {
+        "hand": o,
+        "object": o,
+        "outcome": o,
+        "goal": o,
+        "hand_contact": hit,
+        "arm_contact": hit,
+        "reward": np.ones(len(o)),
+        "action": np.array([[0.0, 0.1, 0.2]] * 6 + [[0.0, 1.5, 0.2], [-np.pi, 0.0, 0.0]]),
+        "models": {},
+    }
+    m = epoch_metrics(1, 8, rec, angle_range=(-np.pi / 2, np.pi / 2), limits=([-np.pi, -1.5, -1.5], [np.pi, 1.5, 1.5]))
+    assert m["sector_samples"] == [2, 0, 1, 1, 0, 4] and m["sector_hand_contacts"] == [1, 0, 1, 1, 0, 3]
+    assert m["hand_contact"] == pytest.approx(6 / 8) and m["hand_contact_sector_min"] == pytest.approx(0.5)
+    assert m["clipped_share"] == pytest.approx(2 / 8)
+    assert np.isnan(epoch_metrics(1, 8, rec)["clipped_share"])  # no limits given
+    with pytest.raises(ValueError, match="angle_min < angle_max"):
+        object_sectors(o, 6, 1.0, 1.0)
+    with pytest.raises(ValueError, match="lower and upper must have 3 entries"):
+        epoch_metrics(1, 8, rec, limits=([0.0], [1.0]))

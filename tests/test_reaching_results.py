@@ -88,3 +88,32 @@ def test_compare_reads_finished_and_stopped_runs(tmp_path, capsys):
     assert out[2].split()[:2] == ["1", "3"] and "0.825 (0.825)" in out[2]  # mean of 0.7, 0.95 at epochs 2-3
     assert out[5].split()[:2] == ["0", "2"] and "0.500 (0.500)" in out[5]  # mean of 0.4, 0.6 at epochs 1-2
     assert main(["reach-diagnose", str(tmp_path / "done"), "--compare", str(tmp_path / "nothing.json")]) == 2
+
+
+def test_summary_pools_the_sectors_of_the_last_100_epochs():
+    import numpy as np
+
+    from lga_cpp.reaching.results import summarise_trial
+
+    def ep(k, n, hits):
+        return {
+            "epoch": k,
+            "samples": k,
+            "hand_contact": sum(hits) / sum(n),
+            "arm_contact": 1.0,
+            "sector_samples": n,
+            "sector_hand_contacts": hits,
+            "models": {"h": 1, "f": 2, "ec": 3, "ea": 4, "g": 5},
+        }
+
+    # 150 epochs; over the last 100, sector 0 has 150 contacts in 300 samples (0.5) and sector 1
+    # 450 in 500 (0.9); the first 50 (no contact) are left out.
+    epochs = [ep(k, [1, 1], [0, 0]) for k in range(1, 51)]
+    epochs += [ep(k, [3, 10], [1, 9]) if k % 2 else ep(k, [3, 0], [2, 0]) for k in range(51, 151)]
+    s = summarise_trial({"seed": 0, "epochs": epochs})
+    assert s["last100"]["sector_hand_contact"] == pytest.approx([0.5, 0.9])
+    assert s["last100"]["sector_share"] == pytest.approx([300 / 800, 500 / 800])
+    assert s["last100"]["hand_contact_sector_min"] == pytest.approx(0.5)
+    assert s["last100_mean"]["hand_contact"] == pytest.approx(np.mean([e["hand_contact"] for e in epochs[50:]]))
+    t = trial_table({"summary": [s]})
+    assert "| 0 | 150 |" in t and " / 0.500 |" in t

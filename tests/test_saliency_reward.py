@@ -46,13 +46,25 @@ def test_agrees_with_opencv_python(rng):
         assert all(u.shape == (48, 48) for u in m["upsampled"])
 
 
-def test_acceptance_best_posture_has_the_hand_in_the_object():
+# The scenes of the acceptance tests: (object angle range, distal joint limit). The upper
+# half-annulus with ±π/2 is the paper-era scene; the turned region −90°…90° is the default of
+# `lga reach` (docs/design/reaching.md §1), with ±π/2 and with ±3π/4.
+SCENES = {
+    "upper, ±π/2": ((0.0, np.pi), np.pi / 2),
+    "turned, ±π/2": ((-np.pi / 2, np.pi / 2), np.pi / 2),
+    "turned, ±3π/4": ((-np.pi / 2, np.pi / 2), 3 * np.pi / 4),
+}
+
+
+@pytest.mark.parametrize("scene", list(SCENES))
+def test_acceptance_best_posture_has_the_hand_in_the_object(scene):
     """Spec: for 50 random objects the best of 5000 random postures has ‖hand − o‖ <= 0.1 for >= 48;
     median reward hand contact > elbow/wrist-only contact > no contact; rewards in [0, 1.1]."""
+    (lo, hi), limit = SCENES[scene]
     rng = np.random.default_rng(2026)
-    arm = PlanarArm()
+    arm = PlanarArm(lower=[-np.pi, -limit, -limit], upper=[np.pi, limit, limit])
     s = SaliencyReward()
-    objs = sample_objects(50, rng)
+    objs = sample_objects(50, rng, angle_min=lo, angle_max=hi)
     inside = 0
     hand, armonly, none_ = [], [], []
     for o in objs:
@@ -72,12 +84,13 @@ def test_acceptance_best_posture_has_the_hand_in_the_object():
     assert 0.85 < mh < 1.0  # C puts hand-contact rewards just below 1
 
 
-def test_reward_decreases_with_hand_object_distance(rng):
+@pytest.mark.parametrize("o", [[0.3, 0.6], [0.6, -0.3]])  # in the upper and in the turned region
+def test_reward_decreases_with_hand_object_distance(rng, o):
     from scipy.stats import spearmanr
 
     arm = PlanarArm()
     s = SaliencyReward()
-    o = np.array([0.3, 0.6])
+    o = np.array(o)
     Q = rng.uniform(arm.lower, arm.upper, size=(3000, 3))
     r = s.rewards(Q, o)
     d = np.linalg.norm(arm.hand(Q) - o, axis=1)

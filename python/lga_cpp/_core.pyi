@@ -430,7 +430,7 @@ class ObjectMotion:
     __hash__: typing.ClassVar[None] = None
     def __eq__(self, arg0: ObjectMotion) -> bool:
         ...
-    def __init__(self, r_min: typing.SupportsFloat | typing.SupportsIndex = 0.4, r_max: typing.SupportsFloat | typing.SupportsIndex = 0.9, angle_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, angle_max: typing.SupportsFloat | typing.SupportsIndex = 3.141592653589793, speed: typing.SupportsFloat | typing.SupportsIndex = 0.02, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, r_min: typing.SupportsFloat | typing.SupportsIndex = 0.4, r_max: typing.SupportsFloat | typing.SupportsIndex = 0.9, angle_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, angle_max: typing.SupportsFloat | typing.SupportsIndex = 3.141592653589793, speed: typing.SupportsFloat | typing.SupportsIndex = 0.02, seed: typing.SupportsInt | typing.SupportsIndex = 0, angle_exponent: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -464,6 +464,9 @@ class ObjectMotion:
         ...
     @property
     def r_min(self) -> float:
+        ...
+    @property
+    def angle_exponent(self) -> float:
         ...
     @property
     def speed(self) -> float:
@@ -728,7 +731,7 @@ class ReachingParams:
     """
     Every parameter of the reaching experiment; defaults = the paper's values or docs/design/reaching.md's.
     """
-    field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes', 'gb_replay_passes']
+    field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes', 'gb_replay_passes', 'distal_limit', 'object_angle_exponent']
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -798,6 +801,22 @@ class ReachingParams:
         """
     @gb_radius.setter
     def gb_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def distal_limit(self) -> float:
+        """
+        joint limits of q2, q3: [-distal_limit, distal_limit] [rad]
+        """
+    @distal_limit.setter
+    def distal_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def object_angle_exponent(self) -> float:
+        """
+        γ of the object's target angle (1 = uniform; < 1 visits the ends of the angle range more often)
+        """
+    @object_angle_exponent.setter
+    def object_angle_exponent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gb_replay_passes(self) -> int:
@@ -1061,6 +1080,11 @@ class ReachingExperiment:
     @property
     def epochs(self) -> int:
         ...
+    @property
+    def joint_limits(self) -> tuple:
+        """
+        (lower, upper) joint limits of the arm: q1 in [-pi, pi], q2, q3 in [-distal_limit, distal_limit]
+        """
     @property
     def lga(self) -> OnlineLGA:
         """

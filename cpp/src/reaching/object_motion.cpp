@@ -31,6 +31,8 @@ void ObjectMotionParams::validate() const {
   require(angle_max - angle_min <= kTwoPi + 1e-12, "ObjectMotion: angle range must be <= 2 pi, got ",
           angle_max - angle_min);
   require(std::isfinite(speed) && speed > 0.0, "ObjectMotion: speed must be finite and > 0, got ", speed);
+  require(std::isfinite(angle_exponent) && angle_exponent > 0.0,
+          "ObjectMotion: angle_exponent must be finite and > 0, got ", angle_exponent);
   require(speed < r_max - r_min + (r_max + r_min) * (angle_max - angle_min),
           "ObjectMotion: speed is larger than the region, got ", speed);
 }
@@ -83,7 +85,15 @@ ObjectMotion::Point ObjectMotion::draw_point() {
   // Uniform by area: r^2 uniform in [r_min^2, r_max^2], angle uniform.
   const double r2 = rng_.uniform(params_.r_min * params_.r_min, params_.r_max * params_.r_max);
   const double r = std::sqrt(r2);
-  const double a = rng_.uniform(params_.angle_min, params_.angle_max);
+  if (params_.angle_exponent == 1.0) {
+    const double a = rng_.uniform(params_.angle_min, params_.angle_max);
+    return Point(r * std::cos(a), r * std::sin(a));
+  }
+  // phi = mid + half · sign(v) |v|^γ, v ~ U(−1, 1)
+  const double v = rng_.uniform(-1.0, 1.0);
+  const double mid = 0.5 * (params_.angle_min + params_.angle_max),
+               half = 0.5 * (params_.angle_max - params_.angle_min);
+  const double a = mid + half * std::copysign(std::pow(std::abs(v), params_.angle_exponent), v);
   return Point(r * std::cos(a), r * std::sin(a));
 }
 
@@ -118,13 +128,15 @@ const ObjectMotion::Point& ObjectMotion::step() {
   return pos_;
 }
 
+// Format 2 added angle_exponent; a format-1 state is one of angle_exponent = 1.
 void ObjectMotion::save(ByteWriter& w) const {
-  w.put_tag("ObjectMotion/1");
+  w.put_tag("ObjectMotion/2");
   w.put(params_.r_min);
   w.put(params_.r_max);
   w.put(params_.angle_min);
   w.put(params_.angle_max);
   w.put(params_.speed);
+  w.put(params_.angle_exponent);
   rng_.save(w);
   w.put(pos_.x());
   w.put(pos_.y());
@@ -135,15 +147,18 @@ void ObjectMotion::save(ByteWriter& w) const {
 }
 
 void ObjectMotion::load(ByteReader& r) {
-  r.expect_tag("ObjectMotion/1");
+  const std::string tag = r.get_string("tag");
+  if (tag != "ObjectMotion/1" && tag != "ObjectMotion/2")
+    r.fail("tag", msg("expected 'ObjectMotion/2', got '", tag.substr(0, 40), "'"));
   ObjectMotionParams p;
   p.r_min = r.get<double>("r_min");
   p.r_max = r.get<double>("r_max");
   p.angle_min = r.get<double>("angle_min");
   p.angle_max = r.get<double>("angle_max");
   p.speed = r.get<double>("speed");
+  p.angle_exponent = tag == "ObjectMotion/1" ? 1.0 : r.get<double>("angle_exponent");
   if (p.r_min != params_.r_min || p.r_max != params_.r_max || p.angle_min != params_.angle_min ||
-      p.angle_max != params_.angle_max || p.speed != params_.speed)
+      p.angle_max != params_.angle_max || p.speed != params_.speed || p.angle_exponent != params_.angle_exponent)
     r.fail("params", "the saved ObjectMotion has different parameters");
   RandomStream rng;
   rng.load(r);
@@ -164,8 +179,8 @@ void ObjectMotion::load(ByteReader& r) {
 bool ObjectMotion::operator==(const ObjectMotion& o) const {
   return params_.r_min == o.params_.r_min && params_.r_max == o.params_.r_max &&
          params_.angle_min == o.params_.angle_min && params_.angle_max == o.params_.angle_max &&
-         params_.speed == o.params_.speed && rng_ == o.rng_ && pos_ == o.pos_ && target_ == o.target_ &&
-         steps_ == o.steps_ && targets_ == o.targets_;
+         params_.speed == o.params_.speed && params_.angle_exponent == o.params_.angle_exponent && rng_ == o.rng_ &&
+         pos_ == o.pos_ && target_ == o.target_ && steps_ == o.steps_ && targets_ == o.targets_;
 }
 
 }  // namespace lga

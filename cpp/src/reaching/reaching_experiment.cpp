@@ -13,9 +13,11 @@ namespace {
 // Stream ids of derive_seed (fixed: changing them changes every result).
 enum : std::uint64_t { kStreamObject = 1, kStreamNoise = 2, kStreamBabbling = 3, kStreamReplay = 4, kStreamLGA = 5 };
 
-// Format 2 added gb_replay_passes to the params; format 1 states (without it) load with 0.
-constexpr int kFormat = 2;
-constexpr const char* kTag = "ReachingExperiment/2";
+// Format 2 added gb_replay_passes to the params, format 3 distal_limit and object_angle_exponent;
+// an older state loads with the fields' LGA_REACHING_LEGACY values.
+constexpr int kFormat = 3;
+constexpr const char* kTag = "ReachingExperiment/3";
+constexpr const char* kTagV2 = "ReachingExperiment/2";
 constexpr const char* kTagV1 = "ReachingExperiment/1";
 #define LGA_REACHING_SINCE(type, name, value, rule, since, doc) \
   static_assert(since >= 1 && since <= kFormat, "ReachingParams::" #name ": since must be a known format");
@@ -77,7 +79,16 @@ ObjectMotionParams object_params(const ReachingParams& p) {
   o.angle_min = p.object_angle_min;
   o.angle_max = p.object_angle_max;
   o.speed = p.object_speed;
+  o.angle_exponent = p.object_angle_exponent;
   return o;
+}
+
+// q1 ∈ [−π, π], q2, q3 ∈ [−distal_limit, distal_limit].
+ArmParams arm_params(const ReachingParams& p) {
+  ArmParams a;
+  a.lower = Eigen::Vector3d(-kPi, -p.distal_limit, -p.distal_limit);
+  a.upper = Eigen::Vector3d(kPi, p.distal_limit, p.distal_limit);
+  return a;
 }
 
 SaliencyParams saliency_params(const ReachingParams& p) {
@@ -141,7 +152,7 @@ void ReachingParams::validate() const {
 ReachingExperiment::ReachingExperiment(const ReachingParams& params, std::uint64_t seed)
     : p_((params.validate(), params)),
       seed_(seed),
-      arm_(),
+      arm_(arm_params(params)),
       reward_(SceneRenderer(arm_), saliency_params(params)),
       object_(object_params(params), derive_seed(seed, kStreamObject)),
       lga_(lga_params(params, seed)),
@@ -317,16 +328,20 @@ std::string params_bytes(const ReachingParams& p) {
 // The fields a state of `format` stores; the others keep their defaults.
 ReachingParams get_params(ByteReader& r, int format) {
   ReachingParams p;
+#define LGA_REACHING_OLD(name, value) p.name = value;
+  LGA_REACHING_LEGACY(LGA_REACHING_OLD)
+#undef LGA_REACHING_OLD
 #define LGA_REACHING_GET(type, name, value, rule, since, doc) \
   if (format >= since) get_field(r, #name, p.name);
   LGA_REACHING_PARAMS(LGA_REACHING_GET)
 #undef LGA_REACHING_GET
   return p;
 }
-// The format of a state: 2 (current) or 1 (before gb_replay_passes).
+// The format of a state: 3 (current), 2 (before distal_limit) or 1 (before gb_replay_passes).
 int read_tag(ByteReader& r) {
   const std::string got = r.get_string("tag");
   if (got == kTag) return kFormat;
+  if (got == kTagV2) return 2;
   if (got == kTagV1) return 1;
   r.fail("tag", msg("expected '", kTag, "', got '", got.substr(0, 40), "'"));
 }

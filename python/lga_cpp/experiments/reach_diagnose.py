@@ -239,7 +239,9 @@ def run_diagnose(
             else:
                 recs = trial.advance(options.epochs)
                 models = trial.experiment.model_counts()
-                report("sectors", dg.sector_diagnosis(recs, models, trial.name, trial.epoch))
+                prm = trial.experiment.params
+                angles = (prm.object_angle_min, prm.object_angle_max)
+                report("sectors", dg.sector_diagnosis(recs, models, trial.name, trial.epoch, angles))
         if options.reward_gap:
             report("reward_gap", gap)
         if options.consistency:

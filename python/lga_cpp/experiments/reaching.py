@@ -4,7 +4,7 @@
 of the closed loop ``lga_cpp.ReachingExperiment`` one epoch (1,000 samples) at a time, evaluates
 every epoch (``lga_cpp.reaching.metrics``), optionally checkpoints every K epochs (crash-safe,
 ``lga_cpp.reaching.checkpoint``) and returns a :class:`ReachingResult`; ``result.write(out)`` writes
-``results.json`` and the figures. Trials run in parallel processes (``workers``) or on a Dask
+``results.json``, ``table.md`` and the figures. Trials run in parallel processes (``workers``) or on a Dask
 cluster (``scheduler``). The CLI and the tests call the same functions.
 """
 
@@ -32,7 +32,7 @@ __all__ = ["ReachingResult", "add_parser", "run_reaching", "run_trial"]
 @dataclass
 class ReachingResult(ExperimentResult):
     """The trials of one run (per trial the metrics of every epoch, the Fig. 5a snapshots, timings).
-    ``write(out)``: results.json, fig5_curves.png and fig5_arm_{early,middle,late}.png."""
+    ``write(out)``: results.json, table.md, fig5_curves.png and fig5_arm_{early,middle,late}.png."""
 
     config: ReachingConfig
     seed: int
@@ -65,6 +65,15 @@ class ReachingResult(ExperimentResult):
         paths.update(plot_arm_snapshots(data, out, config=self.config))
         return paths
 
+    def write(self, out, figures: bool = True) -> dict[str, Path]:
+        """results.json, table.md (the per-trial table) and, with ``figures``, the figures."""
+        from ..reaching.results import trial_table
+
+        paths = super().write(out, figures)
+        paths["table"] = Path(out) / "table.md"
+        paths["table"].write_text(trial_table(self.to_dict()))
+        return paths
+
     def report(self) -> str:
         """One line per trial: the final errors and contacts, and when hand contact passed 50% and 90%."""
         lines = []
@@ -72,7 +81,8 @@ class ReachingResult(ExperimentResult):
             f = s["final"]
             lines.append(
                 f"seed {s['seed']}: epochs {s['epochs']}  self NRMSE {f['self_nrmse']:.3f}  goal NRMSE "
-                f"{f['goal_nrmse']:.3f}  hand contact {f['hand_contact']:.2f}  arm contact {f['arm_contact']:.2f}  "
+                f"{f['goal_nrmse']:.3f}  hand contact {f['hand_contact']:.2f} (worst sector "
+                f"{f['hand_contact_sector_min']:.2f})  arm contact {f['arm_contact']:.2f}  clipped {f['clipped_share']:.2f}  "
                 f"hand>50% @ {s['hand_contact_first_above_50']}  hand>90% @ {s['hand_contact_first_above_90']}"
             )
         return "\n".join(lines)
@@ -143,6 +153,8 @@ def run_trial(
                 snapshots.pop("late", None)  # an extended run: the late picture is taken at its new end
     if exp is None:
         exp = _core.ReachingExperiment(params, int(seed))
+    angle_range = (config.object_angle_min, config.object_angle_max)
+    limits = exp.joint_limits
 
     bar = None
     if not quiet:
@@ -159,7 +171,7 @@ def run_trial(
         )
     for _ in range(len(epochs), n_epochs):
         rec = exp.run_epoch()
-        m = epoch_metrics(rec["epoch"], rec["samples"], rec)
+        m = epoch_metrics(rec["epoch"], rec["samples"], rec, angle_range=angle_range, limits=limits)
         epochs.append(m)
         for name, at in snap_at.items():
             if rec["epoch"] == at:

@@ -25,11 +25,12 @@ class ReachingConfig:
 
     samples: int = 1_000_000  # samples per trial (paper 10**6)
     trials: int = 5  # independent trials (paper 5)
-    # world: object on a continuous path in the upper half-annulus (docs/design/reaching.md §1)
+    # world: object on a continuous path in the region -90° ... 90°, 0.4 ... 0.9 in front of the arm,
+    # whose long axis is top-down (docs/design/reaching.md §1)
     object_r_min: float = 0.4
     object_r_max: float = 0.9
-    object_angle_min: float = 0.0
-    object_angle_max: float = math.pi
+    object_angle_min: float = -math.pi / 2
+    object_angle_max: float = math.pi / 2
     object_speed: float = 0.02
     noise_dims: int = 2  # ε ∈ R² in c = (o; x_{t−1}; ε)
     noise_std: float = 0.5  # ε_i ~ N(0, 0.5²) (paper's "N(0.5, 0)" read as intended)
@@ -52,7 +53,7 @@ class ReachingConfig:
     gb_radius: float = 0.06
     gb_sigma: float = 0.15
     gb_sigma_delta_ratio: float = 0.1
-    home_q1: float = 0.0
+    home_q1: float = -math.pi / 2  # a_home turned with the region: hand at -45°
     home_q2: float = math.pi / 4
     home_q3: float = math.pi / 4
     home_probability: float = 0.0
@@ -63,6 +64,9 @@ class ReachingConfig:
     replay_size: int = 10_000
     replay_passes: int = 10
     gb_replay_passes: int = 0  # consolidate g as well (0 = off, the paper's; docs/design/reaching.md §6)
+    # arm and object motion (docs/design/reaching.md §1, §10)
+    distal_limit: float = 3 * math.pi / 4  # q2, q3 in [-distal_limit, distal_limit]
+    object_angle_exponent: float = 0.5  # γ of the target angle: 1 uniform, < 1 favours the region's ends
 
     @property
     def n_epochs(self) -> int:
@@ -93,7 +97,7 @@ def make_params(config: ReachingConfig):
 # Fields added to ReachingConfig after the first results.json / checkpoint format, with the value
 # every run of an older version used (a field is only ever added with the old behaviour as its
 # default): a results.json or checkpoint that lacks one is read with it.
-ADDED_FIELDS = {"gb_replay_passes": 0}
+ADDED_FIELDS = {"gb_replay_passes": 0, "distal_limit": math.pi / 2, "object_angle_exponent": 1.0}
 
 
 def with_added_fields(config_dict: dict) -> dict:

@@ -2,7 +2,9 @@
 
 * ``fig5_curves.png``: (b) self-detection NRMSE (x̂ → hand, and its PC1 → top-down coordinate),
   (c) goal-detection NRMSE (x̂* → object, and PC1), (d) hand- and arm-contact rates of the
-  noise-free inverse model g(ĥ(c)); mean over trials with the min–max band, against epochs.
+  noise-free inverse model g(ĥ(c)), the hand contact of the worst object sector and the share of
+  clipped actions; mean over trials with the min–max band, against epochs. A curve whose metric
+  the results' version did not record is left out.
 * ``fig5_arm_{early,middle,late}.png`` (Fig. 5a): the arm in the noise-free posture g(ĥ(c)) for the
   last context of that epoch with the object, the rendered camera image, and the smoothed saliency
   map whose maximum is the reward (its argmax marked); the object path of the epoch and where the
@@ -54,10 +56,20 @@ def plot_curves(data: dict, path) -> Path:
             "(c) goal-detection",
             [("goal_nrmse", "x̂* → object o", "C0"), ("goal_pc1_nrmse", "PC1(x̂*) → top-down y", "C1")],
         ),
-        ("(d) reaching via g(ĥ(c))", [("hand_contact", "hand contact", "C2"), ("arm_contact", "arm contact", "C3")]),
+        (
+            "(d) reaching via g(ĥ(c))",
+            [
+                ("hand_contact", "hand contact", "C2"),
+                ("hand_contact_sector_min", "hand contact, worst sector", "C4"),
+                ("arm_contact", "arm contact", "C3"),
+                ("clipped_share", "clipped actions", "C7"),
+            ],
+        ),
     ]
     for ax, (title, lines) in zip(axes, panels):
         for key, label, colour in lines:
+            if any(key not in t["epochs"][0] for t in trials):
+                continue
             x, Y = _series(trials, key)
             mean = np.nanmean(Y, axis=0)
             ax.plot(x, mean, color=colour, label=label, lw=1.5)

@@ -5,8 +5,11 @@
 // between random targets. Targets are drawn uniformly by area in the annulus sector
 //     r_min <= |o| <= r_max,  angle_min <= atan2(o_y, o_x) <= angle_max
 // (default the upper half-annulus 0.4 ... 0.9, angle 0 ... pi): r = sqrt(U(r_min^2, r_max^2)),
-// phi = U(angle_min, angle_max). A straight segment between two points of the annulus can cut
-// through the inner disk |o| < r_min (or, for an angle range wider than pi, leave the sector), so a
+// phi = U(angle_min, angle_max). With angle_exponent γ != 1 the target angle is
+// phi = mid + half · sign(v) |v|^γ, v = U(−1, 1) (mid, half: the centre and half-width of the angle
+// range): γ < 1 puts more targets near the two ends of the range (density ∝ |v|^(1/γ − 1)), so the
+// object visits the ends more often, without changing the radius distribution. A straight segment between two points of
+// the annulus can cut through the inner disk |o| < r_min (or, for an angle range wider than pi, leave the sector), so a
 // target whose segment from the current position does not stay inside the region is rejected and
 // redrawn: the object never leaves the region, and targets are uniform by area among the ones
 // visible along a straight line. When a step reaches the target with distance to spare, the next
@@ -30,11 +33,12 @@ class ByteReader;
 class ByteWriter;
 
 struct ObjectMotionParams {
-  double r_min = 0.4;      // inner radius of the annulus (>= 0)
-  double r_max = 0.9;      // outer radius (> r_min)
-  double angle_min = 0.0;  // angular range [rad] (angle_min < angle_max,
-  double angle_max = kPi;  //  angle_max - angle_min <= 2 pi)
-  double speed = 0.02;     // path length per step (> 0)
+  double r_min = 0.4;           // inner radius of the annulus (>= 0)
+  double r_max = 0.9;           // outer radius (> r_min)
+  double angle_min = 0.0;       // angular range [rad] (angle_min < angle_max,
+  double angle_max = kPi;       //  angle_max - angle_min <= 2 pi)
+  double speed = 0.02;          // path length per step (> 0)
+  double angle_exponent = 1.0;  // γ of the target angle (> 0; 1 = uniform, < 1 favours the ends)
 
   // Throws std::invalid_argument naming the offending field.
   void validate() const;

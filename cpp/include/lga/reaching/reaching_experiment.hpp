@@ -64,50 +64,61 @@ class ByteWriter;
 //          noise_dims_range ([0, 16]), latent_plane (n = 2), above_one (cutoff > 1), home_posture
 //          (home_q1..3 finite; home_q1, home_q2: home_joint);
 // since    the first state format that stores the field: a state of an older format loads with the
-//          default (so a field is only ever added at the end, with the old behaviour as its default);
+//          value of LGA_REACHING_LEGACY (a field is only ever added at the end);
 // doc      the docstring of the Python property.
-#define LGA_REACHING_PARAMS(X)                                                                                         \
-  /* --- world (docs/design/reaching.md §1) --- */                                                                    \
-  X(double, object_r_min, 0.4, non_negative, 1, "inner radius of the object's upper half-annulus (0.4 <= |o| <= 0.9)") \
-  X(double, object_r_max, 0.9, above_r_min, 1, "outer radius of the object's half-annulus")                            \
-  X(double, object_angle_min, 0.0, angle_range_start, 1, "angle range of the object's half-annulus [rad]: start")      \
-  X(double, object_angle_max, kPi, angle_range, 1, "angle range of the object's half-annulus [rad]: end")              \
-  X(double, object_speed, 0.02, positive, 1, "path length of the object per step")                                     \
-  X(Index, noise_dims, 2, noise_dims_range, 1, "number of noise dimensions: ε ∈ R^noise_dims in the context")          \
-  X(double, noise_std, 0.5, non_negative, 1, "ε_i ~ N(0, noise_std²) (paper: \"N(0.5, 0)\", a typo)")                  \
-  /* --- reward (docs/design/reaching.md §3); the geometry of SceneRenderer/SaliencyReward defaults --- */            \
-  X(double, reward_normaliser, kSaliencyNormaliser, positive, 1, "C of r = max(Ŝ) / C")                                \
-  X(double, saliency_sigma, 10.0, positive, 1, "blur of the visual field [px]")                                        \
-  /* --- online LGA (docs/design/reaching.md §4) --- */                                                               \
-  X(Index, latent_dim, 2, latent_plane, 1, "n, the dimension of the latent goal/outcome space")                        \
-  X(double, eta_d, 0.015, positive, 1, "η_d")                                                                          \
-  X(double, eta_c, 0.005, positive, 1, "η_c")                                                                          \
-  X(double, epsilon, 0.05, fraction, 1, "ε")                                                                           \
-  X(double, radius_h, 2.0, positive, 1, "LLM radius of ĥ")                                                             \
-  X(double, radius_f, 0.25, positive, 1, "LLM radius of f̂")                                                            \
-  X(double, radius_ec, 0.5, positive, 1, "LLM radius of ê_c")                                                          \
-  X(double, radius_ea, 0.5, positive, 1, "LLM radius of ê_a")                                                          \
-  X(double, init_sd, 0.01, non_negative, 1, "ĥ, f̂ initial parameters N(0, init_sd²)")                                  \
-  X(double, cutoff, 3.0, above_one, 1, "LLM neighbour cutoff (units of radius)")                                       \
-  /* --- goal babbling (docs/design/reaching.md §6) --- */                                                            \
-  X(double, gb_eta, 0.02, positive, 1, "η of goal babbling")                                                           \
-  X(double, gb_radius, GoalBabblingParams::kDefaultRadius, positive, 1,                                                \
-    "LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)")                                               \
-  X(double, gb_sigma, 0.15, non_negative, 1, "exploration amplitude σ")                                                \
-  X(double, gb_sigma_delta_ratio, 0.1, non_negative, 1, "σ_Δ / σ")                                                     \
-  X(double, home_q1, 0.0, home_joint, 1, "a_home, joint 1 [rad]")                                                      \
-  X(double, home_q2, kPi / 4, home_joint, 1, "a_home, joint 2 [rad]")                                                  \
-  X(double, home_q3, kPi / 4, home_posture, 1, "a_home, joint 3 [rad]")                                                \
-  X(double, home_probability, 0.0, probability, 1,                                                                     \
-    "probability of a home return (off by default; 0.1 as an option, docs/design/reaching.md §6)")                     \
-  X(Index, home_interval, 25, count, 1, "steps between home returns")                                                  \
-  /* --- epochs and consolidation --- */                                                                               \
-  X(Index, epoch_samples, 1000, count, 1, "samples per epoch")                                                         \
-  X(bool, consolidation, true, flag, 1, "replay the buffer after every epoch")                                         \
-  X(Index, replay_size, 10000, count, 1, "samples of the replay ring buffer")                                          \
-  X(Index, replay_passes, 10, passes, 1, "replay passes of the LGA update per consolidation")                          \
-  X(Index, gb_replay_passes, 0, passes, 2,                                                                             \
-    "replay passes of goal babbling per consolidation (0 = off, the paper's); independent of replay_passes")
+#define LGA_REACHING_PARAMS(X)                                                                                     \
+  /* --- world (docs/design/reaching.md §1) --- */                                                                \
+  X(double, object_r_min, 0.4, non_negative, 1, "inner radius of the object region (0.4 <= |o| <= 0.9)")           \
+  X(double, object_r_max, 0.9, above_r_min, 1, "outer radius of the object region")                                \
+  X(double, object_angle_min, -kPi / 2, angle_range_start, 1, "angle range of the object region [rad]: start")     \
+  X(double, object_angle_max, kPi / 2, angle_range, 1, "angle range of the object region [rad]: end")              \
+  X(double, object_speed, 0.02, positive, 1, "path length of the object per step")                                 \
+  X(Index, noise_dims, 2, noise_dims_range, 1, "number of noise dimensions: ε ∈ R^noise_dims in the context")      \
+  X(double, noise_std, 0.5, non_negative, 1, "ε_i ~ N(0, noise_std²) (paper: \"N(0.5, 0)\", a typo)")              \
+  /* --- reward (docs/design/reaching.md §3); the geometry of SceneRenderer/SaliencyReward defaults --- */        \
+  X(double, reward_normaliser, kSaliencyNormaliser, positive, 1, "C of r = max(Ŝ) / C")                            \
+  X(double, saliency_sigma, 10.0, positive, 1, "blur of the visual field [px]")                                    \
+  /* --- online LGA (docs/design/reaching.md §4) --- */                                                           \
+  X(Index, latent_dim, 2, latent_plane, 1, "n, the dimension of the latent goal/outcome space")                    \
+  X(double, eta_d, 0.015, positive, 1, "η_d")                                                                      \
+  X(double, eta_c, 0.005, positive, 1, "η_c")                                                                      \
+  X(double, epsilon, 0.05, fraction, 1, "ε")                                                                       \
+  X(double, radius_h, 2.0, positive, 1, "LLM radius of ĥ")                                                         \
+  X(double, radius_f, 0.25, positive, 1, "LLM radius of f̂")                                                        \
+  X(double, radius_ec, 0.5, positive, 1, "LLM radius of ê_c")                                                      \
+  X(double, radius_ea, 0.5, positive, 1, "LLM radius of ê_a")                                                      \
+  X(double, init_sd, 0.01, non_negative, 1, "ĥ, f̂ initial parameters N(0, init_sd²)")                              \
+  X(double, cutoff, 3.0, above_one, 1, "LLM neighbour cutoff (units of radius)")                                   \
+  /* --- goal babbling (docs/design/reaching.md §6) --- */                                                        \
+  X(double, gb_eta, 0.02, positive, 1, "η of goal babbling")                                                       \
+  X(double, gb_radius, GoalBabblingParams::kDefaultRadius, positive, 1,                                            \
+    "LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)")                                           \
+  X(double, gb_sigma, 0.15, non_negative, 1, "exploration amplitude σ")                                            \
+  X(double, gb_sigma_delta_ratio, 0.1, non_negative, 1, "σ_Δ / σ")                                                 \
+  X(double, home_q1, -kPi / 2, home_joint, 1, "a_home, joint 1 [rad]")                                             \
+  X(double, home_q2, kPi / 4, home_joint, 1, "a_home, joint 2 [rad]")                                              \
+  X(double, home_q3, kPi / 4, home_posture, 1, "a_home, joint 3 [rad]")                                            \
+  X(double, home_probability, 0.0, probability, 1,                                                                 \
+    "probability of a home return (off by default; 0.1 as an option, docs/design/reaching.md §6)")                 \
+  X(Index, home_interval, 25, count, 1, "steps between home returns")                                              \
+  /* --- epochs and consolidation --- */                                                                           \
+  X(Index, epoch_samples, 1000, count, 1, "samples per epoch")                                                     \
+  X(bool, consolidation, true, flag, 1, "replay the buffer after every epoch")                                     \
+  X(Index, replay_size, 10000, count, 1, "samples of the replay ring buffer")                                      \
+  X(Index, replay_passes, 10, passes, 1, "replay passes of the LGA update per consolidation")                      \
+  X(Index, gb_replay_passes, 0, passes, 2,                                                                         \
+    "replay passes of goal babbling per consolidation (0 = off, the paper's); independent of replay_passes")       \
+  /* --- added in format 3 (docs/design/reaching.md §1, §10) --- */                                              \
+  X(double, distal_limit, 3 * kPi / 4, positive, 3, "joint limits of q2, q3: [-distal_limit, distal_limit] [rad]") \
+  X(double, object_angle_exponent, 0.5, positive, 3,                                                               \
+    "γ of the object's target angle (1 = uniform; < 1 visits the ends of the angle range more often)")
+
+// The value a field added after format 1 had before it existed (what a state of an older format is
+// read with; the field's default may differ): X(name, value).
+#define LGA_REACHING_LEGACY(X) \
+  X(gb_replay_passes, 0)       \
+  X(distal_limit, kPi / 2)     \
+  X(object_angle_exponent, 1.0)
 
 struct ReachingParams {
 #define LGA_REACHING_MEMBER(type, name, value, rule, since, doc) type name = value;

@@ -34,7 +34,8 @@ def latent_consistency(experiment, record: dict, pool: tuple, per_sector: int = 
     x_pool = lga.outcomes(pool_q)  # f̂(a) over the pool
     spread = float(np.sqrt(((goal - goal.mean(0)) ** 2).sum(1).mean()))
     rows = []
-    for k, idx in sector_samples(o, per_sector):
+    prm = experiment.params
+    for k, idx in sector_samples(o, per_sector, angle_range=(prm.object_angle_min, prm.object_angle_max)):
         d_true, d_any = [], []
         for i in idx:
             dist = np.linalg.norm(x_pool - goal[i], axis=1)

@@ -32,7 +32,7 @@ def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[
     o, q0 = record["object"], record["inverse_action"]
     hc, ac = record["hand_contact"] > 0, record["arm_contact"] > 0
     rows = []
-    for k, idx in sector_samples(o, per_sector):
+    for k, idx in sector_samples(o, per_sector, angle_range=(params.object_angle_min, params.object_angle_max)):
         r_reach = sal.rewards(q0[idx], o[idx])
         best = np.full(len(idx), np.nan)
         for j, i in enumerate(idx):

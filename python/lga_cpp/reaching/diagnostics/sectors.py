@@ -26,9 +26,12 @@ __all__ = ["N_SECTORS", "format_sector_diagnosis", "plot_sectors", "sector_diagn
 RADIUS_FROM = np.arange(0.4, 0.9, 0.1)  # lower edges of the object-radius bins, each 0.1 wide
 
 
-def sector_diagnosis(records: list, models: dict, trial: str = "", after_epoch: int = 0) -> dict:
+def sector_diagnosis(
+    records: list, models: dict, trial: str = "", after_epoch: int = 0, angle_range: tuple = (0.0, np.pi)
+) -> dict:
     """The sector and radius tables of the epoch records of one trial (``run_epoch()`` dicts, the
-    epochs after ``after_epoch``), ``models`` the model counts after them. Returns
+    epochs after ``after_epoch``), ``models`` the model counts after them; ``angle_range`` (radians)
+    is the object region's, cut into the sectors. Returns
     {"trial", "from_epoch", "to_epoch", "hand_contact", "goal_nrmse", "goal_nrmse_from_previous_hand",
     "previous_hand_nrmse", "models", "sectors": [contact_by_sector rows + "goal_residual",
     "self_residual"], "radii": [{"from", "to", "n", "hand_contact", "reach_radius", "object_radius"}]}."""
@@ -42,8 +45,8 @@ def sector_diagnosis(records: list, models: dict, trial: str = "", after_epoch: 
     outcome, hand = cat("outcome"), cat("hand")
     # Residuals of the best linear fits: goal ‖L(x̂*) − o‖, self ‖L_f(x̂) − x‖.
     goal_res, self_res = linear_fit_residuals(goal, o), linear_fit_residuals(outcome, hand)
-    sector = object_sectors(o, N_SECTORS)
-    rows = contact_by_sector(o, hc, ih, n_sectors=N_SECTORS)
+    sector = object_sectors(o, N_SECTORS, *angle_range)
+    rows = contact_by_sector(o, hc, ih, N_SECTORS, *angle_range)
     for k, r in enumerate(rows):
         m = sector == k
         nan = float("nan")  # an empty sector
@@ -120,7 +123,9 @@ def plot_sectors(results: list, path, after_epoch: int) -> Path:
     axes[0].set_title("hand contact by object angle", fontsize=10)
     for ax in axes:
         ax.set_xlabel("object angle (degrees)")
-        ax.set_xticks(range(0, 181, 30))
+        rows = results[0]["sectors"] if results else []
+        if rows:
+            ax.set_xticks([r["from_deg"] for r in rows] + [rows[-1]["to_deg"]])
         ax.grid(alpha=0.3)
     axes[0].set_ylim(0, 1.05)
     axes[0].legend(fontsize=8)

@@ -158,16 +158,17 @@ def evenly_spaced(indices, k: int) -> np.ndarray:
     return indices[np.linspace(0, len(indices) - 1, min(k, len(indices))).astype(int)]
 
 
-N_SECTORS = 6  # object-angle sectors of 30° over the half-annulus
+N_SECTORS = 6  # object-angle sectors of 30° over the 180° object region
 NEAR = 0.05  # a pool posture reaches the object when ‖hand − o‖ < NEAR
 
 
 def sector_samples(
-    objects: np.ndarray, per_sector: int, n_sectors: int = N_SECTORS
+    objects: np.ndarray, per_sector: int, n_sectors: int = N_SECTORS, angle_range: tuple = (0.0, np.pi)
 ) -> Iterator[tuple[int, np.ndarray]]:
-    """``(k, idx)`` for every non-empty object-angle sector k of ``objects``: at most ``per_sector``
-    of its sample indices, evenly spaced (the samples the per-sector probes evaluate)."""
-    sector = object_sectors(objects, n_sectors)
+    """``(k, idx)`` for every non-empty object-angle sector k of ``objects`` (sectors of the object
+    region's ``angle_range``, radians): at most ``per_sector`` of its sample indices, evenly spaced
+    (the samples the per-sector probes evaluate)."""
+    sector = object_sectors(objects, n_sectors, *angle_range)
     for k in range(n_sectors):
         members = np.flatnonzero(sector == k)
         if len(members):
