@@ -88,11 +88,11 @@ def plot_curves(data: dict, path) -> Path:
 def plot_arm_snapshots(data: dict, out, config=None) -> dict:
     """One picture per stored snapshot (early/middle/late) of the first trial."""
     from .. import _core
-    from .config import ReachingConfig, make_params
+    from .config import ReachingConfig, make_params, with_added_fields
 
     plt = _pyplot()
     if config is None:
-        config = ReachingConfig(**{k: v for k, v in data["config"].items()})
+        config = ReachingConfig(**with_added_fields(data["config"]))
     exp = _core.ReachingExperiment(make_params(config), 0)  # for rendering only (stateless scene())
     trial = data["trials"][0]
     epochs = {e["epoch"]: e for e in trial["epochs"]}
