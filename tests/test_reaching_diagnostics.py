@@ -104,7 +104,9 @@ def test_reward_gap_samples_evenly_per_sector(run, pool):
     t = next(continued_trials(run, 1))
     rec = t.records[0]
     rows = reward_gap(rec, t.experiment.params, pool, per_sector=4)
-    counts = np.bincount(object_sectors(rec["object"], 6), minlength=6)
+    prm = t.experiment.params
+    angles = (prm.object_angle_min, prm.object_angle_max)  # the object region's sectors
+    counts = np.bincount(object_sectors(rec["object"], 6, *angles), minlength=6)
     assert [r["sector"] for r in rows] == [k for k in range(6) if counts[k]]
     for r in rows:
         assert r["n"] == min(4, counts[r["sector"]]) and 0.0 <= r["hand"] + r["arm_only"] <= 1.0
@@ -112,7 +114,7 @@ def test_reward_gap_samples_evenly_per_sector(run, pool):
     all_rows = reward_gap(rec, t.experiment.params, pool, per_sector=10**6)
     assert [r["n"] for r in all_rows] == [int(c) for c in counts if c]
     hc = rec["hand_contact"] > 0
-    sector = object_sectors(rec["object"], 6)
+    sector = object_sectors(rec["object"], 6, *angles)
     assert [r["hand"] for r in all_rows] == pytest.approx([hc[sector == r["sector"]].mean() for r in all_rows])
     text = format_reward_gap("seed-0", rows).splitlines()
     assert text[0] == "seed-0: reward of the noise-free reach and the best hand-on-object reward minus it"
