@@ -55,7 +55,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--events", type=int, default=200_000)
     ap.add_argument("--seeds", default="0,1,2")
-    ap.add_argument("--propensities", default="0.6,0")
+    ap.add_argument("--propensities", default="0.45,0")
     ap.add_argument("--out", default="/tmp/propensity")
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
