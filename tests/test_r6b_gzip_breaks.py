@@ -4,6 +4,7 @@ reported at one line whatever the buffer sizes, and skip mode's counts add up
 
 from __future__ import annotations
 
+import base64
 import gzip
 import struct
 import zlib
@@ -144,3 +145,34 @@ def test_zlib_agrees_on_the_intact_prefix(tmp_path, text):
     p.write_bytes(part)
     batch, r = _read(p, 4096)
     assert len(batch) == prefix.count(b"\n") and r.n_malformed == 1
+
+
+def test_truncated_member_read_in_small_pieces_loses_nothing(tmp_path):
+    # inflate can hold decoded text that did not fit into a small read: it is drained at the end of
+    # the input, so a small buffer (4096 bytes) gives what a large one gives
+    text = _lines(120)
+    p = tmp_path / "cut.gz"
+    for cut in range(40, 400, 7):
+        z = gzip.compress(text[:300], mtime=0) + gzip.compress(text, mtime=0)
+        p.write_bytes(z[: len(z) - cut])
+        got = {(len(b), r.n_lines, tuple(r.malformed_lines)) for b, r in (_read(p, buf) for buf in (4096, 1 << 16))}
+        assert len(got) == 1, (cut, got)
+
+
+# A fuzz input (a gzip member, then a damaged one cut short) on which a 4096-byte buffer once lost the
+# last lines that inflate still held when the input ended.
+FUZZ_FOUND = base64.b64decode(
+    "H4sIAAAAAAACA62OOw6AMAxDZ5C4gy+AVCf9KPeBgRXE1sMjVGgREwPKEtnOi6lMgSpGLNMYoovi4JD3bV5BGEhQkU8ziEup"
+    "rCVX1CDie94cAWq2YwVRI+i/oIbGUlT10ekNKP7FMrN271FFtCrp53l8PgAmxXtDTgEAAB+LCAAAAAAAAgPt0jsKQjEQheFa"
+    "wT2cDQiZyYvsRwtbxe4uwGWLRhMRC4tb/qQJM5OT8BGLVrNFb6bTYZ9LKB4UtFwvx7NMTWayqOXRzB5q7ds+16vZPW3tnePS"
+    "mN3YCLJYZOmfqN3MihrVjzd9B/T+K6u1Ns8njaLmU+rK69fNaKKJJppoormy5g1N/iaaaKKJJppoook="
+)
+
+
+def test_fuzz_found_input_is_read_alike_with_any_buffer(tmp_path):
+    p = tmp_path / "found.gz"
+    p.write_bytes(FUZZ_FOUND)
+    got = {
+        (len(b), r.n_lines, tuple(r.malformed_lines)) for b, r in (_read(p, buf, max_line_bytes=96) for buf in BUFFERS)
+    }
+    assert len(got) == 1, got

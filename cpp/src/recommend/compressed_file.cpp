@@ -81,7 +81,23 @@ std::size_t InputByteFile::read(char* dst, std::size_t cap) {
       zs_.next_in = in_.data();
       zs_.avail_in = static_cast<uInt>(n);
       if (n == 0) {
-        if (in_member_) error_ = "truncated gzip stream (unexpected end of file)";
+        // No more input, but inflate may still hold decoded output (a pending match, whole symbols in
+        // its bit buffer) that did not fit into an earlier, smaller dst: drain it before deciding.
+        if (in_member_ && !need_reset_ && zs_.avail_out > 0) {
+          const uInt before = zs_.avail_out;
+          const int ret = inflate(&zs_, Z_NO_FLUSH);
+          if (ret == Z_STREAM_END) {
+            in_member_ = false;
+            need_reset_ = true;
+          } else if (ret != Z_OK && ret != Z_BUF_ERROR) {
+            error_ =
+                std::string("corrupt gzip stream (") + (zs_.msg ? zs_.msg : "zlib error " + std::to_string(ret)) + ")";
+          } else if (zs_.avail_out == before) {
+            error_ = "truncated gzip stream (unexpected end of file)";
+          }
+          return out0 - zs_.avail_out;
+        }
+        if (in_member_ && !need_reset_) error_ = "truncated gzip stream (unexpected end of file)";
         return out0 - zs_.avail_out;
       }
     }
