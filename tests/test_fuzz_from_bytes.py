@@ -104,6 +104,14 @@ def test_online_lga_dimensions_are_checked_before_the_maps_are_built():
         OnlineLGA.from_bytes(bytes(blob))
 
 
+def test_matrix_shapes_whose_product_overflows_are_refused():
+    # four zero bytes spliced into a GoalBabbling state (a hypothesis find): a matrix shape whose
+    # rows x columns wraps around 64 bits passed the length check and raised std::bad_alloc
+    blob = BLOBS[GoalBabbling]
+    with pytest.raises(ValueError, match="GoalBabbling.from_bytes: corrupt or truncated state"):
+        GoalBabbling.from_bytes(blob[:33] + bytes(4) + blob[33:])
+
+
 def test_parameter_cap_is_stated_in_memory():
     with pytest.raises(ValueError, match=r"38001 parameters: its Gram matrix G \(q x q\) would take 10.8 GiB"):
         RewardStatistics("quadratic", 1, 19000)

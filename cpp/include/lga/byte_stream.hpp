@@ -133,7 +133,11 @@ class ByteReader {
     const auto r = get<std::int64_t>(field);
     const auto c = get<std::int64_t>(field);
     if (r < 0 || c < 0) fail(field, "negative shape");
-    need_count(static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(c), sizeof(double), field);
+    // r·c may overflow: compare r with what the rest of the buffer can hold per column instead
+    if ((c == 0 && static_cast<std::uint64_t>(r) > data_.size()) ||
+        (c > 0 &&
+         static_cast<std::uint64_t>(r) > (data_.size() - pos_) / sizeof(double) / static_cast<std::uint64_t>(c)))
+      fail(field, msg("a ", r, " x ", c, " matrix does not fit into the ", data_.size() - pos_, " bytes left"));
     Eigen::MatrixXd m(r, c);
     for (Eigen::Index i = 0; i < r; ++i)
       for (Eigen::Index j = 0; j < c; ++j) m(i, j) = get<double>(field);
