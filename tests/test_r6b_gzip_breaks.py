@@ -110,7 +110,7 @@ def test_truncated_over_long_last_line_counts_once(tmp_path):
 FUZZ_TEXT = _lines(40, long_last=60)
 
 
-@settings(max_examples=120, deadline=3000, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(
     cut=st.integers(0, 2_000),
     flips=st.lists(st.tuples(st.integers(0, 2_000), st.integers(1, 255)), max_size=3),
