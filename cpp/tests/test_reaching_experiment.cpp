@@ -182,57 +182,90 @@ TEST(ReachingExperiment, ConsolidationOfGoalBabblingTrainsOnlyG) {
   EXPECT_THROW(ReachingExperiment(p, 0), std::invalid_argument);
 }
 
-TEST(ReachingExperiment, LoadsStatesOfFormat1WithoutGoalBabblingConsolidation) {
-  // Format 1 (before gb_replay_passes) = format 2 with tag ".../1" and without that int64 field.
-  // Mark the field with a distinctive value to find it, cut it out: the result loads as passes = 0.
-  ReachingParams marked = small();
-  marked.gb_replay_passes = 0x5A17C0DE42LL;
-  ReachingExperiment m(marked, 4);
-  std::string v1 = m.save();
+// Format 1 (before gb_replay_passes) = format 3 with tag ".../1" and without the three fields added
+// since (the int64 gb_replay_passes, the doubles distal_limit and object_angle_exponent, stored last);
+// format 2 = format 3 without the two doubles. The experiment is built with the older formats' values
+// of those fields, so the cut state loads as the same experiment.
+namespace {
+ReachingParams legacy_params(int format) {
+  ReachingParams p = small();
+  p.distal_limit = lga::kPi / 2;
+  p.object_angle_exponent = 1.0;
+  if (format < 2) p.gb_replay_passes = 0;
+  return p;
+}
+
+// A state of `format` made from a format-3 state of `marked` (gb_replay_passes marked to find it).
+std::string older_state(const ReachingParams& marked, int format) {
+  std::string v = ReachingExperiment(marked, 4).save();
   const std::int64_t mark = marked.gb_replay_passes;
   const std::string needle(reinterpret_cast<const char*>(&mark), sizeof mark);
-  const auto at = v1.find(needle);
-  ASSERT_NE(at, std::string::npos);
-  ASSERT_EQ(v1.find(needle, at + 1), std::string::npos);
-  v1.erase(at, sizeof mark);
-  const auto tag = v1.find("ReachingExperiment/2");
-  ASSERT_NE(tag, std::string::npos);
-  v1[tag + 19] = '1';
+  const auto at = v.find(needle);
+  EXPECT_NE(at, std::string::npos);
+  EXPECT_EQ(v.find(needle, at + 1), std::string::npos);
+  if (format == 1) v.erase(at, sizeof mark + 2 * sizeof(double));
+  if (format == 2) v.erase(at + sizeof mark, 2 * sizeof(double));
+  const auto tag = v.find("ReachingExperiment/3");
+  EXPECT_NE(tag, std::string::npos);
+  v[tag + 19] = static_cast<char>('0' + format);
+  return v;
+}
+}  // namespace
+
+TEST(ReachingExperiment, LoadsStatesOfFormat1WithoutGoalBabblingConsolidation) {
+  ReachingParams marked = legacy_params(3);
+  marked.gb_replay_passes = 0x5A17C0DE42LL;
+  std::string v1 = older_state(marked, 1);
   ReachingExperiment loaded = ReachingExperiment::from_bytes(v1);
   EXPECT_EQ(loaded.params().gb_replay_passes, 0);
-  EXPECT_TRUE(loaded == ReachingExperiment(small(), 4));
-  v1[tag + 19] = '3';
+  EXPECT_EQ(loaded.params().distal_limit, lga::kPi / 2);
+  EXPECT_EQ(loaded.params().object_angle_exponent, 1.0);
+  EXPECT_TRUE(loaded == ReachingExperiment(legacy_params(1), 4));
+  const auto tag = v1.find("ReachingExperiment/1");
+  ASSERT_NE(tag, std::string::npos);
+  v1[tag + 19] = '9';  // an unknown format
   EXPECT_THROW(ReachingExperiment::from_bytes(v1), std::invalid_argument);
 }
 
-TEST(ReachingExperiment, SavedTagParamsAndSeedAreByteIdenticalToFormat2) {
-  // The leading part of save() (tag, every ReachingParams field, seed) written by the format-2 layout
+TEST(ReachingExperiment, LoadsStatesOfFormat2WithTheUpperSceneLimits) {
+  ReachingParams marked = legacy_params(3);
+  marked.gb_replay_passes = 0x5A17C0DE42LL;
+  ReachingExperiment loaded = ReachingExperiment::from_bytes(older_state(marked, 2));
+  EXPECT_EQ(loaded.params().gb_replay_passes, 0x5A17C0DE42LL);
+  EXPECT_EQ(loaded.params().distal_limit, lga::kPi / 2);
+  EXPECT_EQ(loaded.params().object_angle_exponent, 1.0);
+  EXPECT_TRUE(loaded == ReachingExperiment(marked, 4));
+}
+
+TEST(ReachingExperiment, SavedTagParamsAndSeedAreByteIdenticalToFormat3) {
+  // The leading part of save() (tag, every ReachingParams field, seed) written by the format-3 layout
   // that checkpoints on disk have: its FNV-1a (lga::fnv1a64) and length are fixed. The rest of the state
   // (learners, streams, buffer) depends on floating-point contraction of the build and is not compared.
   auto prefix_of = [](const std::string& state) {
-    const std::size_t n = 28 + 25 * 8 + 7 * 8 + 1 + 8;  // tag "ReachingExperiment/2"; doubles, int64s, bool; seed
+    const std::size_t n = 28 + 27 * 8 + 7 * 8 + 1 + 8;  // tag "ReachingExperiment/3"; doubles, int64s, bool; seed
     const std::string object_tag = state.substr(n + 8, 14);
-    EXPECT_EQ(object_tag, "ObjectMotion/1");  // the object's part follows the seed
+    EXPECT_EQ(object_tag, "ObjectMotion/2");  // the object's part follows the seed
     return std::make_pair(n, lga::fnv1a64(state.data(), n));
   };
   const auto initial = prefix_of(ReachingExperiment().save());
-  EXPECT_EQ(initial.first, 293u);
-  EXPECT_EQ(initial.second, 0xe6d02d8d9ca616fcULL);
+  EXPECT_EQ(initial.first, 309u);
+  EXPECT_EQ(initial.second, 0xa6c3bb09c93ecc0fULL);
   ReachingParams p;
   p.epoch_samples = 50;
   p.replay_size = 120;
   ReachingExperiment e(p, 7);
   for (int k = 0; k < 3; ++k) e.run_epoch();
-  EXPECT_EQ(prefix_of(e.save()).second, 0xaa716ab79ca616fcULL);
+  EXPECT_EQ(prefix_of(e.save()).second, 0x5b467b4fc93ecc0fULL);
 }
 
 TEST(ReachingExperiment, FieldNamesFollowTheDeclarationOrder) {
   const std::vector<std::string> names(std::begin(ReachingParams::field_names), std::end(ReachingParams::field_names));
-  ASSERT_EQ(names.size(), 33u);
+  ASSERT_EQ(names.size(), 35u);
   EXPECT_EQ(names.front(), "object_r_min");
   EXPECT_EQ(names[5], "noise_dims");
   EXPECT_EQ(names[29], "consolidation");
-  EXPECT_EQ(names.back(), "gb_replay_passes");
+  EXPECT_EQ(names[32], "gb_replay_passes");
+  EXPECT_EQ(names.back(), "object_angle_exponent");
 }
 
 TEST(ReachingExperiment, EachValidationRuleHasItsMessage) {
@@ -253,7 +286,7 @@ TEST(ReachingExperiment, EachValidationRuleHasItsMessage) {
   EXPECT_EQ(message([](ReachingParams& p) { p.object_r_max = 0.3; }),
             "ReachingParams: object_r_max must be > object_r_min (0.4), got 0.3");
   EXPECT_EQ(message([](ReachingParams& p) { p.object_angle_min = 4.0; }),
-            "ReachingParams: object_angle_max must be > object_angle_min, got 4 .. 3.14159");
+            "ReachingParams: object_angle_max must be > object_angle_min, got 4 .. 1.5708");
   EXPECT_EQ(message([](ReachingParams& p) { p.noise_dims = 17; }),
             "ReachingParams: noise_dims must be in [0, 16], got 17");
   EXPECT_EQ(message([](ReachingParams& p) { p.epsilon = -0.5; }),
