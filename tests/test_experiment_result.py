@@ -91,7 +91,8 @@ def test_reaching_result(tmp_path):
     result = run_reaching(cfg, seed=2)
     assert isinstance(result, ReachingResult) and isinstance(result, ExperimentResult)
     paths = result.write(tmp_path, figures=False)
-    assert set(paths) == {"results"}
+    assert set(paths) == {"results", "table"}  # the per-trial table is text, written without figures too
+    assert paths["table"].read_text().startswith("| seed |")
     data = _written(paths)
     assert set(data) == {"experiment", "config", "seed", "timings", "versions", "summary", "trials"}
     assert data["trials"][0]["epochs"] == json.loads(json.dumps(result.trials[0]["epochs"]))
