@@ -182,7 +182,12 @@ def test_reward_landscape_peaks_at_the_object():
         best = np.array([centres[col], centres[::-1][row]])  # row 0 is the top (largest y)
         assert np.linalg.norm(best - o) < 0.15, (best, o)
         assert np.nanmin(land) >= 0.0 and np.nanmax(land) <= 1.1
-    assert np.isnan(L[0, 0, 0]) and np.isnan(L[0, 10, 10])  # corner (|hand| > 1) and shoulder (< 1/3)
+    assert np.isnan(L[0, 0, 0])  # corner (|hand| > 1)
+    # the shoulder cell: reached with today's distal limits ±3π/4, not with ±π/2 (radius ≥ 1/3)
+    assert np.isfinite(L[0, 10, 10])
+    narrow = ([-np.pi, -np.pi / 2, -np.pi / 2], [np.pi, np.pi / 2, np.pi / 2])
+    Ln, _ = reward_landscape(objects[:1], 0.6, n_postures=30_000, grid=20, seed=1, joint_limits=narrow)
+    assert np.isnan(Ln[0, 10, 10])
     with pytest.raises(ValueError, match="n_postures must be >= 1"):
         reward_landscape(objects, 0.6, n_postures=0)
 
@@ -208,3 +213,18 @@ def test_figures_of_a_short_run(tmp_path):
         b = p.read_bytes()
         assert b[:8] == b"\x89PNG\r\n\x1a\n" and len(b) > 5000, p
     json.dumps(d)  # plain data
+
+
+def test_posture_pool_spans_the_joint_limits_it_is_given():
+    d = ReachingConfig().distal_limit
+    Q, H = random_postures(5000, seed=1)  # default: today's limits (distal ±3π/4)
+    assert np.abs(Q[:, 1:]).max() > np.pi / 2 + 0.1 and np.abs(Q[:, 1:]).max() <= d
+    narrow = ([-np.pi, -np.pi / 2, -np.pi / 2], [np.pi, np.pi / 2, np.pi / 2])
+    Qn, Hn = random_postures(5000, seed=1, joint_limits=narrow)
+    assert np.abs(Qn[:, 1:]).max() <= np.pi / 2
+    np.testing.assert_allclose(Hn, lga_cpp.PlanarArm().hand(Qn))
+    exp = lga_cpp.ReachingExperiment(make_params(ReachingConfig(distal_limit=1.0)), 0)
+    Qe, _ = random_postures(2000, joint_limits=exp.joint_limits)
+    assert np.abs(Qe[:, 1:]).max() <= 1.0
+    with pytest.raises(ValueError):
+        random_postures(10, joint_limits=([0.0, 0.0, 0.0], [-1.0, -1.0, -1.0]))

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -142,6 +143,7 @@ class DiagnoseResult(ExperimentResult):
                 params.saliency_sigma,
                 n_postures=self.options.postures,
                 title=f"reward landscape, {tag}",
+                joint_limits=_joint_limits(params),
             ),
             "goal_map": dg.plot_goal_map(record, out / f"fig_goal_map_seed-{s}.png", title=tag),
         }
@@ -151,6 +153,12 @@ class DiagnoseResult(ExperimentResult):
         if ok:
             paths["sector_curves"] = dg.plot_sectors(ok, out / "fig_sectors.png", ok[0]["from_epoch"] - 1)
         return paths
+
+
+def _joint_limits(params) -> tuple[list, list]:
+    """(lower, upper) of the arm of a run with these ReachingParams (docs/design/reaching.md §1)."""
+    d = params.distal_limit
+    return [-math.pi, -d, -d], [math.pi, d, d]
 
 
 def _format(probe: str, d: dict) -> str:
@@ -215,7 +223,15 @@ def run_diagnose(
             rows = dg.compare_runs(dg.epoch_records(d), reference, options.window)
             report("compare", {"run_dir": str(d), "reference": str(ref), "window": options.window, "rows": rows})
 
-    pool = dg.random_postures(options.pool) if options.reward_gap or options.consistency else None
+    pools: dict = {}
+
+    def pool_for(exp):
+        """The posture pool in the trial's own joint limits (one pool per distinct limits)."""
+        lower, upper = exp.joint_limits
+        key = (tuple(lower), tuple(upper))
+        if key not in pools:
+            pools[key] = dg.random_postures(options.pool, joint_limits=(lower, upper))
+        return pools[key]
 
     def probe(trial) -> None:
         """The probes of one continued trial: the one-epoch ones first (the experiment is then in
@@ -226,10 +242,10 @@ def run_diagnose(
         if trial.error is None:
             exp, rec = trial.experiment, trial.records[0]
             if options.reward_gap:
-                rows = dg.reward_gap(rec, exp.params, pool, options.samples_per_sector("reward_gap"))
+                rows = dg.reward_gap(rec, exp.params, pool_for(exp), options.samples_per_sector("reward_gap"))
                 gap = {"trial": trial.name, "rows": rows}
             if options.consistency:
-                c = dg.latent_consistency(exp, rec, pool, options.samples_per_sector("consistency"))
+                c = dg.latent_consistency(exp, rec, pool_for(exp), options.samples_per_sector("consistency"))
                 cons = {"trial": trial.name, "epoch": trial.epoch + 1, **c}
             if is_drawn:
                 result.drawn = {"record": rec, "params": exp.params}

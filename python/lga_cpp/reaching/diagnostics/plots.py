@@ -44,18 +44,20 @@ def reward_landscape(
     n_postures: int = 100_000,
     grid: int = 48,
     seed: int = 0,
+    joint_limits=None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """For each object position (K×2), the best reward over ``n_postures`` random postures (uniform in
     the joint limits, seeded) whose hand lies in each cell of a ``grid``×``grid`` partition of
     [−1, 1]²: returns (L, edges) with L of shape (K, grid, grid) — row i = y cell from the top, as in
-    the image; NaN where no posture put its hand — and the cell edges."""
+    the image; NaN where no posture put its hand — and the cell edges. joint_limits: the run's
+    (lower, upper), as in :func:`random_postures`."""
     from ... import SaliencyReward
 
     objects = np.asarray(objects, dtype=float).reshape(-1, 2)
     if n_postures < 1 or grid < 2:
         raise ValueError(f"n_postures must be >= 1 and grid >= 2, got {n_postures} and {grid}")
     sal = SaliencyReward(normaliser=reward_normaliser, sigma=saliency_sigma)
-    Q, H = random_postures(n_postures, seed)
+    Q, H = random_postures(n_postures, seed, joint_limits)
     edges = np.linspace(-1.0, 1.0, grid + 1)
     col = np.clip(np.searchsorted(edges, H[:, 0], side="right") - 1, 0, grid - 1)
     row = np.clip(grid - np.searchsorted(edges, H[:, 1], side="right"), 0, grid - 1)
@@ -92,13 +94,14 @@ def plot_reward_landscape(
     n_postures: int = 100_000,
     grid: int = 48,
     title: str = "",
+    joint_limits=None,
 ) -> Path:
     """fig_reward_landscape.png for the given samples of an epoch record (default: pick_contexts)."""
     plt = _pyplot()
     idx = pick_contexts(record) if samples is None else [int(i) for i in samples]
     o = np.asarray(record["object"])[idx]
     reach = np.asarray(record["inverse_hand"])[idx]
-    L, edges = reward_landscape(o, reward_normaliser, saliency_sigma, n_postures, grid)
+    L, edges = reward_landscape(o, reward_normaliser, saliency_sigma, n_postures, grid, joint_limits=joint_limits)
     fig, axes = plt.subplots(1, len(idx), figsize=(5.2 * len(idx), 4.6), constrained_layout=True, squeeze=False)
     for ax, land, ok, rk, i in zip(axes[0], L, o, reach, idx):
         im = ax.imshow(

@@ -141,13 +141,22 @@ def epoch_records(path) -> dict:
     return runs
 
 
-def random_postures(n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """``n`` postures uniform in the arm's joint limits (seeded) and their hand positions: (Q, H)."""
+def random_postures(n: int, seed: int = 0, joint_limits=None) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` postures uniform in the joint limits (seeded) and their hand positions: (Q, H).
+
+    joint_limits: the (lower, upper) pair of a run (``ReachingExperiment.joint_limits``), so the pool
+    covers what that run's arm can do; default: the limits of today's defaults (q1 ∈ [−π, π],
+    q2, q3 ∈ [−distal_limit, distal_limit], docs/design/reaching.md §1)."""
     from ... import PlanarArm
+    from ..config import ReachingConfig
 
     if n < 1:
         raise ValueError(f"n (postures) must be >= 1, got {n}")
-    arm = PlanarArm()
+    if joint_limits is None:
+        d = ReachingConfig().distal_limit
+        joint_limits = ([-np.pi, -d, -d], [np.pi, d, d])
+    lower, upper = (np.asarray(v, dtype=float).reshape(3) for v in joint_limits)
+    arm = PlanarArm(lower=lower, upper=upper)  # validates the limits
     Q = np.random.default_rng(seed).uniform(arm.lower, arm.upper, (n, 3))
     return Q, np.asarray(arm.hand(Q))
 
