@@ -114,3 +114,13 @@ def test_lga_recommend_reads_obd_by_its_header(tmp_path, capsys):
     # --format forces the reader: an OBD file read as R6B fails with the R6B reader's message
     assert main(args + ["--format", "r6b", "--out", str(out), "--no-plot", "--quiet"]) == 2
     assert "all.csv" in capsys.readouterr().err
+    # --obd-affinity none / --obd-position p reach the reader: fewer context columns, fewer events
+    out2 = tmp_path / "out2"
+    extra = ["--protocol", "in-sample", "--out", str(out2), "--no-plot", "--quiet"]
+    assert main(args + extra + ["--obd-affinity", "none", "--obd-position", "2"]) == 0
+    res2 = json.loads((out2 / "results.json").read_text())
+    assert res2["data"]["n_events"] == sum(1 for r in rows if r[2] == 2)
+    assert res2["data"]["features_seen"] < res["data"]["features_seen"]
+    with pytest.raises(SystemExit):
+        main(args + extra + ["--obd-position", "4"])
+    assert "--obd-position" in capsys.readouterr().err

@@ -34,6 +34,8 @@ class RecommendConfig:
 
     data: list[str] | None = None  # R6B or OBD files; None: simulate
     format: str = "auto"  # of data: "r6b", "obd" (Open Bandit Dataset CSV) or "auto" (by the first line)
+    obd_affinity: str = "binarise"  # OBD: the user-item affinities as features ("binarise") or left out ("none")
+    obd_position: str | int = "feature"  # OBD: the position one-hot ("feature") or only the rows of position 1, 2, 3
     events: int = 200_000  # simulated events (the paper's day 1: 1,607,525)
     components: int = 20  # N: n = 0..N
     protocols: Sequence[str] = ("in-sample", "held-out")
@@ -130,6 +132,10 @@ def _validate(config: RecommendConfig) -> None:
         raise ValueError(f"components must be >= 0, got {config.components}")
     if config.format not in ("auto", "r6b", "obd"):
         raise ValueError(f"format must be 'auto', 'r6b' or 'obd', got {config.format!r}")
+    if config.obd_affinity not in ("binarise", "none"):
+        raise ValueError(f"obd_affinity must be 'binarise' or 'none', got {config.obd_affinity!r}")
+    if config.obd_position != "feature" and config.obd_position not in (1, 2, 3):
+        raise ValueError(f"obd_position must be 'feature' or 1, 2, 3, got {config.obd_position!r}")
     if config.data is None and config.events < 10:
         raise ValueError(f"events must be >= 10, got {config.events}")
     check_seed(config.seed, "seed")
@@ -175,7 +181,12 @@ def _load(config: RecommendConfig, progress):
         if fmt == "auto":
             fmt = "obd" if is_obd_file(config.data[0]) else "r6b"
         if fmt == "obd":
-            log = read_obd(config.data, skip_malformed=config.skip_malformed)
+            log = read_obd(
+                config.data,
+                affinity=config.obd_affinity,
+                position=config.obd_position,
+                skip_malformed=config.skip_malformed,
+            )
         else:
             log = read_log(config.data, skip_malformed=config.skip_malformed, progress=progress)
         skipped = [[f, int(line), what] for f, line, what in getattr(log, "malformed_lines", [])]
@@ -476,6 +487,18 @@ def add_parser(sub) -> None:
         default="auto",
         help="format of --data (default auto: OBD if the first line is its header, else R6B)",
     )
+    p.add_argument(
+        "--obd-affinity",
+        choices=("binarise", "none"),
+        default="binarise",
+        help="OBD: the user-item affinities as one binary context feature per item (default) or left out",
+    )
+    p.add_argument(
+        "--obd-position",
+        choices=("feature", "1", "2", "3"),
+        default="feature",
+        help="OBD: the position as a one-hot context feature (default) or only the rows of that position",
+    )
     p.add_argument("--events", type=int, default=200_000, help="simulated events (default 200000; a full day 1607525)")
     p.add_argument("--components", type=int, default=20, help="N: evaluate n = 0..N (default 20)")
     p.add_argument(
@@ -542,6 +565,8 @@ def _main(args) -> int:
     config = RecommendConfig(
         data=args.data,
         format=args.format,
+        obd_affinity=args.obd_affinity,
+        obd_position=args.obd_position if args.obd_position == "feature" else int(args.obd_position),
         events=args.events,
         components=args.components,
         protocols=protocols,
