@@ -1,4 +1,4 @@
-"""Issue-2 benchmark: the batch LGA pipeline on generated data of R6B's size, in one run.
+"""Benchmark: the batch LGA pipeline on generated data of R6B's size, in one run.
 
 Statistics accumulation + exact solve (bench_batch.run, which also times the same pipeline written
 plainly in NumPy/SciPy on a subsample scaled up), then LGA for n = 0..20 on the fitted K, and the
