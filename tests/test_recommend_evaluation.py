@@ -18,23 +18,38 @@ from lga_cpp.recommend import (
     random_policy,
     split_log,
 )
+from lga_cpp.recommend.evaluation import SMALL_COUNT_CLICKS
 from lga_cpp.recommend.methods import blr_svd_affine, popularity_affine
 
 
 def test_nctr_known_value_and_interval():
-    # 4 visits, pools of 2 and 4; clicks on visits 0, 1, 3; policy matches visits 0 and 2.
-    chosen = np.array([1, 0, 2, 1])
-    displayed = np.array([1, 2, 2, 3])
-    clicks = np.array([1.0, 1.0, 0.0, 1.0])
-    sizes = np.array([2, 4, 2, 4])
+    # 4 visits, pools of 2 and 4; clicks on visits 0, 1, 3; policy matches visits 0 and 2 — repeated
+    # 10 times, so that the 10 matched clicks take the delta-method interval.
+    chosen = np.tile([1, 0, 2, 1], 10)
+    displayed = np.tile([1, 2, 2, 3], 10)
+    clicks = np.tile([1.0, 1.0, 0.0, 1.0], 10)
+    sizes = np.tile([2, 4, 2, 4], 10)
     r = nctr(chosen, displayed, clicks, sizes)
-    assert r.matched_clicks == 1
-    assert r.expected_random_clicks == pytest.approx(0.5 + 0.25 + 0.25)
+    assert r.matched_clicks == 10 == SMALL_COUNT_CLICKS
+    assert r.expected_random_clicks == pytest.approx(10 * (0.5 + 0.25 + 0.25))
     assert r.nctr == pytest.approx(1.0)
-    # delta method: Σ (x − R y)² / (Σy)² with x = (1, 0, 0, 0), y = (.5, .25, 0, .25)
-    var = (0.5**2 + 0.25**2 + 0.25**2) / 1.0
+    # delta method: Σ (x − R y)² / (Σy)² with x = (1, 0, 0, 0), y = (.5, .25, 0, .25) per block
+    var = 10 * (0.5**2 + 0.25**2 + 0.25**2) / 10.0**2
     assert r.ci_high - r.nctr == pytest.approx(1.959963984540054 * np.sqrt(var))
-    assert r.ci_low < r.nctr < r.ci_high
+    assert r.nctr - r.ci_low == pytest.approx(1.959963984540054 * np.sqrt(var))
+
+
+def test_few_matched_clicks_take_the_exact_poisson_interval():
+    # one block of the visits above: C = 1 matched click, ΣY = 1; Garwood's 95% interval of a
+    # Poisson count of 1 is [0.0253, 5.5716], of 0 it is [0, 3.6889] (not the delta method's [0, 0])
+    chosen, displayed = np.array([1, 0, 2, 1]), np.array([1, 2, 2, 3])
+    clicks, sizes = np.array([1.0, 1.0, 0.0, 1.0]), np.array([2, 4, 2, 4])
+    r = nctr(chosen, displayed, clicks, sizes)
+    assert r.matched_clicks == 1 and r.nctr == pytest.approx(1.0)
+    assert (r.ci_low, r.ci_high) == pytest.approx((0.025318, 5.571643), rel=1e-5)
+    r0 = nctr(np.array([0, 0, 0, 0]), displayed, clicks, sizes)
+    assert r0.matched_clicks == 0 and r0.nctr == 0.0
+    assert (r0.ci_low, r0.ci_high) == pytest.approx((0.0, 3.688879), rel=1e-5)
 
 
 def test_random_policy_scores_one_within_its_interval():
@@ -213,6 +228,14 @@ def test_log_nctr_many_in_chunks_equals_log_nctr_of_the_whole_log():
     model = RecommenderMethods(n_components=2, methods=("lga", "blr-svd")).fit(log)
     pols = list(model.policies_.values()) + [model.popularity_]
     ref = [log_nctr(log, model_recommend(p, log.pool_indptr, log.pool_indices, contexts=log.contexts)) for p in pols]
+    small = log.subset(np.arange(40))  # few matched clicks: the exact Poisson interval in both paths
+    ref_small = [
+        log_nctr(small, model_recommend(p, small.pool_indptr, small.pool_indices, contexts=small.contexts))
+        for p in pols
+    ]
+    assert min(r.matched_clicks for r in ref_small) < SMALL_COUNT_CLICKS
+    for g, r in zip(log_nctr_many(pols, small, chunk=16), ref_small):
+        assert (g.ci_low, g.ci_high) == pytest.approx((r.ci_low, r.ci_high), rel=1e-9)
     for chunk in (1000, 777, 5000):
         got = log_nctr_many(pols, log, chunk=chunk)
         assert len(got) == len(ref)

@@ -85,7 +85,7 @@ class RecommendResult(ExperimentResult):
             "fits": self.fits,
             "timings": self.timings,
             "versions": versions(),
-            "nctr_definition": "matched clicks / sum_t r_t/|A(t)|; 95% CI by the delta method",
+            "nctr_definition": "matched clicks / sum_t r_t/|A(t)|; 95% CI by the delta method, exact Poisson below 10 matched clicks",
         }
 
     def write(self, out=None, figures: bool | None = None) -> dict[str, Path]:

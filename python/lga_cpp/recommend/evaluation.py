@@ -9,7 +9,11 @@ i.e. the matched clicks divided by the expected matched clicks of the uniform ra
 therefore scores 1). Confidence interval: the delta method for the ratio of the two sums,
 X_t = r_t·1[a_t = π(c_t)], Y_t = r_t / |A(t)|, R = ΣX / ΣY,
 Var(R) ≈ Σ_t (X_t − R·Y_t)² / (ΣY)², CI = R ± z·√Var (z = 1.96 for 95%). It treats visits as
-independent draws, like a bootstrap over events, at no cost.
+independent draws, like a bootstrap over events, at no cost. With fewer than
+`SMALL_COUNT_CLICKS` matched clicks the normal approximation fails (at 0 matched clicks it gives
+the empty interval [0, 0]); there the interval is the exact Poisson (Garwood) interval of the
+matched-click count C, divided by ΣY: [χ²_{α/2}(2C)/2, χ²_{1−α/2}(2C+2)/2] / ΣY, with the log's
+clicks (ΣY) taken as given.
 
 Protocols: "in-sample" (the paper: fit and score the same log) and "held-out" (fit on the first
 `fit_fraction` of the time-ordered log, score on the rest).
@@ -25,6 +29,21 @@ from .. import _core
 from .log import ClickLog
 
 PROTOCOLS = ("in-sample", "held-out")
+SMALL_COUNT_CLICKS = 10  # matched clicks below which the interval is the exact Poisson one
+
+
+def _interval(R: float, half: float, matched: float, sy: float, z: float) -> tuple[float, float]:
+    """(low, high) of nCTR = C / ΣY: delta method R ± half, or Garwood's exact Poisson interval of
+    the matched-click count C (divided by ΣY) when C < SMALL_COUNT_CLICKS."""
+    c = int(round(matched))
+    if c >= SMALL_COUNT_CLICKS:
+        return R - half, R + half
+    from scipy.stats import chi2, norm
+
+    alpha = 2.0 * float(norm.sf(z))
+    low = 0.0 if c == 0 else 0.5 * float(chi2.ppf(alpha / 2, 2 * c))
+    high = 0.5 * float(chi2.ppf(1 - alpha / 2, 2 * c + 2))
+    return low / sy, high / sy
 
 
 @dataclass(frozen=True)
@@ -71,7 +90,7 @@ def nctr(chosen, displayed, clicks, pool_sizes, z: float = 1.959963984540054) ->
         raise ValueError("nctr is undefined on a log without clicks (Σ r_t = 0)")
     r = float(x.sum()) / sy
     half = z * float(np.sqrt(np.sum((x - r * y) ** 2))) / sy
-    return NCTR(r, r - half, r + half, int(x.sum()), sy, n)
+    return NCTR(r, *_interval(r, half, float(x.sum()), sy, z), int(x.sum()), sy, n)
 
 
 def log_nctr(log: ClickLog, chosen) -> NCTR:
@@ -232,7 +251,7 @@ def log_nctr_many(models, log: ClickLog, chunk: int = 250_000, z: float = 1.9599
         R = float(sx[k]) / sy
         ss = max(float(sxx[k]) - 2.0 * R * float(sxy[k]) + R * R * syy, 0.0)
         half = z * float(np.sqrt(ss)) / sy
-        out.append(NCTR(R, R - half, R + half, int(round(sx[k])), sy, n))
+        out.append(NCTR(R, *_interval(R, half, float(sx[k]), sy, z), int(round(sx[k])), sy, n))
     return out
 
 
