@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string>
 
 #include "common.hpp"
 #include "lga/batch/reward_solver.hpp"
@@ -50,6 +51,42 @@ void bind_reward_solver(py::module_& m) {
       "Cholesky keeps a parameter in the basis while its Schur diagonal exceeds rtol·max_t H_tt; the\n"
       "directions below are null (0), the others are solved exactly. Parameters with G_tt = 0 are 0.\n"
       "ValueError for bad shapes or non-finite input, RuntimeError if the factorisation breaks down.");
+  m.def(
+      "solve_statistics_min_norm",
+      [](const lga::RewardStatistics& stats, double ridge, lga::Index constant_feature, double rtol,
+         const std::string& null_space) {
+        lga::require(null_space == "per-block" || null_space == "whole",
+                     "null_space must be 'per-block' or 'whole', got '", null_space, "'");
+        lga::require(constant_feature >= -1 && constant_feature < stats.n_context_features(),
+                     "constant_feature must be -1 or a column in [0, ", stats.n_context_features(), "), got ",
+                     constant_feature);
+        lga::MinNormSolution sol;
+        {
+          py::gil_scoped_release release;  // the caller holds the statistics
+          sol = lga::solve_min_norm(stats, ridge, constant_feature, rtol,
+                                    null_space == "whole" ? lga::NullSpaceBasis::Whole : lga::NullSpaceBasis::PerBlock);
+        }
+        DoubleArray theta(sol.theta.size());
+        std::copy(sol.theta.data(), sol.theta.data() + sol.theta.size(), theta.mutable_data());
+        py::dict out;
+        out["theta"] = theta;
+        out["rank"] = sol.rank;
+        out["n_active"] = sol.n_active;
+        out["n_null_in_blocks"] = sol.n_null_in_blocks;
+        out["n_null_in_rest"] = sol.n_null_in_rest;
+        out["factor_seconds"] = sol.factor_seconds;
+        out["project_seconds"] = sol.project_seconds;
+        return out;
+      },
+      py::arg("statistics"), py::arg("ridge") = 0.0, py::arg("constant_feature") = -1, py::arg("rtol") = lga::kRankRtol,
+      py::arg("null_space") = "per-block",
+      "The exact solve of solver='exact' on the statistics: θ minimising (1/2N)‖Zθ − r‖² + (ridge/2)Σ_t w_t θ_t²\n"
+      "(w: ridge_penalty(statistics, constant_feature)), minimum-norm among the minimisers, with the\n"
+      "per-action blocks of G eliminated first (docs/design/lga_batch.md §4). null_space: 'per-block' (the\n"
+      "default: a parameter dropped inside a block gets its block's null direction) or 'whole' (every null\n"
+      "direction solved against the whole basis, the reference). Returns {'theta', 'rank', 'n_active',\n"
+      "'n_null_in_blocks', 'n_null_in_rest', 'factor_seconds', 'project_seconds'} (the seconds: the\n"
+      "factorisation with the basic solve, and the null-space projection).");
   m.def(
       "ridge_penalty",
       [](const lga::RewardStatistics& stats, lga::Index constant_feature) {

@@ -117,3 +117,26 @@ def test_ridge_spares_the_per_article_and_constant_terms(rng):
     means = np.array([r[np.equal(A, a)].mean() for a in range(m)])
     np.testing.assert_allclose(np.asarray(big.B_)[0], means, atol=1e-4)
     np.testing.assert_allclose(np.asarray(big.B_)[1:], 0.0, atol=1e-4)
+
+
+@pytest.mark.parametrize("kind", ["quadratic", "bilinear"])
+@pytest.mark.parametrize("ridge", [0.0, 0.01])
+def test_per_block_null_space_equals_the_whole_basis_one(rng, kind, ridge):
+    # the null directions of the article blocks taken from each block alone (the default) against the
+    # same directions solved on the whole basis (the reference): the same minimum-norm θ
+    X, A, r, m = one_hot_log(rng)
+    stats = _core.RewardStatistics(kind, X.shape[1], m, True)
+    stats.accumulate(sp.csr_matrix(X), A.astype(np.int64), r)
+    whole = _core.solve_statistics_min_norm(stats, ridge, 0, null_space="whole")
+    block = _core.solve_statistics_min_norm(stats, ridge, 0)
+    assert block["n_null_in_blocks"] == whole["n_null_in_blocks"]
+    assert block["n_null_in_blocks"] > 0 or (ridge > 0 and kind == "bilinear")  # a ridge makes those blocks regular
+    assert block["n_null_in_rest"] == whole["n_null_in_rest"] and block["rank"] == whole["rank"]
+    a, b = np.asarray(whole["theta"]), np.asarray(block["theta"])
+    np.testing.assert_allclose(b, a, rtol=0, atol=1e-10 * np.abs(a).max())
+    if ridge == 0.0:  # and both are numpy's minimum-norm least-squares solution
+        Z = design(X, A, m, quadratic=(kind == "quadratic"))
+        ref = np.linalg.lstsq(Z, r, rcond=None)[0]
+        np.testing.assert_allclose(b, ref, rtol=0, atol=1e-9 * np.abs(ref).max())  # Z: the statistics' layout
+    with pytest.raises(ValueError, match=r"null_space must be 'per-block' or 'whole', got 'all'"):
+        _core.solve_statistics_min_norm(stats, ridge, 0, null_space="all")

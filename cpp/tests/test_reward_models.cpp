@@ -72,6 +72,27 @@ TEST(QuadraticRewardModel, ExactSolveEqualsLongRunGradientDescentFromZero) {
   EXPECT_LT(exact.n_active, s.n_parameters() + 1);
 }
 
+TEST(QuadraticRewardModel, PerBlockNullSpaceGivesTheSameMinimumNormSolution) {
+  // binary contexts with a duplicate column (3 = 1) and an exclusive pair (4 = 1 − 2): null directions
+  // inside the article blocks (Kaa[a,a] = Kca[0,a], Kca[3,a] = Kca[1,a], ...) and in the Kcc block
+  Problem P = make(400, 5, 4, 7);
+  for (Index e = 0; e < P.N; ++e) {
+    P.X(e, 3) = P.X(e, 1);
+    P.X(e, 4) = 1.0 - P.X(e, 2);
+  }
+  for (auto design : {lga::RewardDesign::Quadratic, lga::RewardDesign::Bilinear})
+    for (double ridge : {0.0, 0.01}) {
+      auto s = P.stats(design);
+      const auto whole = lga::solve_min_norm(s, ridge, 0, lga::kRankRtol, lga::NullSpaceBasis::Whole);
+      const auto block = lga::solve_min_norm(s, ridge, 0, lga::kRankRtol, lga::NullSpaceBasis::PerBlock);
+      if (ridge == 0.0) EXPECT_GT(block.n_null_in_blocks, 0);  // (a ridge leaves the bilinear blocks regular)
+      EXPECT_EQ(block.n_null_in_blocks, whole.n_null_in_blocks);
+      EXPECT_EQ(block.n_null_in_rest, whole.n_null_in_rest);
+      EXPECT_EQ(block.rank, whole.rank);
+      EXPECT_LE((block.theta - whole.theta).cwiseAbs().maxCoeff(), 1e-10 * whole.theta.cwiseAbs().maxCoeff());
+    }
+}
+
 TEST(QuadraticRewardModel, RankingGaugeKeepsEveryPrediction) {
   Problem P = make(250, 5, 4, 3);
   auto s = P.stats(lga::RewardDesign::Quadratic);

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -1537,6 +1537,16 @@ def solve_min_norm(G: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b
     Cholesky keeps a parameter in the basis while its Schur diagonal exceeds rtol·max_t H_tt; the
     directions below are null (0), the others are solved exactly. Parameters with G_tt = 0 are 0.
     ValueError for bad shapes or non-finite input, RuntimeError if the factorisation breaks down.
+    """
+def solve_statistics_min_norm(statistics: RewardStatistics, ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, constant_feature: typing.SupportsInt | typing.SupportsIndex = -1, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, null_space: str = 'per-block') -> dict:
+    """
+    The exact solve of solver='exact' on the statistics: θ minimising (1/2N)‖Zθ − r‖² + (ridge/2)Σ_t w_t θ_t²
+    (w: ridge_penalty(statistics, constant_feature)), minimum-norm among the minimisers, with the
+    per-action blocks of G eliminated first (docs/design/lga_batch.md §4). null_space: 'per-block' (the
+    default: a parameter dropped inside a block gets its block's null direction) or 'whole' (every null
+    direction solved against the whole basis, the reference). Returns {'theta', 'rank', 'n_active',
+    'n_null_in_blocks', 'n_null_in_rest', 'factor_seconds', 'project_seconds'} (the seconds: the
+    factorisation with the basic solve, and the null-space projection).
     """
 HAND_RADIUS: float = 0.10416666666666667
 OBJECT_RADIUS: float = 0.1

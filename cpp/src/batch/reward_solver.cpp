@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -105,17 +106,21 @@ Index pivoted_cholesky(Matrix& A, std::vector<Index>& piv, double cut) {
 struct BlockFactor {
   std::vector<std::vector<Index>> blocks;  // in: the active parameters of each block; out: the basis, pivot order
   std::vector<Index> rest;                 // likewise for the rest
-  std::vector<Index> dropped;              // active parameters outside the basis
+  std::vector<Index> dropped;              // active parameters outside the basis (those of the blocks first)
+  std::vector<std::vector<Index>> lost;    // the ones of each block (dropped by its own pivoted Cholesky)
   std::vector<Index> block_row;            // first row of block a in W
   std::vector<Matrix> L;                   // H[J_a, J_a] = L_a L_aᵀ (lower triangles)
   Matrix W;                                // rows of block a: L_a⁻¹ C_a, C_a = H[J_a, R]
   Matrix S;                                // lower triangle: H[R,R] − WᵀW = L_S L_Sᵀ
+  std::vector<Index> rest_lost;            // the rest's dropped parameters F_R, in pivot order
+  Matrix L21;                              // S[F_R, R] = L21 L_Sᵀ (the factor's rows of F_R)
+  Matrix Wd;                               // the columns of W of F_R
 
   void factorise(const Matrix& G, const Vector& shift, double cut) {
     const Index nb = static_cast<Index>(blocks.size());
     L.clear();
     L.resize(nb);
-    std::vector<std::vector<Index>> lost(nb);
+    lost.assign(nb, {});
 #pragma omp parallel for schedule(dynamic)
     for (Index a = 0; a < nb; ++a) {
       auto& I = blocks[a];
@@ -172,6 +177,8 @@ struct BlockFactor {
     const Index rank = pivoted_cholesky(S, piv, cut);
     std::vector<Index> R(static_cast<std::size_t>(rank));
     Matrix Wr(W.rows(), rank);
+    Wd.resize(W.rows(), nr - rank);
+    rest_lost.clear();
     for (Index k = 0; k < nr; ++k) {
       const Index t = rest[piv[static_cast<std::size_t>(k)]];
       if (k < rank) {
@@ -179,14 +186,41 @@ struct BlockFactor {
         Wr.col(k) = W.col(piv[static_cast<std::size_t>(k)]);
       } else {
         dropped.push_back(t);
+        rest_lost.push_back(t);
+        Wd.col(k - rank) = W.col(piv[static_cast<std::size_t>(k)]);
       }
     }
     rest = std::move(R);
     W = std::move(Wr);
+    L21 = S.block(rank, 0, nr - rank, rank);
     S.conservativeResize(rank, rank);
   }
 
   Index rank() const { return static_cast<Index>(rest.size()) + W.rows(); }
+
+  // X = H[J,J]⁻¹H[J,F_R] (q×|F_R|, rows outside J zero) from the factor alone: with S[J_R,F_R] = L_S L21ᵀ
+  // the rest's part is X[J_R] = L_S⁻ᵀL21ᵀ, and block a's part is L_a⁻ᵀ(W_a[:,F_R] − W_a X[J_R]) (block
+  // elimination, as solve() on the columns H[J,F_R], whose first stage gives exactly W[:,F_R] and S[J_R,F_R]).
+  Matrix solve_rest_lost(Index q) const {
+    const Index nb = static_cast<Index>(blocks.size()), nr = static_cast<Index>(rest.size());
+    const Index k = static_cast<Index>(rest_lost.size());
+    Matrix X = Matrix::Zero(q, k);
+    if (k == 0) return X;
+    Matrix xr = L21.transpose();  // rank × k
+    if (nr > 0) S.triangularView<Eigen::Lower>().transpose().solveInPlace(xr);
+    for (Index r = 0; r < nr; ++r) X.row(rest[r]) = xr.row(r);
+#pragma omp parallel for schedule(dynamic)
+    for (Index a = 0; a < nb; ++a) {
+      const auto& I = blocks[a];
+      const Index na = static_cast<Index>(I.size());
+      if (na == 0) continue;
+      Matrix v = Wd.middleRows(block_row[a], na);
+      if (nr > 0) v.noalias() -= W.middleRows(block_row[a], na) * xr;
+      L[a].triangularView<Eigen::Lower>().transpose().solveInPlace(v);
+      for (Index r = 0; r < na; ++r) X.row(I[r]) = v.row(r);
+    }
+    return X;
+  }
 
   // Solves H[J, J] X[J] = RHS[J] column by column (X is 0 outside the basis J).
   Matrix solve(const Matrix& rhs) const {
@@ -230,10 +264,135 @@ Vector shifted_matvec(const Matrix& G, const Vector& shift, const Vector& x) {
   return y;
 }
 
+// Marks the parameters of the basis J (the blocks' and the rest's).
+std::vector<char> basis_mask(const BlockFactor& f, Index q) {
+  std::vector<char> basis(static_cast<std::size_t>(q), 0);
+  for (const auto& B : f.blocks)
+    for (Index t : B) basis[static_cast<std::size_t>(t)] = 1;
+  for (Index t : f.rest) basis[static_cast<std::size_t>(t)] = 1;
+  return basis;
+}
+
+// X = H[J,J]⁻¹H[J,F] (q×|F|, rows outside J zero) for the parameters F outside the basis.
+Matrix solve_against_basis(const Matrix& G, const BlockFactor& f, const std::vector<Index>& F) {
+  const Index q = G.rows(), k = static_cast<Index>(F.size());
+  const std::vector<char> basis = basis_mask(f, q);
+  Matrix Hf = Matrix::Zero(q, k);
+#pragma omp parallel for schedule(static)
+  for (Index j = 0; j < k; ++j)
+    for (Index t = 0; t < q; ++t)
+      if (basis[static_cast<std::size_t>(t)]) Hf(t, j) = G(t, F[static_cast<std::size_t>(j)]);
+  return f.solve(Hf);  // H[J,F] = G[J,F]: the shift is on the diagonal only
+}
+
+// θ ← θ − N(NᵀN)⁻¹Nᵀθ with n_f = e_f − H[J,J]⁻¹H[J,f] for every dropped f, each solved against the whole
+// basis (NullSpaceBasis::Whole; the reference of the per-block projection).
+void project_whole(const Matrix& G, const BlockFactor& f, Vector& theta) {
+  const Index k = static_cast<Index>(f.dropped.size());
+  if (k == 0) return;
+  Matrix N = -solve_against_basis(G, f, f.dropped);
+  for (Index j = 0; j < k; ++j) N(f.dropped[static_cast<std::size_t>(j)], j) = 1.0;
+  Matrix NtN = Matrix::Zero(k, k);
+  NtN.selfadjointView<Eigen::Lower>().rankUpdate(N.transpose());
+  Eigen::LLT<Matrix> llt(NtN.selfadjointView<Eigen::Lower>());  // NᵀN ⪰ I: well conditioned
+  if (llt.info() != Eigen::Success)
+    throw std::runtime_error("solver='exact': the null-space projection failed (numerical breakdown)");
+  theta -= N * llt.solve(N.transpose() * theta);
+}
+
+// The same projection with the null directions of the parameters F_a dropped inside block a taken from
+// the block alone: n_f = e_f − C_a[:, f], C_a = H[J_a,J_a]⁻¹H[J_a,F_a] (H[J_a,J_a] = L_a L_aᵀ), supported
+// on J_a ∪ F_a. Those dropped from the Schur complement (F_R) keep n_g = e_g − X[:, g],
+// X = H[J,J]⁻¹H[J,F_R] (from the factor: BlockFactor::solve_rest_lost). NᵀN is then block-diagonal
+// over the blocks except for the coupling to F_R:
+//   M_a = I + C_aᵀC_a,  E_a = N_aᵀN_R = C_aᵀX[J_a,:],  M_R = N_RᵀN_R,
+// solved by its Schur complement on F_R, S₂ = M_R − Σ_a E_aᵀM_a⁻¹E_a (⪰ I, as NᵀN ⪰ I).
+// The work is Σ_a |J_a|·|F_a|² plus one triangular solve with L_S, a product with W and q·|F_R|² for F_R.
+void project_per_block(const Matrix& G, const BlockFactor& f, Vector& theta) {
+  const Index nb = static_cast<Index>(f.blocks.size()), q = G.rows();
+  const std::vector<Index>& FR = f.rest_lost;
+  const Index kr = static_cast<Index>(FR.size());
+  Matrix NR;  // N_R = [−X; I] (q×k_R)
+  if (kr > 0) {
+    NR = -f.solve_rest_lost(q);
+    for (Index j = 0; j < kr; ++j) NR(FR[static_cast<std::size_t>(j)], j) = 1.0;
+  }
+  std::vector<Matrix> C(nb), K(nb), Kr(nb);  // C_a; K_a = M_a⁻¹E_a; Kr_a = M_a⁻¹r_a
+  std::vector<Eigen::LLT<Matrix>> Ma(nb);
+  std::vector<Matrix> E(nb);
+  std::vector<Vector> ra(nb);
+  bool failed = false;
+#pragma omp parallel for schedule(dynamic) reduction(|| : failed)
+  for (Index a = 0; a < nb; ++a) {
+    const auto& F = f.lost[a];
+    const Index ka = static_cast<Index>(F.size());
+    if (ka == 0) continue;
+    const auto& J = f.blocks[a];
+    const Index na = static_cast<Index>(J.size());
+    Matrix Ca(na, ka);
+    for (Index j = 0; j < ka; ++j)
+      for (Index r = 0; r < na; ++r) Ca(r, j) = G(J[r], F[static_cast<std::size_t>(j)]);
+    if (na > 0) {
+      f.L[a].triangularView<Eigen::Lower>().solveInPlace(Ca);
+      f.L[a].triangularView<Eigen::Lower>().transpose().solveInPlace(Ca);
+    }
+    Matrix M = Matrix::Identity(ka, ka);
+    if (na > 0) M.noalias() += Ca.transpose() * Ca;
+    Ma[a].compute(M);
+    if (Ma[a].info() != Eigen::Success) {
+      failed = true;
+      continue;
+    }
+    Vector th(na), tf(ka);
+    for (Index r = 0; r < na; ++r) th[r] = theta[J[r]];
+    for (Index j = 0; j < ka; ++j) tf[j] = theta[F[static_cast<std::size_t>(j)]];
+    ra[a] = tf;
+    if (na > 0) ra[a].noalias() -= Ca.transpose() * th;  // N_aᵀθ
+    Kr[a] = Ma[a].solve(ra[a]);
+    if (kr > 0) {
+      Matrix XJ(na, kr);  // X[J_a, :] = −N_R[J_a, :]
+      for (Index r = 0; r < na; ++r) XJ.row(r) = -NR.row(J[r]);
+      E[a].noalias() = Ca.transpose() * XJ;
+      K[a] = Ma[a].solve(E[a]);
+    }
+    C[a] = std::move(Ca);
+  }
+  if (failed) throw std::runtime_error("solver='exact': the null-space projection failed (numerical breakdown)");
+  Vector yr;
+  if (kr > 0) {
+    Matrix S2 = Matrix::Zero(kr, kr);
+    S2.selfadjointView<Eigen::Lower>().rankUpdate(NR.transpose());  // M_R (lower)
+    Vector z = NR.transpose() * theta;                              // r_R
+    for (Index a = 0; a < nb; ++a) {
+      if (f.lost[a].empty()) continue;
+      S2.triangularView<Eigen::Lower>() -= E[a].transpose() * K[a];
+      z.noalias() -= E[a].transpose() * Kr[a];
+    }
+    Eigen::LLT<Matrix> llt(S2.selfadjointView<Eigen::Lower>());
+    if (llt.info() != Eigen::Success)
+      throw std::runtime_error("solver='exact': the null-space projection failed (numerical breakdown)");
+    yr = llt.solve(z);
+    theta.noalias() -= NR * yr;
+  }
+  for (Index a = 0; a < nb; ++a) {  // y_a = M_a⁻¹(r_a − E_a y_R); θ −= N_a y_a
+    const auto& F = f.lost[a];
+    if (F.empty()) continue;
+    Vector ya = Kr[a];
+    if (kr > 0) ya.noalias() -= K[a] * yr;
+    const auto& J = f.blocks[a];
+    if (!J.empty()) {
+      const Vector d = C[a] * ya;
+      for (std::size_t r = 0; r < J.size(); ++r) theta[J[r]] += d[static_cast<Index>(r)];
+    }
+    for (std::size_t j = 0; j < F.size(); ++j) theta[F[j]] -= ya[static_cast<Index>(j)];
+  }
+}
+
 }  // namespace
 
 MinNormSolution solve_min_norm(const Matrix& G, const Vector& b, double ridge,
-                               const std::vector<std::vector<Index>>& blocks, const Vector& penalty, double rtol) {
+                               const std::vector<std::vector<Index>>& blocks, const Vector& penalty, double rtol,
+                               NullSpaceBasis null_space) {
   require(G.rows() == G.cols(), "G must be square, got ", G.rows(), "x", G.cols());
   require(b.size() == G.rows(), "b must have one entry per row of G (", G.rows(), "), got ", b.size());
   require(std::isfinite(ridge) && ridge >= 0.0, "ridge must be a finite number >= 0, got ", ridge);
@@ -269,6 +428,8 @@ MinNormSolution solve_min_norm(const Matrix& G, const Vector& b, double ridge,
   for (Index t = 0; t < q; ++t)
     if (active(t)) scale = std::max(scale, G(t, t) + shift[t]);
   const double cut = rtol * scale;  // the relative rank cut-off (docs/design/lga_batch.md §4)
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
   f.factorise(G, shift, cut);
   out.rank = f.rank();
   // The basic solution: H[J,J] θ_J = b_J, θ = 0 elsewhere; one step of iterative refinement.
@@ -286,27 +447,16 @@ MinNormSolution solve_min_norm(const Matrix& G, const Vector& b, double ridge,
     theta += f.solve(rj);
   }
   // The minimum-norm solution: project the basic one onto the orthogonal complement of the numerical
-  // null space, spanned by n_f = e_f − H[J,J]⁻¹H[J,f] for every active parameter f outside the basis.
-  const Index k = static_cast<Index>(f.dropped.size());
-  if (k > 0) {
-    Matrix Hf = Matrix::Zero(q, k);
-    std::vector<char> basis(static_cast<std::size_t>(q), 0);
-    for (const auto& B : f.blocks)
-      for (Index t : B) basis[static_cast<std::size_t>(t)] = 1;
-    for (Index t : f.rest) basis[static_cast<std::size_t>(t)] = 1;
-#pragma omp parallel for schedule(static)
-    for (Index j = 0; j < k; ++j)
-      for (Index t = 0; t < q; ++t)
-        if (basis[static_cast<std::size_t>(t)]) Hf(t, j) = G(t, f.dropped[static_cast<std::size_t>(j)]);
-    Matrix N = -f.solve(Hf);
-    for (Index j = 0; j < k; ++j) N(f.dropped[static_cast<std::size_t>(j)], j) = 1.0;
-    Matrix NtN = Matrix::Zero(k, k);
-    NtN.selfadjointView<Eigen::Lower>().rankUpdate(N.transpose());
-    Eigen::LLT<Matrix> llt(NtN.selfadjointView<Eigen::Lower>());  // NᵀN ⪰ I: well conditioned
-    if (llt.info() != Eigen::Success)
-      throw std::runtime_error("solver='exact': the null-space projection failed (numerical breakdown)");
-    theta -= N * llt.solve(N.transpose() * theta);
-  }
+  // null space (NullSpaceBasis says how it is spanned).
+  const auto t1 = Clock::now();
+  for (const auto& l : f.lost) out.n_null_in_blocks += static_cast<Index>(l.size());
+  out.n_null_in_rest = static_cast<Index>(f.dropped.size()) - out.n_null_in_blocks;
+  if (null_space == NullSpaceBasis::Whole)
+    project_whole(G, f, theta);
+  else
+    project_per_block(G, f, theta);
+  out.factor_seconds = std::chrono::duration<double>(t1 - t0).count();
+  out.project_seconds = std::chrono::duration<double>(Clock::now() - t1).count();
   out.theta = std::move(theta);
   if (!out.theta.allFinite())
     throw std::runtime_error("solver='exact': the solution is not finite (numerical breakdown)");
@@ -329,7 +479,8 @@ Vector ridge_penalty(const RewardStatistics& stats, Index constant_feature) {
   return w;
 }
 
-MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge, Index constant_feature, double rtol) {
+MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge, Index constant_feature, double rtol,
+                               NullSpaceBasis null_space) {
   require(std::isfinite(ridge) && ridge >= 0.0, "ridge must be a finite number >= 0, got ", ridge);
   require(stats.n_events() > 0, "cannot fit: the statistics are empty (no events accumulated)");
   const Index p = stats.n_context_features(), m = stats.n_action_features();
@@ -345,7 +496,7 @@ MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge, Inde
     }
   }
   const Vector w = ridge > 0.0 ? ridge_penalty(stats, constant_feature) : Vector();
-  return solve_min_norm(stats.gram(), stats.moment(), ridge * N, blocks, w, rtol);
+  return solve_min_norm(stats.gram(), stats.moment(), ridge * N, blocks, w, rtol, null_space);
 }
 
 Index rank_of_singular_values(const Vector& sigma, double rtol) {

@@ -23,11 +23,24 @@ double estimate_lambda_max(const Matrix& G, int iterations = 30);
 // √kRankRtol = 1e-5 of the largest (docs/design/lga_batch.md §4).
 inline constexpr double kRankRtol = 1e-10;
 
+// How the exact solve spans the numerical null space of H (docs/design/lga_batch.md §4).
+// PerBlock: a parameter dropped inside an independent block gets the null direction of its block alone,
+// n_f = e_f − H[J_a,J_a]⁻¹H[J_a,f] (supported on the block, so the projection costs per-block work);
+// only a parameter dropped from the Schur complement gets a direction solved against the whole basis.
+// Whole: every dropped parameter's direction is solved against the whole basis J (the reference: the
+// same null space wherever the dropped directions are exactly null, at a cost of O(q²) per dropped
+// parameter).
+enum class NullSpaceBasis { PerBlock, Whole };
+
 struct MinNormSolution {
-  Vector theta;         // in the layout of the statistics
-  double lambda = 0.0;  // λ added to the penalised diagonal of G (the statistics path: ridge·N)
-  Index n_active = 0;   // parameters with G_tt > 0 (the others are 0: invisible to the data)
-  Index rank = 0;       // parameters in the basis (numerical rank of H = G + λ·diag(w))
+  Vector theta;                  // in the layout of the statistics
+  double lambda = 0.0;           // λ added to the penalised diagonal of G (the statistics path: ridge·N)
+  Index n_active = 0;            // parameters with G_tt > 0 (the others are 0: invisible to the data)
+  Index rank = 0;                // parameters in the basis (numerical rank of H = G + λ·diag(w))
+  Index n_null_in_blocks = 0;    // active parameters dropped inside the blocks (local null directions)
+  Index n_null_in_rest = 0;      // active parameters dropped from the Schur complement
+  double factor_seconds = 0.0;   // wall time of the factorisation and the basic solve
+  double project_seconds = 0.0;  // wall time of the null-space projection
 };
 
 // Minimises ½θᵀHθ − bᵀθ over the minimum-norm solutions, H = G + λ·diag(w) symmetric PSD: the
@@ -37,11 +50,12 @@ struct MinNormSolution {
 // {n_f = e_f − H[J,J]⁻¹H[J,f] : f ∉ J}. Directions above the cut-off are solved, not shrunk; those below
 // get 0. blocks (optional): groups of parameter indices with G[I_a, I_b] = 0 for a ≠ b, eliminated first;
 // the other active parameters form the Schur complement. penalty: the weights w (empty: all 1).
+// null_space: how the null directions of parameters dropped inside a block are spanned (NullSpaceBasis).
 // Parameters with G_tt = 0 are 0. std::invalid_argument for mismatched shapes, a bad ridge, penalty,
 // rtol or an index out of range.
 MinNormSolution solve_min_norm(const Matrix& G, const Vector& b, double ridge,
                                const std::vector<std::vector<Index>>& blocks = {}, const Vector& penalty = {},
-                               double rtol = kRankRtol);
+                               double rtol = kRankRtol, NullSpaceBasis null_space = NullSpaceBasis::PerBlock);
 
 // The ridge weights w of a regression (docs/design/lga_batch.md §4): 0 for the per-article terms
 // (quadratic one-hot: Kaa[a,a]; Kca[c0,a], bilinear: B[c0,a]) and the constant feature's terms
@@ -52,7 +66,7 @@ Vector ridge_penalty(const RewardStatistics& stats, Index constant_feature);
 // minimum-norm among the minimisers. With one-hot actions the per-action blocks of G are mutually
 // uncoupled: they are eliminated first and only the Schur complement on the Kcc block is dense.
 MinNormSolution solve_min_norm(const RewardStatistics& stats, double ridge, Index constant_feature = -1,
-                               double rtol = kRankRtol);
+                               double rtol = kRankRtol, NullSpaceBasis null_space = NullSpaceBasis::PerBlock);
 
 // Numerical rank: the number of singular values σ_i > rtol·σ₁ (0 if σ₁ = 0), the rank check of
 // LatentGoalAnalysis on Kca. rank_of_singular_values takes σ in decreasing order.
