@@ -263,7 +263,9 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
             model.fit(fit_log, statistics=statistics, active_columns=columns)
             t_fit = time.perf_counter() - t0
             t0 = time.perf_counter()
-            model.statistics_ = model.models_ = None  # G (1.25 GB for a full day) is not needed to evaluate
+            # G (1.25 GB for a full day) is not needed to evaluate, nor while the next protocol accumulates
+            # its own: no reference to it may outlive the fit (two of them at once were the peak memory)
+            model.statistics_ = model.models_ = statistics = None
             items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
             # every policy in one shared C++ pass per chunk of visits (the choices of model_recommend
             # per policy), reduced to nCTR sums at once: no policies x visits matrix of choices

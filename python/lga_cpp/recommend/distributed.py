@@ -119,13 +119,20 @@ def statistics_from_log(log: ClickLog, kind: str = "quadratic", n_shards: int = 
         raise ValueError(f"n_shards must be >= 1, got {n_shards}")
     X = log.contexts if contexts is None else contexts
     bounds = np.linspace(0, len(log), n_shards + 1).astype(np.int64)
-    parts = [(X[a:b], log.displayed[a:b], log.clicks[a:b]) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
-    if client is None:
+    ranges = [(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:]) if b > a]
+
+    def part(a: int, b: int):  # the whole log is not copied; a row slice of a CSR matrix is
+        if a == 0 and b == len(log):
+            return X, log.displayed, log.clicks
+        return X[a:b], log.displayed[a:b], log.clicks[a:b]
+
+    if client is None:  # one shard's contexts at a time
         total = None
-        for c, d, r in parts:
-            s = _shard_statistics(c, d, r, kind, log.n_articles)
+        for a, b in ranges:
+            s = _shard_statistics(*part(a, b), kind, log.n_articles)
             total = s if total is None else reg.merge(total, s)
         return total
+    parts = [part(a, b) for a, b in ranges]
     futures = []
     for c, d, r in parts:
         fut = client.scatter([c, d, r])
@@ -144,6 +151,7 @@ def methods_statistics(log: ClickLog, methods, n_shards: int = 1, client=None, c
     if not kinds:
         return cols, None
     X = log.contexts[:, cols].tocsr()
+    X.sort_indices()  # in place: the accumulation would otherwise copy X to sort it, once per kind
     return cols, {kind: statistics_from_log(log, kind, n_shards, client, contexts=X) for kind in kinds}
 
 
