@@ -49,7 +49,7 @@ def main(argv=None) -> None:
     print(
         "| candidate | seed | "
         + " | ".join(f"end / all / worst, {lo}-{hi}" for lo, hi in blocks)
-        + " | goal / self / goal-PC1 / self-PC1 NRMSE, last block | "
+        + " | sectors, last block | goal / self / goal-PC1 / self-PC1 NRMSE, last block | "
         + " | ".join(keys)
         + " |"
     )
@@ -69,6 +69,13 @@ def main(argv=None) -> None:
                 e, w, m_ = pooled(epochs, lo, hi)
                 cells.append(f"{e:.3f} / {w:.3f} / {m_:.3f}")
             sel = [e for e in epochs if blocks[-1][0] <= e["epoch"] <= blocks[-1][1]]
+            if sel:  # the six sectors of the last block, −90° (bottom) to 90° (top)
+                sh = np.sum([e["sector_hand_contacts"] for e in sel], axis=0)
+                cells.append(
+                    " ".join(f"{v:.2f}" for v in sh / np.maximum(np.sum([e["sector_samples"] for e in sel], axis=0), 1))
+                )
+            else:
+                cells.append("-")
             cells.append(
                 " / ".join(
                     f"{np.mean([e[k] for e in sel]):.3f}" if sel else "-"
