@@ -2,7 +2,7 @@
 against the reference run's results.json: end sector (−90°…−60°) / occupancy-weighted / worst sector,
 and the mean self and goal NRMSE of each block.
 
-    python studies/reach_blocks.py --reference /work/runs/reach_ref_0-4/results.json --seeds 3 \\
+    python studies/reach_blocks.py --reference REF/results.json --seeds 3 \\
         C0.43=RUNS/scratch_C0.43 ea1.0=RUNS/scratch_ea1.0
 """
 

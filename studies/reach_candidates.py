@@ -6,7 +6,7 @@ candidate's metrics.json and, for the reference, from its results.json; then the
 indicators of docs/design/reaching.md §11 at the candidate's last state (studies/reach_end_sector.py,
 A = the state the candidate started from).
 
-    python studies/reach_candidates.py --reference /work/runs/reach_ref_0-4/results.json \\
+    python studies/reach_candidates.py --reference REF/results.json \\
         --start STATES/seed-{s}/state-00400.bin --seeds 0 3 --blocks 401-500 501-600 \\
         ref600=STATES600 eps0.2=CAND/eps0.2 ...
 """

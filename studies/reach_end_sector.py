@@ -6,8 +6,8 @@ The learners are swapped between the states: the noise-free action g_Y(ĥ_X(c)) 
 X, Y ∈ {A, B}, per object sector, and the drifts of ĥ, f̂ and g, the consistency of ĥ with f̂ and
 the weights of g's training steps are measured per sector.
 
-    python studies/reach_end_sector.py --a /tmp/states/seed-{s}/state-00400.bin \
-        --b /work/runs/reach_ref_0-4/checkpoints/seed-{s}/ckpt-00001000.lgack --seeds 0 1 2 3 4
+    python studies/reach_end_sector.py --a STATES/seed-{s}/state-00400.bin \
+        --b REF/checkpoints/seed-{s}/ckpt-00001000.lgack --seeds 0 1 2 3 4
 
 A state is a file written by ``studies/reach_states.py`` (raw ``ReachingExperiment.save()``) or a
 ``lga reach`` checkpoint (``.lgack``).

@@ -6,9 +6,9 @@ configuration (or with ``--set NAME=VALUE`` overrides), or continues a saved sta
 (``metrics.json``: the same records as a results.json trial). Used by ``studies/reach_end_sector.py``
 (docs/design/reaching.md §11).
 
-    python studies/reach_states.py --seed 0 --epochs 300 400 500 --out /tmp/states
-    python studies/reach_states.py --seed 0 --from /tmp/states/seed-0/state-00400.bin \
-        --epochs 500 600 --set gb_eta=0.01 --out /tmp/cont
+    python studies/reach_states.py --seed 0 --epochs 300 400 500 --out STATES
+    python studies/reach_states.py --seed 0 --from STATES/seed-0/state-00400.bin \
+        --epochs 500 600 --set gb_eta=0.01 --out CONT
 """
 
 from __future__ import annotations
