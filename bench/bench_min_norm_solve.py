@@ -71,12 +71,9 @@ def main(argv=None) -> int:
     else:
         path = args.data
         if path is None:
-            from lga_cpp.recommend.simulator import simulate_r6b
+            from lga_cpp.recommend.simulator import simulated_day
 
-            os.makedirs(args.out, exist_ok=True)
-            path = os.path.join(args.out, f"sim_seed{args.seed}_{args.events}.txt")
-            if not os.path.exists(path):
-                simulate_r6b(path, args.events, seed=args.seed)
+            path = simulated_day(args.out, args.events, args.seed)
         stats = log_statistics(path, args.protocol)
         source = f"{path} ({args.protocol})"
     if args.save:

@@ -141,12 +141,9 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     path = args.data
     if path is None:
-        from lga_cpp.recommend.simulator import simulate_r6b
+        from lga_cpp.recommend.simulator import simulated_day
 
-        os.makedirs(args.out, exist_ok=True)
-        path = os.path.join(args.out, f"sim_seed{args.seed}_{args.events}.txt")
-        if not os.path.exists(path):
-            simulate_r6b(path, args.events, seed=args.seed)
+        path = simulated_day(args.out, args.events, args.seed)
     peaks = machine_peaks()
     total, times, log, model = run_steps(path, args.components)
     work = step_work(log, model, os.path.getsize(path), len(model.policies_))

@@ -27,7 +27,6 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 from lga_cpp.recommend import RecommenderMethods, log_nctr, model_recommend_many, split_log
 from lga_cpp.recommend.log import read_log
-from lga_cpp.recommend.simulator import simulate_r6b
 
 METHODS = ("lga", "blr-svd")
 NS = [1, 2, 5, 10, 20]
@@ -67,10 +66,9 @@ def main(argv=None) -> int:
         ridges = [0.0] + ridges
     path = args.data
     if path is None:
-        os.makedirs(args.out, exist_ok=True)
-        path = os.path.join(args.out, f"sim_seed{args.seed}_{args.events}.txt")
-        if not os.path.exists(path):
-            simulate_r6b(path, args.events, seed=args.seed)
+        from lga_cpp.recommend.simulator import simulated_day
+
+        path = simulated_day(args.out, args.events, args.seed)
     t0 = time.perf_counter()
     log = read_log(path)
     fit, held = split_log(log, "held-out")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import gzip
 import json
+import os
 
 import numpy as np
 import pytest
@@ -210,3 +211,17 @@ def test_zero_user_propensity_restores_the_model_without_it(tmp_path):
     del d["propensity"]
     (tmp_path / "old.json").write_text(json.dumps(d))
     assert not np.any(SimulatorTruth.load(tmp_path / "old.json").propensity)
+
+
+def test_simulated_day_is_written_once_and_atomically(tmp_path):
+    from lga_cpp.recommend.log import read_log
+    from lga_cpp.recommend.simulator import simulated_day
+
+    path = simulated_day(tmp_path / "days", 300, seed=2)
+    assert path.endswith("sim_seed2_300.txt") and os.path.exists(sidecar_path(path))
+    assert not [p for p in os.listdir(tmp_path / "days") if p.endswith(".partial") or ".partial." in p]
+    stamp = os.stat(path).st_mtime_ns
+    assert simulated_day(tmp_path / "days", 300, seed=2) == path and os.stat(path).st_mtime_ns == stamp
+    assert len(read_log(path)) == 300
+    with pytest.raises(ValueError, match="n_events"):
+        simulated_day(tmp_path / "bad", 0)

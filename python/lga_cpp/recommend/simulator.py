@@ -42,6 +42,7 @@ __all__ = [
     "SimulatorConfig",
     "SimulatorTruth",
     "simulate_r6b",
+    "simulated_day",
     "generate_events",
     "make_truth",
     "sidecar_path",
@@ -579,6 +580,21 @@ def simulate_r6b(
     w.close()
     truth.save(sidecar_path(path))
     return truth
+
+
+def simulated_day(directory: str | os.PathLike, n_events: int = 200_000, seed: int = 0) -> str:
+    """The path of the seeded simulated day ``directory/sim_seed{seed}_{n_events}.txt`` (the default
+    simulator configuration), simulated there first if it is not yet there (or lacks its sidecar).
+    The file is written under a temporary name and renamed, so an interrupted run leaves no partial
+    day behind. Used by the benchmarks and studies that take ``--data`` or simulate a day."""
+    os.makedirs(directory, exist_ok=True)
+    path = os.path.join(os.fspath(directory), f"sim_seed{int(seed)}_{int(n_events)}.txt")
+    if not (os.path.exists(path) and os.path.exists(sidecar_path(path))):
+        tmp = path + ".partial"
+        simulate_r6b(tmp, n_events, seed=seed, gzip=False)
+        os.replace(sidecar_path(tmp), sidecar_path(path))
+        os.replace(tmp, path)
+    return path
 
 
 def log_probabilities(truth: SimulatorTruth, log):
