@@ -288,6 +288,7 @@ void LocalLinearMap::gather_all_impl(const double* x, bool exact) const {
 
 void LocalLinearMap::gather_all(const double* x, bool exact) const {
   cache_valid_ = false;
+  borrowed_ = false;
 #define LGA_CALL(D) gather_all_impl<D>(x, exact)
   LGA_LLM_DISPATCH_D(LGA_CALL)
 #undef LGA_CALL
@@ -362,6 +363,7 @@ void LocalLinearMap::gather_grid_impl(const double* x, const std::array<std::int
 
 void LocalLinearMap::gather(const double* x) const {
   if (cache_valid_ && std::memcmp(x, cache_x_.data(), sizeof(double) * din_) == 0) return;
+  borrowed_ = false;
   cand_.clear();
   z_.clear();
   cand_d2min_ = std::numeric_limits<double>::infinity();
@@ -452,12 +454,12 @@ void LocalLinearMap::finish_weights() const {
   for (Index j = 0; j < m; ++j) phi_[j] *= inv;
 }
 
-template <int D, int O>
+template <int D, int O, bool kLocal>
 void LocalLinearMap::local_outputs_impl(const double* x) const {
   const Index din = D > 0 ? D : din_;
   const Index dout = O > 0 ? O : dout_;
-  const std::size_t m = cand_.size();
-  yk_.resize(m * dout);
+  const std::size_t m = g_size();
+  if (kLocal) yk_.resize(m * dout);
   double y[O > 0 ? O : 1];
   double* yacc = O > 0 ? y : y_.data();
   for (Index a = 0; a < dout; ++a) yacc[a] = 0.0;
@@ -469,8 +471,8 @@ void LocalLinearMap::local_outputs_impl(const double* x) const {
     for (Index i = 0; i < din; ++i) xl[i] = x[i];
     x = xl;
   }
-  const std::int32_t* __restrict cand = cand_.data();
-  const double* __restrict phi = phi_.data();
+  const std::int32_t* __restrict cand = g_cand();
+  const double* __restrict phi = g_phi();
   double* __restrict ykall = yk_.data();
   for (std::size_t j = 0; j < m; ++j) {
     const Index k = cand[j];
@@ -478,13 +480,13 @@ void LocalLinearMap::local_outputs_impl(const double* x) const {
     const double* __restrict o = o_ptr(k);
     const double* __restrict M = m_ptr(k);
     for (Index i = 0; i < din; ++i) d[i] = x[i] - c[i];
-    double* __restrict yk = ykall + j * dout;
+    double* __restrict yk = kLocal ? ykall + j * dout : nullptr;
     const double p = phi[j];
     for (Index a = 0; a < dout; ++a) {
       double v = o[a];
       const double* Ma = M + a * din;
       for (Index i = 0; i < din; ++i) v += Ma[i] * d[i];
-      yk[a] = v;
+      if (kLocal) yk[a] = v;
       yacc[a] += p * v;
     }
   }
@@ -492,14 +494,20 @@ void LocalLinearMap::local_outputs_impl(const double* x) const {
     for (Index a = 0; a < dout; ++a) y_[a] = yacc[a];
 }
 
-void LocalLinearMap::local_outputs(const double* x) const {
-  if (cand_.empty()) {  // empty map: the constant init_value
+void LocalLinearMap::local_outputs(const double* x, bool local) const {
+  if (g_size() == 0) {  // empty map: the constant init_value
     for (Index a = 0; a < dout_; ++a) y_[a] = init_value_[a];
     return;
   }
-#define LGA_CALL(D, O) local_outputs_impl<D, O>(x)
-  LGA_LLM_DISPATCH_DO(LGA_CALL)
+  if (local) {
+#define LGA_CALL(D, O) local_outputs_impl<D, O, true>(x)
+    LGA_LLM_DISPATCH_DO(LGA_CALL)
 #undef LGA_CALL
+  } else {
+#define LGA_CALL(D, O) local_outputs_impl<D, O, false>(x)
+    LGA_LLM_DISPATCH_DO(LGA_CALL)
+#undef LGA_CALL
+  }
 }
 
 template <int D, int O>
@@ -519,9 +527,9 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
     u = ul;
   }
   double* __restrict d = D > 0 ? dl : dx_.data();
-  const std::int32_t* __restrict cand = cand_.data();
-  const double* __restrict phi = phi_.data();
-  const std::size_t m = cand_.size();
+  const std::int32_t* __restrict cand = g_cand();
+  const double* __restrict phi = g_phi();
+  const std::size_t m = g_size();
 #if defined(__AVX2__) && defined(__FMA__)
   if constexpr (D == 6 && O == 1) {
     // e^_c, the largest map: its 6-wide rows as one 4-lane and one 2-lane FMA (the compiler does not
@@ -601,14 +609,16 @@ void LocalLinearMap::jacobian_into(const Eigen::Ref<const Vector>& x, Eigen::Ref
   require(J.rows() == dout_ && J.cols() == din_, "LocalLinearMap: jacobian output must have shape (", dout_, ", ", din_,
           ")");
   gather(x.data());
-  local_outputs(x.data());
+  local_outputs(x.data(), true);
   J.setZero();
-  for (std::size_t j = 0; j < cand_.size(); ++j) {
-    const Index k = cand_[j];
+  const std::int32_t* cand = g_cand();
+  const double* phi = g_phi();
+  for (std::size_t j = 0; j < g_size(); ++j) {
+    const Index k = cand[j];
     const double* c = c_ptr(k);
     const double* M = m_ptr(k);
     const double* yk = yk_.data() + j * dout_;
-    const double p = phi_[j];
+    const double p = phi[j];
     for (Index a = 0; a < dout_; ++a) {
       const double dy = yk[a] - y_[a];
       for (Index i = 0; i < din_; ++i) {
@@ -629,7 +639,7 @@ Vector LocalLinearMap::weights(const Eigen::Ref<const Vector>& x) const {
   check_x(x, "x");
   gather(x.data());
   Vector w = Vector::Zero(n_);
-  for (std::size_t j = 0; j < cand_.size(); ++j) w[cand_[j]] = phi_[j];
+  for (std::size_t j = 0; j < g_size(); ++j) w[g_cand()[j]] = g_phi()[j];
   return w;
 }
 
@@ -647,7 +657,7 @@ Vector LocalLinearMap::predict_exact(const Eigen::Ref<const Vector>& x) const {
 std::vector<Index> LocalLinearMap::neighbours(const Eigen::Ref<const Vector>& x) const {
   check_x(x, "x");
   gather(x.data());
-  std::vector<Index> out(cand_.begin(), cand_.end());
+  std::vector<Index> out(g_cand(), g_cand() + g_size());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -755,13 +765,15 @@ Vector LocalLinearMap::parameter_gradient(const Eigen::Ref<const Vector>& x, con
   Vector g = Vector::Zero(n_parameters());
   gather(x.data());
   const Index per = dout_ * (1 + din_);
-  for (std::size_t j = 0; j < cand_.size(); ++j) {
-    const Index k = cand_[j];
+  const std::int32_t* cand = g_cand();
+  const double* phi = g_phi();
+  for (std::size_t j = 0; j < g_size(); ++j) {
+    const Index k = cand[j];
     const double* c = c_ptr(k);
     Index p = k * per;
-    for (Index a = 0; a < dout_; ++a) g[p++] = phi_[j] * u[a];  // dy/do_k = phi_k I
+    for (Index a = 0; a < dout_; ++a) g[p++] = phi[j] * u[a];  // dy/do_k = phi_k I
     for (Index a = 0; a < dout_; ++a)
-      for (Index i = 0; i < din_; ++i) g[p++] = phi_[j] * u[a] * (x[i] - c[i]);  // dy_a/d(M_k)_ai = phi_k (x-c_k)_i
+      for (Index i = 0; i < din_; ++i) g[p++] = phi[j] * u[a] * (x[i] - c[i]);  // dy_a/d(M_k)_ai = phi_k (x-c_k)_i
   }
   return g;
 }
@@ -818,19 +830,31 @@ void LocalLinearMap::prime(const Eigen::Ref<const Vector>& x, NeighbourMemo& mem
   check_x(x, "x");
   if (slot < 0 || slot >= memo.slots())
     throw std::out_of_range(msg("LocalLinearMap::prime: slot ", slot, " out of range [0, ", memo.slots(), ")"));
+  prime_unchecked(x.data(), memo, slot, false);
+}
+
+void LocalLinearMap::prime_unchecked(const double* xp, NeighbourMemo& memo, Index slot, bool borrow) const {
+  release_borrowed();  // never read a memo entry while this memo may grow below
   if (!memo.belongs_to(*this)) memo.clear_entries(*this);
-  const double* xp = x.data();
   const std::size_t bytes_x = sizeof(double) * static_cast<std::size_t>(din_);
   double* xs = memo.x_.data() + static_cast<std::size_t>(slot) * din_;
   const std::int64_t b = memo.begin_[slot];
   if (b >= 0 && std::memcmp(xs, xp, bytes_x) == 0) {
-    // The stored gather result: the same candidates in the same order, the same phi.
+    // The stored gather result: the same candidates in the same order, the same phi, read in place
+    // (borrow) or copied.
     const std::size_t m = static_cast<std::size_t>(memo.count_[slot]);
-    cand_.resize(m);
-    phi_.resize(m);
-    if (m > 0) {
-      std::memcpy(cand_.data(), memo.cand_.data() + b, sizeof(std::int32_t) * m);
-      std::memcpy(phi_.data(), memo.phi_.data() + b, sizeof(double) * m);
+    if (borrow) {
+      vcand_ = memo.cand_.data() + b;
+      vphi_ = memo.phi_.data() + b;
+      vm_ = m;
+      borrowed_ = true;
+    } else {
+      cand_.resize(m);
+      phi_.resize(m);
+      if (m > 0) {
+        std::memcpy(cand_.data(), memo.cand_.data() + b, sizeof(std::int32_t) * m);
+        std::memcpy(phi_.data(), memo.phi_.data() + b, sizeof(double) * m);
+      }
     }
     cand_d2min_ = memo.d2min_[slot];
     std::memcpy(cache_x_.data(), xp, bytes_x);

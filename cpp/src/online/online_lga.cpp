@@ -1,6 +1,7 @@
 #include "lga/online/online_lga.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "lga/byte_stream.hpp"
@@ -152,16 +153,26 @@ double OnlineLGA::update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<con
   check_c(c);
   check_a(a);
   require_finite(r, "r");
+  for (const LocalLinearMap::NeighbourMemo* m : {&memo.h, &memo.f, &memo.ec, &memo.ea})
+    if (slot < 0 || slot >= m->slots())
+      throw std::out_of_range(msg("OnlineLGA.update: slot ", slot, " out of range [0, ", m->slots(), ")"));
   return replay_step(c, a, r, memo, slot);
 }
 
 double OnlineLGA::replay_step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r,
                               ReplayMemo& memo, Index slot) {
-  h_.prime(c, memo.h, slot);
-  f_.prime(a, memo.f, slot);
-  ec_.prime(c, memo.ec, slot);
-  ea_.prime(a, memo.ea, slot);
-  return step(c, a, r);
+  // (c, a) and slot were checked by the caller. The maps read their memo entries in place for this
+  // one step (borrow) and drop them after it, before the memo can change.
+  h_.prime_unchecked(c.data(), memo.h, slot, true);
+  f_.prime_unchecked(a.data(), memo.f, slot, true);
+  ec_.prime_unchecked(c.data(), memo.ec, slot, true);
+  ea_.prime_unchecked(a.data(), memo.ea, slot, true);
+  const double e = step(c, a, r);
+  h_.release_borrowed();
+  f_.release_borrowed();
+  ec_.release_borrowed();
+  ea_.release_borrowed();
+  return e;
 }
 
 double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,

@@ -157,6 +157,15 @@ class LocalLinearMap {
   // (a replay step makes 12 such calls; the checks were ~4% of a consolidation).
   friend class OnlineLGA;
   bool ensure_model_unchecked(const Eigen::Ref<const Vector>& x);
+  // prime() without its checks. borrow: on a memo hit the gathered set is read in place from the
+  // memo (no copy) until release_borrowed(); OnlineLGA's replay step borrows and releases around
+  // one step, so a borrowed set never outlives the memo contents it points to.
+  void prime_unchecked(const double* x, NeighbourMemo& memo, Index slot, bool borrow) const;
+  void release_borrowed() const noexcept {
+    if (!borrowed_) return;
+    borrowed_ = false;
+    cache_valid_ = false;
+  }
   void predict_unchecked(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const;
   void update_unchecked(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& u, double eta);
   // Fill cand_/phi_ with the contributing models at x and their normalised weights.
@@ -166,12 +175,18 @@ class LocalLinearMap {
   void gather_all_impl(const double* x, bool exact) const;
   template <int D>
   void gather_grid_impl(const double* x, const std::array<std::int32_t, kMaxGridDim>& q) const;
-  template <int D, int O>
+  template <int D, int O, bool kLocal>
   void local_outputs_impl(const double* x) const;
   template <int D, int O>
   void step_impl(const double* x, const double* u, double eta);
   void finish_weights() const;
-  void local_outputs(const double* x) const;  // yk_ (ncand x dout) and y_
+  // y_ = y(x) at the gathered models; with local = true also yk_ (ncand x dout), the local models'
+  // outputs y_k (only the Jacobian needs them).
+  void local_outputs(const double* x, bool local = false) const;
+  // The gathered set every consumer reads: cand_/phi_, or the borrowed memo entry.
+  const std::int32_t* g_cand() const noexcept { return borrowed_ ? vcand_ : cand_.data(); }
+  const double* g_phi() const noexcept { return borrowed_ ? vphi_ : phi_.data(); }
+  std::size_t g_size() const noexcept { return borrowed_ ? vm_ : cand_.size(); }
   bool cell_of(const double* x, std::array<std::int32_t, kMaxGridDim>& cell) const;
   std::uint64_t pack(const std::array<std::int32_t, kMaxGridDim>& cell) const;
   void grid_insert(std::int32_t k);
@@ -215,6 +230,11 @@ class LocalLinearMap {
   mutable std::vector<std::int32_t> cand_;
   mutable std::vector<double> z_, phi_, yk_, y_, dx_;
   mutable double cand_d2min_ = 0.0;
+  // A memo entry read in place (prime_unchecked with borrow), valid while borrowed_.
+  mutable const std::int32_t* vcand_ = nullptr;
+  mutable const double* vphi_ = nullptr;
+  mutable std::size_t vm_ = 0;
+  mutable bool borrowed_ = false;
   mutable std::vector<double> d2buf_;  // smallest squared distance among the candidates
   // gather() result cache: the candidates and weights depend only on x and the centres, so a
   // predict followed by an update at the same x (the LGA step) gathers once.
