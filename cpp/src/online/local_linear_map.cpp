@@ -27,6 +27,7 @@ LocalLinearMap::LocalLinearMap(Index input_dim, Index output_dim, double radius,
           "the radius), got ",
           cutoff);
   inv_r2_ = 1.0 / (r_ * r_);
+  stride_ = (din_ + dout_ + dout_ * din_ + 7) / 8 * 8;
   R2_ = (cutoff_ * r_) * (cutoff_ * r_);
   use_grid_ = din_ <= kMaxGridDim;
   if (use_grid_) {
@@ -98,7 +99,19 @@ RowMatrix LocalLinearMap::matrix(Index k) const {
   if (k < 0 || k >= n_) throw std::out_of_range(msg("LocalLinearMap: model index ", k, " out of range [0, ", n_, ")"));
   return Eigen::Map<const RowMatrix>(m_ptr(k), dout_, din_);
 }
-RowMatrix LocalLinearMap::centres() const { return Eigen::Map<const RowMatrix>(centres_.data(), n_, din_); }
+RowMatrix LocalLinearMap::centres() const {
+  RowMatrix C(n_, din_);
+  for (Index k = 0; k < n_; ++k) C.row(k) = Eigen::Map<const Eigen::RowVectorXd>(c_ptr(k), din_);
+  return C;
+}
+
+void LocalLinearMap::append_record(const double* c, const double* o, const double* M) {
+  models_.resize(models_.size() + static_cast<std::size_t>(stride_ / 8), Line{});
+  double* p = rec(static_cast<Index>(models_.size() / static_cast<std::size_t>(stride_ / 8)) - 1);
+  std::memcpy(p, c, sizeof(double) * din_);
+  std::memcpy(p + din_, o, sizeof(double) * dout_);
+  std::memcpy(p + din_ + dout_, M, sizeof(double) * dout_ * din_);
+}
 
 void LocalLinearMap::add_model(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& o,
                                const Eigen::Ref<const RowMatrix>& M) {
@@ -109,10 +122,8 @@ void LocalLinearMap::add_model(const Eigen::Ref<const Vector>& c, const Eigen::R
   require_finite(o, "offset");
   require_finite(M, "matrix");
   require(n_ < std::numeric_limits<std::int32_t>::max(), "LocalLinearMap: too many models");
-  centres_.insert(centres_.end(), c.data(), c.data() + din_);
-  offsets_.insert(offsets_.end(), o.data(), o.data() + dout_);
-  for (Index i = 0; i < dout_; ++i)
-    for (Index j = 0; j < din_; ++j) mats_.push_back(M(i, j));
+  const RowMatrix Mr = M;  // row-major, contiguous
+  append_record(c.data(), o.data(), Mr.data());
   grid_insert(static_cast<std::int32_t>(n_));
   ++n_;
   transpose_append(n_ - 1);
@@ -882,9 +893,19 @@ void LocalLinearMap::save(ByteWriter& w) const {
   w.put<double>(r_);
   w.put<double>(cutoff_);
   w.put<std::int64_t>(n_);
-  w.put_vector(centres_);
-  w.put_vector(offsets_);
-  w.put_vector(mats_);
+  // Three arrays (centres, offsets, matrices), each model after model.
+  std::vector<double> cs, os, ms;
+  cs.reserve(static_cast<std::size_t>(n_ * din_));
+  os.reserve(static_cast<std::size_t>(n_ * dout_));
+  ms.reserve(static_cast<std::size_t>(n_ * dout_ * din_));
+  for (Index k = 0; k < n_; ++k) {
+    cs.insert(cs.end(), c_ptr(k), c_ptr(k) + din_);
+    os.insert(os.end(), o_ptr(k), o_ptr(k) + dout_);
+    ms.insert(ms.end(), m_ptr(k), m_ptr(k) + dout_ * din_);
+  }
+  w.put_vector(cs);
+  w.put_vector(os);
+  w.put_vector(ms);
   w.put_eigen(init_value_);
   w.put<double>(init_sd_);
   w.put<std::int32_t>(static_cast<std::int32_t>(search_));
@@ -908,15 +929,17 @@ void LocalLinearMap::load(ByteReader& r) {
       r.fail("parameters", e.what());
     }
   }();
-  m.centres_ = r.get_vector("centres");
-  m.offsets_ = r.get_vector("offsets");
-  m.mats_ = r.get_vector("matrices");
-  if (m.centres_.size() != std::size_t(n * din) || m.offsets_.size() != std::size_t(n * dout) ||
-      m.mats_.size() != std::size_t(n * dout * din))
+  const std::vector<double> cs = r.get_vector("centres");
+  const std::vector<double> os = r.get_vector("offsets");
+  const std::vector<double> ms = r.get_vector("matrices");
+  if (cs.size() != std::size_t(n * din) || os.size() != std::size_t(n * dout) ||
+      ms.size() != std::size_t(n * dout * din))
     r.fail("models", "array sizes do not match the model count");
-  for (const auto* v : {&m.centres_, &m.offsets_, &m.mats_})
+  for (const auto* v : {&cs, &os, &ms})
     for (double d : *v)
       if (!std::isfinite(d)) r.fail("models", "non-finite parameter");
+  m.models_.reserve(static_cast<std::size_t>(n * (m.stride_ / 8)));
+  for (Index k = 0; k < n; ++k) m.append_record(cs.data() + k * din, os.data() + k * dout, ms.data() + k * dout * din);
   const Eigen::MatrixXd iv = r.get_eigen("init_value");
   if (iv.rows() != dout || iv.cols() != 1 || !iv.allFinite()) r.fail("init_value", "wrong shape or non-finite");
   m.init_value_ = iv.col(0);
@@ -941,8 +964,8 @@ LocalLinearMap LocalLinearMap::from_bytes(const std::string& data) {
 
 bool LocalLinearMap::operator==(const LocalLinearMap& o) const {
   return din_ == o.din_ && dout_ == o.dout_ && r_ == o.r_ && cutoff_ == o.cutoff_ && n_ == o.n_ &&
-         centres_ == o.centres_ && offsets_ == o.offsets_ && mats_ == o.mats_ && init_value_ == o.init_value_ &&
-         init_sd_ == o.init_sd_ && rng_ == o.rng_;
+         std::equal(rec(0), rec(n_), o.rec(0)) && init_value_ == o.init_value_ && init_sd_ == o.init_sd_ &&
+         rng_ == o.rng_;
 }
 
 }  // namespace lga

@@ -194,16 +194,25 @@ class LocalLinearMap {
   void transpose_append(Index k);
   void step(const double* x, const double* u, double eta);  // the update on the gathered models
 
-  const double* c_ptr(Index k) const { return centres_.data() + k * din_; }
-  const double* o_ptr(Index k) const { return offsets_.data() + k * dout_; }
-  const double* m_ptr(Index k) const { return mats_.data() + k * dout_ * din_; }
-  double* o_ptr(Index k) { return offsets_.data() + k * dout_; }
-  double* m_ptr(Index k) { return mats_.data() + k * dout_ * din_; }
+  // Model k is one record [c_k | o_k | M_k row-major] of stride_ doubles, a whole number of cache
+  // lines: an evaluation or update touches the few lines of each contributing model only.
+  const double* rec(Index k) const { return reinterpret_cast<const double*>(models_.data()) + k * stride_; }
+  double* rec(Index k) { return reinterpret_cast<double*>(models_.data()) + k * stride_; }
+  const double* c_ptr(Index k) const { return rec(k); }
+  const double* o_ptr(Index k) const { return rec(k) + din_; }
+  const double* m_ptr(Index k) const { return rec(k) + din_ + dout_; }
+  double* o_ptr(Index k) { return rec(k) + din_; }
+  double* m_ptr(Index k) { return rec(k) + din_ + dout_; }
+  void append_record(const double* c, const double* o, const double* M);  // M row-major
 
   Index din_, dout_;
   double r_, cutoff_, inv_r2_, R2_;
   Index n_ = 0;
-  std::vector<double> centres_, offsets_, mats_;
+  struct alignas(64) Line {
+    double v[8];
+  };
+  Index stride_ = 0;          // doubles per model record (a multiple of 8)
+  std::vector<Line> models_;  // n_ records; padding zero
   // Fingerprint of everything the neighbour sets and weights depend on (input_dim, r, cutoff, the
   // centres in order), kept up to date by add_model/load; NeighbourMemo entries carry it.
   std::uint64_t centres_hash_ = 0;
