@@ -27,7 +27,8 @@ LocalLinearMap::LocalLinearMap(Index input_dim, Index output_dim, double radius,
           "the radius), got ",
           cutoff);
   inv_r2_ = 1.0 / (r_ * r_);
-  stride_ = (din_ + dout_ + dout_ * din_ + 7) / 8 * 8;
+  stride_ = record_stride(din_, dout_);
+  moff_ = matrix_offset(din_, dout_);
   R2_ = (cutoff_ * r_) * (cutoff_ * r_);
   use_grid_ = din_ <= kMaxGridDim;
   if (use_grid_) {
@@ -56,6 +57,19 @@ LocalLinearMap::LocalLinearMap(Index input_dim, Index output_dim, double radius,
 }
 
 namespace {
+// Bitwise equality of two inputs (memcmp semantics: -0 != +0, a NaN equals itself), inline: the
+// replay compares its input with the cached one a dozen times per step.
+inline bool same_bits(const double* a, const double* b, Index n) {
+  std::uint64_t diff = 0;
+  for (Index i = 0; i < n; ++i) {
+    std::uint64_t u, v;
+    std::memcpy(&u, a + i, sizeof u);
+    std::memcpy(&v, b + i, sizeof v);
+    diff |= u ^ v;
+  }
+  return diff == 0;
+}
+
 std::uint64_t bits_of(double v) {
   std::uint64_t b;
   std::memcpy(&b, &v, sizeof b);
@@ -110,7 +124,7 @@ void LocalLinearMap::append_record(const double* c, const double* o, const doubl
   double* p = rec(static_cast<Index>(models_.size() / static_cast<std::size_t>(stride_ / 8)) - 1);
   std::memcpy(p, c, sizeof(double) * din_);
   std::memcpy(p + din_, o, sizeof(double) * dout_);
-  std::memcpy(p + din_ + dout_, M, sizeof(double) * dout_ * din_);
+  std::memcpy(p + moff_, M, sizeof(double) * dout_ * din_);
 }
 
 void LocalLinearMap::add_model(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& o,
@@ -222,6 +236,12 @@ inline double sq_dist(const double* x, const double* c, Index din) {
     s += d * d;
   }
   return s;
+}
+// The candidates' records are scattered over the map; fetching the one kPrefetchAhead positions
+// ahead while this one is computed hides the cache latency (candidates are in index order).
+constexpr std::size_t kPrefetchAhead = 8;
+inline void prefetch_record(const double* r, Index stride) {
+  for (Index l = 0; l < stride; l += 8) __builtin_prefetch(r + l);
 }
 }  // namespace
 
@@ -373,7 +393,7 @@ void LocalLinearMap::gather_grid_impl(const double* x, const std::array<std::int
 }
 
 void LocalLinearMap::gather(const double* x) const {
-  if (cache_valid_ && std::memcmp(x, cache_x_.data(), sizeof(double) * din_) == 0) return;
+  if (cache_valid_ && same_bits(x, cache_x_.data(), din_)) return;
   borrowed_ = false;
   cand_.clear();
   z_.clear();
@@ -485,7 +505,55 @@ void LocalLinearMap::local_outputs_impl(const double* x) const {
   const std::int32_t* __restrict cand = g_cand();
   const double* __restrict phi = g_phi();
   double* __restrict ykall = yk_.data();
-  for (std::size_t j = 0; j < m; ++j) {
+  const Index stride = D > 0 ? record_stride(D, O) : stride_;
+  std::size_t j0 = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  if constexpr (D == 6 && O == 1 && !kLocal) {
+    // e^_c, the largest map: four candidates at a time, one per vector lane (records transposed in
+    // registers). Each lane does exactly the loop's operations below (d_i = x_i - c_i, v = o_k,
+    // v = fma(M_i, d_i, v) for i = 0..5) and y accumulates the four v in candidate order, so the
+    // result is bit for bit the loop's; the lanes only take the six-step chains of v off the
+    // critical path.
+    constexpr Index S = record_stride(6, 1), MO = matrix_offset(6, 1);
+    const double* base = rec(0);
+    __m256d xb[6];
+    for (int i = 0; i < 6; ++i) xb[i] = _mm256_set1_pd(x[i]);
+    // The 4 x 4 transpose of rows a0..a3 (four doubles of four records) into columns.
+    const auto transpose = [](__m256d a0, __m256d a1, __m256d a2, __m256d a3, __m256d* col) {
+      const __m256d t0 = _mm256_unpacklo_pd(a0, a1), t1 = _mm256_unpackhi_pd(a0, a1);
+      const __m256d t2 = _mm256_unpacklo_pd(a2, a3), t3 = _mm256_unpackhi_pd(a2, a3);
+      col[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+      col[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+      col[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+      col[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+    };
+    double acc = 0.0;
+    for (; j0 + 4 <= m; j0 += 4) {
+      for (std::size_t q = j0 + kPrefetchAhead; q < j0 + kPrefetchAhead + 4 && q < m; ++q)
+        prefetch_record(base + cand[q] * S, S);
+      const double* r0 = base + cand[j0] * S;
+      const double* r1 = base + cand[j0 + 1] * S;
+      const double* r2 = base + cand[j0 + 2] * S;
+      const double* r3 = base + cand[j0 + 3] * S;
+      __m256d c[8], M[8];  // c[0..5] = c_i, c[6] = o; M[0..5] = M_i (lane q: record r_q)
+      transpose(_mm256_loadu_pd(r0), _mm256_loadu_pd(r1), _mm256_loadu_pd(r2), _mm256_loadu_pd(r3), c);
+      transpose(_mm256_loadu_pd(r0 + 4), _mm256_loadu_pd(r1 + 4), _mm256_loadu_pd(r2 + 4), _mm256_loadu_pd(r3 + 4),
+                c + 4);
+      transpose(_mm256_loadu_pd(r0 + MO), _mm256_loadu_pd(r1 + MO), _mm256_loadu_pd(r2 + MO), _mm256_loadu_pd(r3 + MO),
+                M);
+      transpose(_mm256_loadu_pd(r0 + MO + 4), _mm256_loadu_pd(r1 + MO + 4), _mm256_loadu_pd(r2 + MO + 4),
+                _mm256_loadu_pd(r3 + MO + 4), M + 4);
+      __m256d v = c[6];
+      for (int i = 0; i < 6; ++i) v = _mm256_fmadd_pd(M[i], _mm256_sub_pd(xb[i], c[i]), v);
+      alignas(32) double vq[4];
+      _mm256_store_pd(vq, v);
+      for (int q = 0; q < 4; ++q) acc = std::fma(phi[j0 + q], vq[q], acc);  // y += phi_k y_k
+    }
+    yacc[0] = acc;
+  }
+#endif
+  for (std::size_t j = j0; j < m; ++j) {
+    if (j + kPrefetchAhead < m) prefetch_record(rec(cand[j + kPrefetchAhead]), stride);
     const Index k = cand[j];
     const double* __restrict c = c_ptr(k);
     const double* __restrict o = o_ptr(k);
@@ -549,6 +617,7 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
     const __m128d x2 = _mm_loadu_pd(x + 4);
     const double u0 = u[0];
     for (std::size_t j = 0; j < m; ++j) {
+      if (j + kPrefetchAhead < m) prefetch_record(rec(cand[j + kPrefetchAhead]), 16);
       const Index k = cand[j];
       const double* __restrict c = c_ptr(k);
       double* __restrict M = m_ptr(k);
@@ -562,7 +631,9 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
     return;
   }
 #endif
+  const Index stride = D > 0 ? record_stride(D, O) : stride_;
   for (std::size_t j = 0; j < m; ++j) {
+    if (j + kPrefetchAhead < m) prefetch_record(rec(cand[j + kPrefetchAhead]), stride);
     const Index k = cand[j];
     const double* __restrict c = c_ptr(k);
     double* __restrict o = o_ptr(k);
@@ -850,7 +921,7 @@ void LocalLinearMap::prime_unchecked(const double* xp, NeighbourMemo& memo, Inde
   const std::size_t bytes_x = sizeof(double) * static_cast<std::size_t>(din_);
   double* xs = memo.x_.data() + static_cast<std::size_t>(slot) * din_;
   const std::int64_t b = memo.begin_[slot];
-  if (b >= 0 && std::memcmp(xs, xp, bytes_x) == 0) {
+  if (b >= 0 && same_bits(xs, xp, din_)) {
     // The stored gather result: the same candidates in the same order, the same phi, read in place
     // (borrow) or copied.
     const std::size_t m = static_cast<std::size_t>(memo.count_[slot]);

@@ -197,7 +197,8 @@ double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<
     rng.permutation(order, m);
     for (Index k = 0; k < m; ++k) {
       const Index s = order[k];
-      if (k + 1 < m) memo.prefetch(order[k + 1]);  // the next sample's memo entry, while this one runs
+      if (k + 2 < m) memo.prefetch_index(order[k + 2]);  // where the entry after next lies
+      if (k + 1 < m) memo.prefetch(order[k + 1]);        // the next sample's memo entry, while this one runs
       const double e = replay_step(C.row(s).transpose(), A.row(s).transpose(), R(s), memo, s);  // rows checked above
       sse += e * e;
     }

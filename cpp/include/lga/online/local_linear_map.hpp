@@ -194,15 +194,20 @@ class LocalLinearMap {
   void transpose_append(Index k);
   void step(const double* x, const double* u, double eta);  // the update on the gathered models
 
-  // Model k is one record [c_k | o_k | M_k row-major] of stride_ doubles, a whole number of cache
-  // lines: an evaluation or update touches the few lines of each contributing model only.
+  // Model k is one record [c_k | o_k | pad | M_k row-major | pad] of record_stride doubles, a whole
+  // number of cache lines (64-byte aligned), M_k starting at a multiple of 4 doubles: an evaluation
+  // or update touches the few lines of each contributing model only, with whole-vector loads.
+  static constexpr Index matrix_offset(Index din, Index dout) { return (din + dout + 3) / 4 * 4; }
+  static constexpr Index record_stride(Index din, Index dout) {
+    return (matrix_offset(din, dout) + dout * din + 7) / 8 * 8;
+  }
   const double* rec(Index k) const { return reinterpret_cast<const double*>(models_.data()) + k * stride_; }
   double* rec(Index k) { return reinterpret_cast<double*>(models_.data()) + k * stride_; }
   const double* c_ptr(Index k) const { return rec(k); }
   const double* o_ptr(Index k) const { return rec(k) + din_; }
-  const double* m_ptr(Index k) const { return rec(k) + din_ + dout_; }
+  const double* m_ptr(Index k) const { return rec(k) + moff_; }
   double* o_ptr(Index k) { return rec(k) + din_; }
-  double* m_ptr(Index k) { return rec(k) + din_ + dout_; }
+  double* m_ptr(Index k) { return rec(k) + moff_; }
   void append_record(const double* c, const double* o, const double* M);  // M row-major
 
   Index din_, dout_;
@@ -211,8 +216,8 @@ class LocalLinearMap {
   struct alignas(64) Line {
     double v[8];
   };
-  Index stride_ = 0;          // doubles per model record (a multiple of 8)
-  std::vector<Line> models_;  // n_ records; padding zero
+  Index stride_ = 0, moff_ = 0;  // doubles per model record (a multiple of 8), offset of M_k in it
+  std::vector<Line> models_;     // n_ records; padding zero
   // Fingerprint of everything the neighbour sets and weights depend on (input_dim, r, cutoff, the
   // centres in order), kept up to date by add_model/load; NeighbourMemo entries carry it.
   std::uint64_t centres_hash_ = 0;
@@ -280,6 +285,13 @@ class LocalLinearMap::NeighbourMemo {
   // Hint the CPU to fetch slot's entry into cache (the replay knows its next sample; an entry is a
   // few KB somewhere in a memo of tens of MB, so without this every visit waits for memory).
   void prefetch(Index slot) const noexcept;
+  // Hint the CPU to fetch slot's bookkeeping (where its entry lies), which prefetch(slot) reads:
+  // the replay asks for this two samples ahead, so that prefetch does not wait for it.
+  void prefetch_index(Index slot) const noexcept {
+    if (slot < 0 || slot >= slots()) return;
+    __builtin_prefetch(begin_.data() + slot);
+    __builtin_prefetch(count_.data() + slot);
+  }
 
  private:
   friend class LocalLinearMap;

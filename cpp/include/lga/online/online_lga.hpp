@@ -92,6 +92,12 @@ class OnlineLGA {
       ec.set_max_entries(n);
       ea.set_max_entries(n);
     }
+    void prefetch_index(Index slot) const noexcept {
+      h.prefetch_index(slot);
+      f.prefetch_index(slot);
+      ec.prefetch_index(slot);
+      ea.prefetch_index(slot);
+    }
     void prefetch(Index slot) const noexcept {
       h.prefetch(slot);
       f.prefetch(slot);
