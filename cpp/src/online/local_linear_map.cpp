@@ -552,12 +552,14 @@ void LocalLinearMap::local_outputs_impl(const double* x) const {
     yacc[0] = acc;
   }
 #endif
+  const double* const base0 = rec(0);
+  const Index MO0 = D > 0 ? matrix_offset(D, O) : moff_;
   for (std::size_t j = j0; j < m; ++j) {
-    if (j + kPrefetchAhead < m) prefetch_record(rec(cand[j + kPrefetchAhead]), stride);
-    const Index k = cand[j];
-    const double* __restrict c = c_ptr(k);
-    const double* __restrict o = o_ptr(k);
-    const double* __restrict M = m_ptr(k);
+    if (j + kPrefetchAhead < m) prefetch_record(base0 + cand[j + kPrefetchAhead] * stride, stride);
+    const double* const r = base0 + cand[j] * stride;
+    const double* __restrict c = r;
+    const double* __restrict o = r + din;
+    const double* __restrict M = r + MO0;
     for (Index i = 0; i < din; ++i) d[i] = x[i] - c[i];
     double* __restrict yk = kLocal ? ykall + j * dout : nullptr;
     const double p = phi[j];
@@ -609,6 +611,10 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
   const std::int32_t* __restrict cand = g_cand();
   const double* __restrict phi = g_phi();
   const std::size_t m = g_size();
+  // Record layout as constants for the fixed shapes (and in locals: the stores below cannot alias them).
+  double* const base = rec(0);
+  const Index S = D > 0 ? record_stride(D, O) : stride_;
+  const Index MO = D > 0 ? matrix_offset(D, O) : moff_;
 #if defined(__AVX2__) && defined(__FMA__)
   if constexpr (D == 6 && O == 1) {
     // e^_c, the largest map: its 6-wide rows as one 4-lane and one 2-lane FMA (the compiler does not
@@ -617,23 +623,21 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
     const __m128d x2 = _mm_loadu_pd(x + 4);
     const double u0 = u[0];
     for (std::size_t j = 0; j < m; ++j) {
-      if (j + kPrefetchAhead < m) prefetch_record(rec(cand[j + kPrefetchAhead]), 16);
-      const Index k = cand[j];
-      const double* __restrict c = c_ptr(k);
-      double* __restrict M = m_ptr(k);
+      if (j + kPrefetchAhead < m) prefetch_record(base + cand[j + kPrefetchAhead] * S, S);
+      double* __restrict c = base + cand[j] * S;  // c_k, then o_k at c + 6
+      double* __restrict M = c + MO;
       const __m256d d4 = _mm256_sub_pd(x4, _mm256_loadu_pd(c));
       const __m128d d2 = _mm_sub_pd(x2, _mm_loadu_pd(c + 4));
       const double sa = (eta * phi[j]) * u0;
-      o_ptr(k)[0] += sa;  // o_k += eta phi_k u
+      c[6] += sa;  // o_k += eta phi_k u
       _mm256_storeu_pd(M, _mm256_fmadd_pd(_mm256_set1_pd(sa), d4, _mm256_loadu_pd(M)));
       _mm_storeu_pd(M + 4, _mm_fmadd_pd(_mm_set1_pd(sa), d2, _mm_loadu_pd(M + 4)));
     }
     return;
   }
 #endif
-  const Index stride = D > 0 ? record_stride(D, O) : stride_;
   for (std::size_t j = 0; j < m; ++j) {
-    if (j + kPrefetchAhead < m) prefetch_record(rec(cand[j + kPrefetchAhead]), stride);
+    if (j + kPrefetchAhead < m) prefetch_record(base + cand[j + kPrefetchAhead] * S, S);
     const Index k = cand[j];
     const double* __restrict c = c_ptr(k);
     double* __restrict o = o_ptr(k);
