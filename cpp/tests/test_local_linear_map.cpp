@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "lga/byte_stream.hpp"
 #include "lga/online/local_linear_map.hpp"
@@ -327,4 +329,64 @@ TEST(LocalLinearMap, BadParametersRaise) {
   EXPECT_THROW(m.update(Vector::Zero(2), Vector::Zero(2), 0.1), std::invalid_argument);
   EXPECT_THROW(m.centre(0), std::out_of_range);
   EXPECT_THROW(m.set_init(Vector::Zero(1), -1.0, 0), std::invalid_argument);
+}
+
+// The fixed-shape kernels (e^_c's 6 -> 1 with four models per vector, the others unrolled) against
+// the formula written out one model at a time with the operations of the header's definition, in
+// the brute-force search's candidate order (ascending index): y, o_k and M_k agree bit for bit.
+// 4 -> 2 takes the generic loop, whose rounding is the compiler's: agreement to 1e-14 there.
+TEST(LocalLinearMap, KernelsMatchTheOneModelAtATimeFormulaBitForBit) {
+  const std::vector<std::pair<Index, Index>> shapes = {{6, 1}, {3, 2}, {6, 2}, {3, 1}, {2, 3}, {4, 2}};
+  for (const auto& [din, dout] : shapes) {
+    const bool fixed = din != 4;
+    for (Index n : {1, 5, 203}) {  // fewer than, and not a multiple of, four contributing models
+      LocalLinearMap m = random_map(din, dout, 0.6, n, 1.0, 40 + din + n);
+      m.set_neighbour_search(LocalLinearMap::NeighbourSearch::Brute);
+      lga::RandomStream rng(7 + n);
+      for (int t = 0; t < 10; ++t) {
+        // x within r of a centre: the update inserts no model.
+        const Vector x = m.centre(rng.below(static_cast<std::uint64_t>(n))) + randn(rng, din, 0.1);
+        const std::vector<Index> nb = m.neighbours(x);
+        const Vector phi = m.weights(x);
+        Vector y = Vector::Zero(dout);
+        for (Index k : nb) {
+          const Vector c = m.centre(k), o = m.offset(k);
+          const RowMatrix M = m.matrix(k);
+          for (Index a = 0; a < dout; ++a) {
+            double v = o[a];
+            for (Index i = 0; i < din; ++i) v = std::fma(M(a, i), x[i] - c[i], v);  // y_k = o_k + M_k (x - c_k)
+            y[a] = std::fma(phi[k], v, y[a]);                                       // y += phi_k y_k
+          }
+        }
+        const Vector got = m.predict(x);
+        for (Index a = 0; a < dout; ++a) {
+          if (fixed)
+            ASSERT_EQ(got[a], y[a]) << din << "->" << dout << " n=" << n;
+          else
+            ASSERT_NEAR(got[a], y[a], 1e-14 * (1 + std::abs(y[a])));
+        }
+        // Update: o_k += eta phi_k u, M_k += eta phi_k u (x - c_k)^T, element by element.
+        const Vector u = randn(rng, dout);
+        const double eta = 0.3;
+        LocalLinearMap ref = m;
+        for (Index k : nb) {
+          const Vector c = m.centre(k);
+          Vector o = m.offset(k);
+          RowMatrix M = m.matrix(k);
+          for (Index a = 0; a < dout; ++a) {
+            const double sa = (eta * phi[k]) * u[a];
+            o[a] += sa;
+            for (Index i = 0; i < din; ++i) M(a, i) = std::fma(sa, x[i] - c[i], M(a, i));
+          }
+          ref.set_model(k, o, M);
+        }
+        m.update(x, u, eta);
+        ASSERT_EQ(m.size(), ref.size());
+        if (fixed)
+          ASSERT_TRUE(m == ref) << din << "->" << dout << " n=" << n;
+        else
+          ASSERT_LT((m.parameters() - ref.parameters()).cwiseAbs().maxCoeff(), 1e-14);
+      }
+    }
+  }
 }

@@ -122,27 +122,30 @@ double OnlineLGA::step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const
   f_.ensure_model_unchecked(a);
   ec_.ensure_model_unchecked(c);
   ea_.ensure_model_unchecked(a);
-  // Forward pass (the maps cache their neighbour sets, so the steps below gather no more).
+  // Forward pass (the maps cache their neighbour sets, so the steps below gather no more). The
+  // maps are independent, so their order is free: the updates run in the reverse order of the
+  // evaluations, each map's models still in cache from its evaluation (e^_c, the largest, last
+  // evaluated and first updated).
   h_.predict_unchecked(c, xs_);  // x^*_t = h^(c_t)
   f_.predict_unchecked(a, xh_);  // x^_t = f^(a_t)
-  ec_.predict_unchecked(c, s1_);
-  const double ehc = s1_[0];  // e^_c(c_t)
   ea_.predict_unchecked(a, s1_);
   const double eha = s1_[0];  // e^_a(a_t)
+  ec_.predict_unchecked(c, s1_);
+  const double ehc = s1_[0];  // e^_c(c_t)
   diff_ = xs_ - xh_;          // x^*_t - x^_t
   const double rhat = -diff_.squaredNorm() + ehc + eha + k_;
   const double e = r - rhat;  // e_t
   const double s = e + p_.epsilon * (eha + ehc);
+  // d theta_c = eta_c (e - eps e^_c) de^_c/dtheta_c ; d theta_a = eta_c (e - eps e^_a) de^_a/dtheta_a
+  s1_[0] = e - p_.epsilon * ehc;
+  ec_.update_unchecked(c, s1_, p_.eta_c);
+  s1_[0] = e - p_.epsilon * eha;
+  ea_.update_unchecked(a, s1_, p_.eta_c);
   // d theta_f = +eta_d s (x^* - x^)^T df^/dtheta_f ; d theta_h = -eta_d s (x^* - x^)^T dh^/dtheta_h
   u_ = s * diff_;
   f_.update_unchecked(a, u_, p_.eta_d);
   u_ = -u_;
   h_.update_unchecked(c, u_, p_.eta_d);
-  // d theta_a = eta_c (e - eps e^_a) de^_a/dtheta_a ; d theta_c = eta_c (e - eps e^_c) de^_c/dtheta_c
-  s1_[0] = e - p_.epsilon * eha;
-  ea_.update_unchecked(a, s1_, p_.eta_c);
-  s1_[0] = e - p_.epsilon * ehc;
-  ec_.update_unchecked(c, s1_, p_.eta_c);
   k_ += p_.eta_c * e;  // dk = eta_c e
   ++n_updates_;
   return e;
