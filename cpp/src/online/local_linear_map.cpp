@@ -868,12 +868,9 @@ Vector LocalLinearMap::parameter_gradient(const Eigen::Ref<const Vector>& x, con
 
 void LocalLinearMap::NeighbourMemo::reset(Index slots) {
   require(slots >= 0, "NeighbourMemo: slots must be >= 0, got ", slots);
-  begin_.assign(static_cast<std::size_t>(slots), -1);
-  count_.assign(static_cast<std::size_t>(slots), 0);
-  d2min_.assign(static_cast<std::size_t>(slots), 0.0);
-  x_.clear();
+  slot_.assign(static_cast<std::size_t>(slots), Slot{});
   cand_.clear();
-  phi_.clear();
+  num_.clear();
   hash_ = 0;
   n_models_ = -1;
   din_ = 0;
@@ -887,10 +884,9 @@ bool LocalLinearMap::NeighbourMemo::belongs_to(const LocalLinearMap& map) const 
 }
 
 void LocalLinearMap::NeighbourMemo::clear_entries(const LocalLinearMap& map) {
-  std::fill(begin_.begin(), begin_.end(), -1);
-  x_.assign(begin_.size() * static_cast<std::size_t>(map.din_), 0.0);
+  std::fill(slot_.begin(), slot_.end(), Slot{});
   cand_.clear();
-  phi_.clear();
+  num_.clear();
   hash_ = map.centres_hash_;
   n_models_ = map.n_;
   din_ = map.din_;
@@ -899,17 +895,18 @@ void LocalLinearMap::NeighbourMemo::clear_entries(const LocalLinearMap& map) {
 }
 
 void LocalLinearMap::NeighbourMemo::prefetch(Index slot) const noexcept {
-  if (slot < 0 || slot >= slots() || begin_[slot] < 0) return;
+  if (slot < 0 || slot >= slots()) return;
+  const Slot& s = slot_[slot];
+  if (s.num_at < 0) return;
   constexpr std::size_t kLine = 64;
   const auto touch = [](const void* p, std::size_t bytes) {
     const char* c = static_cast<const char*>(p);
     for (std::size_t o = 0; o < bytes; o += kLine) __builtin_prefetch(c + o);
     if (bytes > 0) __builtin_prefetch(c + bytes - 1);
   };
-  const std::size_t b = static_cast<std::size_t>(begin_[slot]), m = static_cast<std::size_t>(count_[slot]);
-  touch(x_.data() + static_cast<std::size_t>(slot) * din_, sizeof(double) * din_);
-  touch(cand_.data() + b, sizeof(std::int32_t) * m);
-  touch(phi_.data() + b, sizeof(double) * m);
+  const std::size_t m = static_cast<std::size_t>(s.count);
+  touch(num_.data() + s.num_at, sizeof(double) * (1 + static_cast<std::size_t>(din_) + m));
+  touch(cand_.data() + s.cand_at, sizeof(std::int32_t) * m);
 }
 
 void LocalLinearMap::prime(const Eigen::Ref<const Vector>& x, NeighbourMemo& memo, Index slot) const {
@@ -922,40 +919,38 @@ void LocalLinearMap::prime(const Eigen::Ref<const Vector>& x, NeighbourMemo& mem
 void LocalLinearMap::prime_unchecked(const double* xp, NeighbourMemo& memo, Index slot, bool borrow) const {
   release_borrowed();  // never read a memo entry while this memo may grow below
   if (!memo.belongs_to(*this)) memo.clear_entries(*this);
-  const std::size_t bytes_x = sizeof(double) * static_cast<std::size_t>(din_);
-  double* xs = memo.x_.data() + static_cast<std::size_t>(slot) * din_;
-  const std::int64_t b = memo.begin_[slot];
-  if (b >= 0 && same_bits(xs, xp, din_)) {
+  NeighbourMemo::Slot& s = memo.slot_[slot];
+  if (s.num_at >= 0 && same_bits(memo.num_.data() + s.num_at + 1, xp, din_)) {
     // The stored gather result: the same candidates in the same order, the same phi, read in place
     // (borrow) or copied.
-    const std::size_t m = static_cast<std::size_t>(memo.count_[slot]);
+    const double* num = memo.num_.data() + s.num_at;
+    const std::int32_t* cand = memo.cand_.data() + s.cand_at;
+    const double* phi = num + 1 + din_;
+    const std::size_t m = static_cast<std::size_t>(s.count);
     if (borrow) {
-      vcand_ = memo.cand_.data() + b;
-      vphi_ = memo.phi_.data() + b;
+      vcand_ = cand;
+      vphi_ = phi;
       vm_ = m;
       borrowed_ = true;
     } else {
-      cand_.resize(m);
-      phi_.resize(m);
-      if (m > 0) {
-        std::memcpy(cand_.data(), memo.cand_.data() + b, sizeof(std::int32_t) * m);
-        std::memcpy(phi_.data(), memo.phi_.data() + b, sizeof(double) * m);
-      }
+      cand_.assign(cand, cand + m);
+      phi_.assign(phi, phi + m);
     }
-    cand_d2min_ = memo.d2min_[slot];
-    std::memcpy(cache_x_.data(), xp, bytes_x);
+    cand_d2min_ = num[0];
+    std::memcpy(cache_x_.data(), xp, sizeof(double) * static_cast<std::size_t>(din_));
     cache_valid_ = true;
     return;
   }
   gather(xp);
   if (memo.cand_.size() + cand_.size() > memo.max_entries_) return;  // over budget: not stored
-  if (b < 0) ++memo.filled_;
-  memo.begin_[slot] = static_cast<std::int64_t>(memo.cand_.size());
-  memo.count_[slot] = static_cast<std::int32_t>(cand_.size());
-  memo.d2min_[slot] = cand_d2min_;
-  std::memcpy(xs, xp, bytes_x);
+  if (s.num_at < 0) ++memo.filled_;
+  s.num_at = static_cast<std::int64_t>(memo.num_.size());
+  s.cand_at = static_cast<std::int64_t>(memo.cand_.size());
+  s.count = static_cast<std::int64_t>(cand_.size());
+  memo.num_.push_back(cand_d2min_);
+  memo.num_.insert(memo.num_.end(), xp, xp + din_);
+  memo.num_.insert(memo.num_.end(), phi_.begin(), phi_.end());
   memo.cand_.insert(memo.cand_.end(), cand_.begin(), cand_.end());
-  memo.phi_.insert(memo.phi_.end(), phi_.begin(), phi_.end());
 }
 
 // ---- serialisation ------------------------------------------------------------------------------------

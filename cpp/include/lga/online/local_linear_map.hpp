@@ -265,8 +265,8 @@ class LocalLinearMap {
 // The memo empties itself when it is used with a map of other centres (a fingerprint of radius,
 // cutoff and all centres in order, so also after an insertion or a load: a new centre can change
 // every weight) or another search mode, and a slot is refilled when primed with a different x, so
-// a stale entry is never used. Scratch only: not part of any saved state. Memory: slots x (mean
-// neighbour count x 12 bytes + input_dim x 8 bytes).
+// a stale entry is never used. Scratch only: not part of any saved state. Memory: slots x (24 bytes + mean
+// neighbour count x 12 bytes + (1 + input_dim) x 8 bytes).
 class LocalLinearMap::NeighbourMemo {
  public:
   // A memo stores at most max_entries neighbours over all slots (12 bytes each; the default, 2^25,
@@ -279,7 +279,7 @@ class LocalLinearMap::NeighbourMemo {
   std::size_t max_entries() const noexcept { return max_entries_; }
   // slots >= 0; all slots empty (capacity kept, so a reused memo does not reallocate).
   void reset(Index slots);
-  Index slots() const noexcept { return static_cast<Index>(begin_.size()); }
+  Index slots() const noexcept { return static_cast<Index>(slot_.size()); }
   Index filled() const noexcept { return filled_; }              // slots holding an entry
   std::size_t entries() const noexcept { return cand_.size(); }  // stored neighbours, all slots
   // Hint the CPU to fetch slot's entry into cache (the replay knows its next sample; an entry is a
@@ -289,8 +289,7 @@ class LocalLinearMap::NeighbourMemo {
   // the replay asks for this two samples ahead, so that prefetch does not wait for it.
   void prefetch_index(Index slot) const noexcept {
     if (slot < 0 || slot >= slots()) return;
-    __builtin_prefetch(begin_.data() + slot);
-    __builtin_prefetch(count_.data() + slot);
+    __builtin_prefetch(slot_.data() + slot);
   }
 
  private:
@@ -303,11 +302,16 @@ class LocalLinearMap::NeighbourMemo {
   Index n_models_ = -1, din_ = 0, filled_ = 0;
   int mode_ = -1;
   std::size_t max_entries_ = kDefaultMaxEntries;
-  std::vector<std::int64_t> begin_;  // offset of the slot's entry in cand_/phi_, -1: empty
-  std::vector<std::int32_t> count_;
-  std::vector<double> d2min_, x_;  // x_: slots x din_
+  // A slot's entry: its m candidate indices at cand_[cand_at..], and [d2min, x (din_), phi (m)] at
+  // num_[num_at..], so that a visit reads one slot record and two contiguous ranges.
+  struct Slot {
+    std::int64_t num_at = -1;  // -1: empty
+    std::int64_t cand_at = 0;
+    std::int64_t count = 0;
+  };
+  std::vector<Slot> slot_;
   std::vector<std::int32_t> cand_;
-  std::vector<double> phi_;
+  std::vector<double> num_;
 };
 
 }  // namespace lga
