@@ -363,3 +363,42 @@ TEST(OnlineLGA, ReplayIsTheShuffledLoopOfPlainUpdates) {
   EXPECT_THROW(fast.replay(C, A, R, -1, rng_fast, memo, order), std::invalid_argument);
   EXPECT_THROW(fast.replay(C, A.topRows(3), R, 1, rng_fast, memo, order), std::invalid_argument);
 }
+
+// Consecutive replays with one memo keep the entries of unchanged rows (prepare), and the updates
+// stay those of a fresh memo each time: over replays that change some rows, insert models (all
+// entries dropped by the fingerprint) and change the buffer's size (reset).
+TEST(OnlineLGA, ReplayKeepsTheMemoOfUnchangedRows) {
+  OnlineLGA kept = trained(0.05), fresh = kept;
+  lga::RandomStream data(31), rk(5), rf(5);
+  const Index n = 100, passes = 2;
+  RowMatrix C(n, 3), A(n, 2);
+  Vector R(n);
+  const auto sample = [&](Index i, double sd) {
+    C.row(i) = randn(data, 3, sd).transpose();
+    A.row(i) = randn(data, 2, sd).transpose();
+    R[i] = -(C.row(i).head(2) - A.row(i)).squaredNorm() + 0.3;
+  };
+  for (Index i = 0; i < n; ++i) sample(i, 0.6);
+  OnlineLGA::ReplayMemo memo;
+  std::vector<Index> order;
+  for (int round = 0; round < 6; ++round) {
+    const Index models = kept.ec().size();
+    const std::size_t before = memo.ec.entries();
+    OnlineLGA::ReplayMemo once;
+    const Index rows = round == 4 ? n / 2 : n;  // round 4: a smaller buffer (reset)
+    const double mk = kept.replay(C.topRows(rows), A.topRows(rows), R.head(rows), passes, rk, memo, order);
+    const double mf = fresh.replay(C.topRows(rows), A.topRows(rows), R.head(rows), passes, rf, once, order);
+    ASSERT_EQ(mk, mf) << "round " << round;
+    ASSERT_EQ(kept.to_bytes(), fresh.to_bytes()) << "round " << round;
+    // Rounds 1 and 2 changed 10 rows and inserted no model: the kept memo holds the 10 old entries
+    // besides the current ones (a fresh memo: the current ones only).
+    if (round == 1 || round == 2) {
+      ASSERT_EQ(kept.ec().size(), models);
+      EXPECT_GT(memo.ec.entries(), once.ec.entries());
+      EXPECT_GT(memo.ec.entries(), before);
+    }
+    for (Index i = 0; i < 10; ++i) sample(i, round == 2 ? 2.0 : 0.6);  // round 3: new models (wide rows)
+  }
+  EXPECT_EQ(memo.ec.slots(), n);
+  EXPECT_THROW(memo.prepare(-1), std::invalid_argument);
+}

@@ -871,11 +871,27 @@ void LocalLinearMap::NeighbourMemo::reset(Index slots) {
   slot_.assign(static_cast<std::size_t>(slots), Slot{});
   cand_.clear();
   num_.clear();
+  live_words_ = 0;
   hash_ = 0;
   n_models_ = -1;
   din_ = 0;
   mode_ = -1;
   filled_ = 0;
+}
+
+void LocalLinearMap::NeighbourMemo::prepare(Index slots) {
+  require(slots >= 0, "NeighbourMemo: slots must be >= 0, got ", slots);
+  if (slots != this->slots()) {
+    reset(slots);
+    return;
+  }
+  if (cand_.size() + num_.size() > 2 * live_words_ + 4096) {  // mostly dead: drop all (the map stays)
+    std::fill(slot_.begin(), slot_.end(), Slot{});
+    cand_.clear();
+    num_.clear();
+    live_words_ = 0;
+    filled_ = 0;
+  }
 }
 
 bool LocalLinearMap::NeighbourMemo::belongs_to(const LocalLinearMap& map) const noexcept {
@@ -887,6 +903,7 @@ void LocalLinearMap::NeighbourMemo::clear_entries(const LocalLinearMap& map) {
   std::fill(slot_.begin(), slot_.end(), Slot{});
   cand_.clear();
   num_.clear();
+  live_words_ = 0;
   hash_ = map.centres_hash_;
   n_models_ = map.n_;
   din_ = map.din_;
@@ -943,7 +960,12 @@ void LocalLinearMap::prime_unchecked(const double* xp, NeighbourMemo& memo, Inde
   }
   gather(xp);
   if (memo.cand_.size() + cand_.size() > memo.max_entries_) return;  // over budget: not stored
-  if (s.num_at < 0) ++memo.filled_;
+  const std::size_t words = 2 * cand_.size() + 1 + static_cast<std::size_t>(din_);
+  if (s.num_at < 0)
+    ++memo.filled_;
+  else
+    memo.live_words_ -= 2 * static_cast<std::size_t>(s.count) + 1 + static_cast<std::size_t>(din_);
+  memo.live_words_ += words;
   s.num_at = static_cast<std::int64_t>(memo.num_.size());
   s.cand_at = static_cast<std::int64_t>(memo.cand_.size());
   s.count = static_cast<std::int64_t>(cand_.size());

@@ -194,7 +194,7 @@ double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<
   require_finite(R, "r");
   const Index m = C.rows();
   if (m == 0 || passes == 0) return 0.0;
-  memo.reset(m);
+  memo.prepare(m);
   double sse = 0.0;
   for (Index pass = 0; pass < passes; ++pass) {
     rng.permutation(order, m);

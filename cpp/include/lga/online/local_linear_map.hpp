@@ -279,6 +279,12 @@ class LocalLinearMap::NeighbourMemo {
   std::size_t max_entries() const noexcept { return max_entries_; }
   // slots >= 0; all slots empty (capacity kept, so a reused memo does not reallocate).
   void reset(Index slots);
+  // For the next replay of a buffer of `slots` rows: reset(slots) unless the memo has that many
+  // slots already; then its entries stay (each is used only while its input and the map's centres
+  // are unchanged, so the rows the buffer kept, in an epoch that inserted no model, skip their
+  // first gather too). Entries of refilled slots are dead space; once it outgrows the live entries
+  // all entries are dropped.
+  void prepare(Index slots);
   Index slots() const noexcept { return static_cast<Index>(slot_.size()); }
   Index filled() const noexcept { return filled_; }              // slots holding an entry
   std::size_t entries() const noexcept { return cand_.size(); }  // stored neighbours, all slots
@@ -310,6 +316,7 @@ class LocalLinearMap::NeighbourMemo {
     std::int64_t count = 0;
   };
   std::vector<Slot> slot_;
+  std::size_t live_words_ = 0;  // cand_ + num_ elements of the entries slots point to
   std::vector<std::int32_t> cand_;
   std::vector<double> num_;
 };

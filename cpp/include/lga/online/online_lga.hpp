@@ -86,6 +86,12 @@ class OnlineLGA {
       ec.reset(slots);
       ea.reset(slots);
     }
+    void prepare(Index slots) {
+      h.prepare(slots);
+      f.prepare(slots);
+      ec.prepare(slots);
+      ea.prepare(slots);
+    }
     void set_max_entries(std::size_t n) noexcept {
       h.set_max_entries(n);
       f.set_max_entries(n);
@@ -110,8 +116,9 @@ class OnlineLGA {
   // Consolidation (docs/design/reaching.md §4: "replay the last 10,000 stored samples in random order 10 times"):
   // `passes` passes over the rows of C (N x context_dim), A (N x action_dim), R (N), each pass in a fresh random order
   // (Fisher-Yates with rng), every row through update(c, a, r, memo, row) (so from the second pass on its neighbour
-  // sets come from memo, which is reset to N slots first). Returns the mean e^2 of the N x passes updates (0 when there
-  // are none). order is scratch (resized).
+  // sets come from memo; memo.prepare(N) first, so a row that is unchanged since the last replay with
+  // the same centres finds its entry on the first pass already). Returns the mean e^2 of the N x passes updates (0 when
+  // there are none). order is scratch (resized).
   double replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
                 const Eigen::Ref<const Vector>& R, Index passes, RandomStream& rng, ReplayMemo& memo,
                 std::vector<Index>& order);
