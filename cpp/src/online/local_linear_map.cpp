@@ -27,6 +27,8 @@ LocalLinearMap::LocalLinearMap(Index input_dim, Index output_dim, double radius,
           "the radius), got ",
           cutoff);
   inv_r2_ = 1.0 / (r_ * r_);
+  stride_ = record_stride(din_, dout_);
+  moff_ = matrix_offset(din_, dout_);
   R2_ = (cutoff_ * r_) * (cutoff_ * r_);
   use_grid_ = din_ <= kMaxGridDim;
   if (use_grid_) {
@@ -55,6 +57,19 @@ LocalLinearMap::LocalLinearMap(Index input_dim, Index output_dim, double radius,
 }
 
 namespace {
+// Bitwise equality of two inputs (memcmp semantics: -0 != +0, a NaN equals itself), inline: the
+// replay compares its input with the cached one a dozen times per step.
+inline bool same_bits(const double* a, const double* b, Index n) {
+  std::uint64_t diff = 0;
+  for (Index i = 0; i < n; ++i) {
+    std::uint64_t u, v;
+    std::memcpy(&u, a + i, sizeof u);
+    std::memcpy(&v, b + i, sizeof v);
+    diff |= u ^ v;
+  }
+  return diff == 0;
+}
+
 std::uint64_t bits_of(double v) {
   std::uint64_t b;
   std::memcpy(&b, &v, sizeof b);
@@ -98,7 +113,19 @@ RowMatrix LocalLinearMap::matrix(Index k) const {
   if (k < 0 || k >= n_) throw std::out_of_range(msg("LocalLinearMap: model index ", k, " out of range [0, ", n_, ")"));
   return Eigen::Map<const RowMatrix>(m_ptr(k), dout_, din_);
 }
-RowMatrix LocalLinearMap::centres() const { return Eigen::Map<const RowMatrix>(centres_.data(), n_, din_); }
+RowMatrix LocalLinearMap::centres() const {
+  RowMatrix C(n_, din_);
+  for (Index k = 0; k < n_; ++k) C.row(k) = Eigen::Map<const Eigen::RowVectorXd>(c_ptr(k), din_);
+  return C;
+}
+
+void LocalLinearMap::append_record(const double* c, const double* o, const double* M) {
+  models_.resize(models_.size() + static_cast<std::size_t>(stride_ / 8), Line{});
+  double* p = rec(static_cast<Index>(models_.size() / static_cast<std::size_t>(stride_ / 8)) - 1);
+  std::memcpy(p, c, sizeof(double) * din_);
+  std::memcpy(p + din_, o, sizeof(double) * dout_);
+  std::memcpy(p + moff_, M, sizeof(double) * dout_ * din_);
+}
 
 void LocalLinearMap::add_model(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& o,
                                const Eigen::Ref<const RowMatrix>& M) {
@@ -109,10 +136,8 @@ void LocalLinearMap::add_model(const Eigen::Ref<const Vector>& c, const Eigen::R
   require_finite(o, "offset");
   require_finite(M, "matrix");
   require(n_ < std::numeric_limits<std::int32_t>::max(), "LocalLinearMap: too many models");
-  centres_.insert(centres_.end(), c.data(), c.data() + din_);
-  offsets_.insert(offsets_.end(), o.data(), o.data() + dout_);
-  for (Index i = 0; i < dout_; ++i)
-    for (Index j = 0; j < din_; ++j) mats_.push_back(M(i, j));
+  const RowMatrix Mr = M;  // row-major, contiguous
+  append_record(c.data(), o.data(), Mr.data());
   grid_insert(static_cast<std::int32_t>(n_));
   ++n_;
   transpose_append(n_ - 1);
@@ -212,6 +237,12 @@ inline double sq_dist(const double* x, const double* c, Index din) {
   }
   return s;
 }
+// The candidates' records are scattered over the map; fetching the one kPrefetchAhead positions
+// ahead while this one is computed hides the cache latency (candidates are in index order).
+constexpr std::size_t kPrefetchAhead = 8;
+inline void prefetch_record(const double* r, Index stride) {
+  for (Index l = 0; l < stride; l += 8) __builtin_prefetch(r + l);
+}
 }  // namespace
 
 #define LGA_LLM_DISPATCH_D(CALL) \
@@ -288,6 +319,7 @@ void LocalLinearMap::gather_all_impl(const double* x, bool exact) const {
 
 void LocalLinearMap::gather_all(const double* x, bool exact) const {
   cache_valid_ = false;
+  borrowed_ = false;
 #define LGA_CALL(D) gather_all_impl<D>(x, exact)
   LGA_LLM_DISPATCH_D(LGA_CALL)
 #undef LGA_CALL
@@ -361,7 +393,8 @@ void LocalLinearMap::gather_grid_impl(const double* x, const std::array<std::int
 }
 
 void LocalLinearMap::gather(const double* x) const {
-  if (cache_valid_ && std::memcmp(x, cache_x_.data(), sizeof(double) * din_) == 0) return;
+  if (cache_valid_ && same_bits(x, cache_x_.data(), din_)) return;
+  borrowed_ = false;
   cand_.clear();
   z_.clear();
   cand_d2min_ = std::numeric_limits<double>::infinity();
@@ -452,12 +485,12 @@ void LocalLinearMap::finish_weights() const {
   for (Index j = 0; j < m; ++j) phi_[j] *= inv;
 }
 
-template <int D, int O>
+template <int D, int O, bool kLocal>
 void LocalLinearMap::local_outputs_impl(const double* x) const {
   const Index din = D > 0 ? D : din_;
   const Index dout = O > 0 ? O : dout_;
-  const std::size_t m = cand_.size();
-  yk_.resize(m * dout);
+  const std::size_t m = g_size();
+  if (kLocal) yk_.resize(m * dout);
   double y[O > 0 ? O : 1];
   double* yacc = O > 0 ? y : y_.data();
   for (Index a = 0; a < dout; ++a) yacc[a] = 0.0;
@@ -469,22 +502,72 @@ void LocalLinearMap::local_outputs_impl(const double* x) const {
     for (Index i = 0; i < din; ++i) xl[i] = x[i];
     x = xl;
   }
-  const std::int32_t* __restrict cand = cand_.data();
-  const double* __restrict phi = phi_.data();
+  const std::int32_t* __restrict cand = g_cand();
+  const double* __restrict phi = g_phi();
   double* __restrict ykall = yk_.data();
-  for (std::size_t j = 0; j < m; ++j) {
-    const Index k = cand[j];
-    const double* __restrict c = c_ptr(k);
-    const double* __restrict o = o_ptr(k);
-    const double* __restrict M = m_ptr(k);
+  const Index stride = D > 0 ? record_stride(D, O) : stride_;
+  std::size_t j0 = 0;
+#if defined(__AVX2__) && defined(__FMA__)
+  if constexpr (D == 6 && O == 1 && !kLocal) {
+    // e^_c, the largest map: four candidates at a time, one per vector lane (records transposed in
+    // registers). Each lane does exactly the loop's operations below (d_i = x_i - c_i, v = o_k,
+    // v = fma(M_i, d_i, v) for i = 0..5) and y accumulates the four v in candidate order, so the
+    // result is bit for bit the loop's; the lanes only take the six-step chains of v off the
+    // critical path.
+    constexpr Index S = record_stride(6, 1), MO = matrix_offset(6, 1);
+    const double* base = rec(0);
+    __m256d xb[6];
+    for (int i = 0; i < 6; ++i) xb[i] = _mm256_set1_pd(x[i]);
+    // The 4 x 4 transpose of rows a0..a3 (four doubles of four records) into columns.
+    const auto transpose = [](__m256d a0, __m256d a1, __m256d a2, __m256d a3, __m256d* col) {
+      const __m256d t0 = _mm256_unpacklo_pd(a0, a1), t1 = _mm256_unpackhi_pd(a0, a1);
+      const __m256d t2 = _mm256_unpacklo_pd(a2, a3), t3 = _mm256_unpackhi_pd(a2, a3);
+      col[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+      col[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+      col[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+      col[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+    };
+    double acc = 0.0;
+    for (; j0 + 4 <= m; j0 += 4) {
+      for (std::size_t q = j0 + kPrefetchAhead; q < j0 + kPrefetchAhead + 4 && q < m; ++q)
+        prefetch_record(base + cand[q] * S, S);
+      const double* r0 = base + cand[j0] * S;
+      const double* r1 = base + cand[j0 + 1] * S;
+      const double* r2 = base + cand[j0 + 2] * S;
+      const double* r3 = base + cand[j0 + 3] * S;
+      __m256d c[8], M[8];  // c[0..5] = c_i, c[6] = o; M[0..5] = M_i (lane q: record r_q)
+      transpose(_mm256_loadu_pd(r0), _mm256_loadu_pd(r1), _mm256_loadu_pd(r2), _mm256_loadu_pd(r3), c);
+      transpose(_mm256_loadu_pd(r0 + 4), _mm256_loadu_pd(r1 + 4), _mm256_loadu_pd(r2 + 4), _mm256_loadu_pd(r3 + 4),
+                c + 4);
+      transpose(_mm256_loadu_pd(r0 + MO), _mm256_loadu_pd(r1 + MO), _mm256_loadu_pd(r2 + MO), _mm256_loadu_pd(r3 + MO),
+                M);
+      transpose(_mm256_loadu_pd(r0 + MO + 4), _mm256_loadu_pd(r1 + MO + 4), _mm256_loadu_pd(r2 + MO + 4),
+                _mm256_loadu_pd(r3 + MO + 4), M + 4);
+      __m256d v = c[6];
+      for (int i = 0; i < 6; ++i) v = _mm256_fmadd_pd(M[i], _mm256_sub_pd(xb[i], c[i]), v);
+      alignas(32) double vq[4];
+      _mm256_store_pd(vq, v);
+      for (int q = 0; q < 4; ++q) acc = std::fma(phi[j0 + q], vq[q], acc);  // y += phi_k y_k
+    }
+    yacc[0] = acc;
+  }
+#endif
+  const double* const base0 = rec(0);
+  const Index MO0 = D > 0 ? matrix_offset(D, O) : moff_;
+  for (std::size_t j = j0; j < m; ++j) {
+    if (j + kPrefetchAhead < m) prefetch_record(base0 + cand[j + kPrefetchAhead] * stride, stride);
+    const double* const r = base0 + cand[j] * stride;
+    const double* __restrict c = r;
+    const double* __restrict o = r + din;
+    const double* __restrict M = r + MO0;
     for (Index i = 0; i < din; ++i) d[i] = x[i] - c[i];
-    double* __restrict yk = ykall + j * dout;
+    double* __restrict yk = kLocal ? ykall + j * dout : nullptr;
     const double p = phi[j];
     for (Index a = 0; a < dout; ++a) {
       double v = o[a];
       const double* Ma = M + a * din;
       for (Index i = 0; i < din; ++i) v += Ma[i] * d[i];
-      yk[a] = v;
+      if (kLocal) yk[a] = v;
       yacc[a] += p * v;
     }
   }
@@ -492,14 +575,20 @@ void LocalLinearMap::local_outputs_impl(const double* x) const {
     for (Index a = 0; a < dout; ++a) y_[a] = yacc[a];
 }
 
-void LocalLinearMap::local_outputs(const double* x) const {
-  if (cand_.empty()) {  // empty map: the constant init_value
+void LocalLinearMap::local_outputs(const double* x, bool local) const {
+  if (g_size() == 0) {  // empty map: the constant init_value
     for (Index a = 0; a < dout_; ++a) y_[a] = init_value_[a];
     return;
   }
-#define LGA_CALL(D, O) local_outputs_impl<D, O>(x)
-  LGA_LLM_DISPATCH_DO(LGA_CALL)
+  if (local) {
+#define LGA_CALL(D, O) local_outputs_impl<D, O, true>(x)
+    LGA_LLM_DISPATCH_DO(LGA_CALL)
 #undef LGA_CALL
+  } else {
+#define LGA_CALL(D, O) local_outputs_impl<D, O, false>(x)
+    LGA_LLM_DISPATCH_DO(LGA_CALL)
+#undef LGA_CALL
+  }
 }
 
 template <int D, int O>
@@ -519,9 +608,13 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
     u = ul;
   }
   double* __restrict d = D > 0 ? dl : dx_.data();
-  const std::int32_t* __restrict cand = cand_.data();
-  const double* __restrict phi = phi_.data();
-  const std::size_t m = cand_.size();
+  const std::int32_t* __restrict cand = g_cand();
+  const double* __restrict phi = g_phi();
+  const std::size_t m = g_size();
+  // Record layout as constants for the fixed shapes (and in locals: the stores below cannot alias them).
+  double* const base = rec(0);
+  const Index S = D > 0 ? record_stride(D, O) : stride_;
+  const Index MO = D > 0 ? matrix_offset(D, O) : moff_;
 #if defined(__AVX2__) && defined(__FMA__)
   if constexpr (D == 6 && O == 1) {
     // e^_c, the largest map: its 6-wide rows as one 4-lane and one 2-lane FMA (the compiler does not
@@ -530,13 +623,13 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
     const __m128d x2 = _mm_loadu_pd(x + 4);
     const double u0 = u[0];
     for (std::size_t j = 0; j < m; ++j) {
-      const Index k = cand[j];
-      const double* __restrict c = c_ptr(k);
-      double* __restrict M = m_ptr(k);
+      if (j + kPrefetchAhead < m) prefetch_record(base + cand[j + kPrefetchAhead] * S, S);
+      double* __restrict c = base + cand[j] * S;  // c_k, then o_k at c + 6
+      double* __restrict M = c + MO;
       const __m256d d4 = _mm256_sub_pd(x4, _mm256_loadu_pd(c));
       const __m128d d2 = _mm_sub_pd(x2, _mm_loadu_pd(c + 4));
       const double sa = (eta * phi[j]) * u0;
-      o_ptr(k)[0] += sa;  // o_k += eta phi_k u
+      c[6] += sa;  // o_k += eta phi_k u
       _mm256_storeu_pd(M, _mm256_fmadd_pd(_mm256_set1_pd(sa), d4, _mm256_loadu_pd(M)));
       _mm_storeu_pd(M + 4, _mm_fmadd_pd(_mm_set1_pd(sa), d2, _mm_loadu_pd(M + 4)));
     }
@@ -544,6 +637,7 @@ void LocalLinearMap::step_impl(const double* x, const double* u, double eta) {
   }
 #endif
   for (std::size_t j = 0; j < m; ++j) {
+    if (j + kPrefetchAhead < m) prefetch_record(base + cand[j + kPrefetchAhead] * S, S);
     const Index k = cand[j];
     const double* __restrict c = c_ptr(k);
     double* __restrict o = o_ptr(k);
@@ -601,14 +695,16 @@ void LocalLinearMap::jacobian_into(const Eigen::Ref<const Vector>& x, Eigen::Ref
   require(J.rows() == dout_ && J.cols() == din_, "LocalLinearMap: jacobian output must have shape (", dout_, ", ", din_,
           ")");
   gather(x.data());
-  local_outputs(x.data());
+  local_outputs(x.data(), true);
   J.setZero();
-  for (std::size_t j = 0; j < cand_.size(); ++j) {
-    const Index k = cand_[j];
+  const std::int32_t* cand = g_cand();
+  const double* phi = g_phi();
+  for (std::size_t j = 0; j < g_size(); ++j) {
+    const Index k = cand[j];
     const double* c = c_ptr(k);
     const double* M = m_ptr(k);
     const double* yk = yk_.data() + j * dout_;
-    const double p = phi_[j];
+    const double p = phi[j];
     for (Index a = 0; a < dout_; ++a) {
       const double dy = yk[a] - y_[a];
       for (Index i = 0; i < din_; ++i) {
@@ -629,7 +725,7 @@ Vector LocalLinearMap::weights(const Eigen::Ref<const Vector>& x) const {
   check_x(x, "x");
   gather(x.data());
   Vector w = Vector::Zero(n_);
-  for (std::size_t j = 0; j < cand_.size(); ++j) w[cand_[j]] = phi_[j];
+  for (std::size_t j = 0; j < g_size(); ++j) w[g_cand()[j]] = g_phi()[j];
   return w;
 }
 
@@ -647,7 +743,7 @@ Vector LocalLinearMap::predict_exact(const Eigen::Ref<const Vector>& x) const {
 std::vector<Index> LocalLinearMap::neighbours(const Eigen::Ref<const Vector>& x) const {
   check_x(x, "x");
   gather(x.data());
-  std::vector<Index> out(cand_.begin(), cand_.end());
+  std::vector<Index> out(g_cand(), g_cand() + g_size());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -755,13 +851,15 @@ Vector LocalLinearMap::parameter_gradient(const Eigen::Ref<const Vector>& x, con
   Vector g = Vector::Zero(n_parameters());
   gather(x.data());
   const Index per = dout_ * (1 + din_);
-  for (std::size_t j = 0; j < cand_.size(); ++j) {
-    const Index k = cand_[j];
+  const std::int32_t* cand = g_cand();
+  const double* phi = g_phi();
+  for (std::size_t j = 0; j < g_size(); ++j) {
+    const Index k = cand[j];
     const double* c = c_ptr(k);
     Index p = k * per;
-    for (Index a = 0; a < dout_; ++a) g[p++] = phi_[j] * u[a];  // dy/do_k = phi_k I
+    for (Index a = 0; a < dout_; ++a) g[p++] = phi[j] * u[a];  // dy/do_k = phi_k I
     for (Index a = 0; a < dout_; ++a)
-      for (Index i = 0; i < din_; ++i) g[p++] = phi_[j] * u[a] * (x[i] - c[i]);  // dy_a/d(M_k)_ai = phi_k (x-c_k)_i
+      for (Index i = 0; i < din_; ++i) g[p++] = phi[j] * u[a] * (x[i] - c[i]);  // dy_a/d(M_k)_ai = phi_k (x-c_k)_i
   }
   return g;
 }
@@ -770,17 +868,30 @@ Vector LocalLinearMap::parameter_gradient(const Eigen::Ref<const Vector>& x, con
 
 void LocalLinearMap::NeighbourMemo::reset(Index slots) {
   require(slots >= 0, "NeighbourMemo: slots must be >= 0, got ", slots);
-  begin_.assign(static_cast<std::size_t>(slots), -1);
-  count_.assign(static_cast<std::size_t>(slots), 0);
-  d2min_.assign(static_cast<std::size_t>(slots), 0.0);
-  x_.clear();
+  slot_.assign(static_cast<std::size_t>(slots), Slot{});
   cand_.clear();
-  phi_.clear();
+  num_.clear();
+  live_words_ = 0;
   hash_ = 0;
   n_models_ = -1;
   din_ = 0;
   mode_ = -1;
   filled_ = 0;
+}
+
+void LocalLinearMap::NeighbourMemo::prepare(Index slots) {
+  require(slots >= 0, "NeighbourMemo: slots must be >= 0, got ", slots);
+  if (slots != this->slots()) {
+    reset(slots);
+    return;
+  }
+  if (cand_.size() + num_.size() > 2 * live_words_ + 4096) {  // mostly dead: drop all (the map stays)
+    std::fill(slot_.begin(), slot_.end(), Slot{});
+    cand_.clear();
+    num_.clear();
+    live_words_ = 0;
+    filled_ = 0;
+  }
 }
 
 bool LocalLinearMap::NeighbourMemo::belongs_to(const LocalLinearMap& map) const noexcept {
@@ -789,10 +900,10 @@ bool LocalLinearMap::NeighbourMemo::belongs_to(const LocalLinearMap& map) const 
 }
 
 void LocalLinearMap::NeighbourMemo::clear_entries(const LocalLinearMap& map) {
-  std::fill(begin_.begin(), begin_.end(), -1);
-  x_.assign(begin_.size() * static_cast<std::size_t>(map.din_), 0.0);
+  std::fill(slot_.begin(), slot_.end(), Slot{});
   cand_.clear();
-  phi_.clear();
+  num_.clear();
+  live_words_ = 0;
   hash_ = map.centres_hash_;
   n_models_ = map.n_;
   din_ = map.din_;
@@ -801,51 +912,67 @@ void LocalLinearMap::NeighbourMemo::clear_entries(const LocalLinearMap& map) {
 }
 
 void LocalLinearMap::NeighbourMemo::prefetch(Index slot) const noexcept {
-  if (slot < 0 || slot >= slots() || begin_[slot] < 0) return;
+  if (slot < 0 || slot >= slots()) return;
+  const Slot& s = slot_[slot];
+  if (s.num_at < 0) return;
   constexpr std::size_t kLine = 64;
   const auto touch = [](const void* p, std::size_t bytes) {
     const char* c = static_cast<const char*>(p);
     for (std::size_t o = 0; o < bytes; o += kLine) __builtin_prefetch(c + o);
     if (bytes > 0) __builtin_prefetch(c + bytes - 1);
   };
-  const std::size_t b = static_cast<std::size_t>(begin_[slot]), m = static_cast<std::size_t>(count_[slot]);
-  touch(x_.data() + static_cast<std::size_t>(slot) * din_, sizeof(double) * din_);
-  touch(cand_.data() + b, sizeof(std::int32_t) * m);
-  touch(phi_.data() + b, sizeof(double) * m);
+  const std::size_t m = static_cast<std::size_t>(s.count);
+  touch(num_.data() + s.num_at, sizeof(double) * (1 + static_cast<std::size_t>(din_) + m));
+  touch(cand_.data() + s.cand_at, sizeof(std::int32_t) * m);
 }
 
 void LocalLinearMap::prime(const Eigen::Ref<const Vector>& x, NeighbourMemo& memo, Index slot) const {
   check_x(x, "x");
   if (slot < 0 || slot >= memo.slots())
     throw std::out_of_range(msg("LocalLinearMap::prime: slot ", slot, " out of range [0, ", memo.slots(), ")"));
+  prime_unchecked(x.data(), memo, slot, false);
+}
+
+void LocalLinearMap::prime_unchecked(const double* xp, NeighbourMemo& memo, Index slot, bool borrow) const {
+  release_borrowed();  // never read a memo entry while this memo may grow below
   if (!memo.belongs_to(*this)) memo.clear_entries(*this);
-  const double* xp = x.data();
-  const std::size_t bytes_x = sizeof(double) * static_cast<std::size_t>(din_);
-  double* xs = memo.x_.data() + static_cast<std::size_t>(slot) * din_;
-  const std::int64_t b = memo.begin_[slot];
-  if (b >= 0 && std::memcmp(xs, xp, bytes_x) == 0) {
-    // The stored gather result: the same candidates in the same order, the same phi.
-    const std::size_t m = static_cast<std::size_t>(memo.count_[slot]);
-    cand_.resize(m);
-    phi_.resize(m);
-    if (m > 0) {
-      std::memcpy(cand_.data(), memo.cand_.data() + b, sizeof(std::int32_t) * m);
-      std::memcpy(phi_.data(), memo.phi_.data() + b, sizeof(double) * m);
+  NeighbourMemo::Slot& s = memo.slot_[slot];
+  if (s.num_at >= 0 && same_bits(memo.num_.data() + s.num_at + 1, xp, din_)) {
+    // The stored gather result: the same candidates in the same order, the same phi, read in place
+    // (borrow) or copied.
+    const double* num = memo.num_.data() + s.num_at;
+    const std::int32_t* cand = memo.cand_.data() + s.cand_at;
+    const double* phi = num + 1 + din_;
+    const std::size_t m = static_cast<std::size_t>(s.count);
+    if (borrow) {
+      vcand_ = cand;
+      vphi_ = phi;
+      vm_ = m;
+      borrowed_ = true;
+    } else {
+      cand_.assign(cand, cand + m);
+      phi_.assign(phi, phi + m);
     }
-    cand_d2min_ = memo.d2min_[slot];
-    std::memcpy(cache_x_.data(), xp, bytes_x);
+    cand_d2min_ = num[0];
+    std::memcpy(cache_x_.data(), xp, sizeof(double) * static_cast<std::size_t>(din_));
     cache_valid_ = true;
     return;
   }
   gather(xp);
   if (memo.cand_.size() + cand_.size() > memo.max_entries_) return;  // over budget: not stored
-  if (b < 0) ++memo.filled_;
-  memo.begin_[slot] = static_cast<std::int64_t>(memo.cand_.size());
-  memo.count_[slot] = static_cast<std::int32_t>(cand_.size());
-  memo.d2min_[slot] = cand_d2min_;
-  std::memcpy(xs, xp, bytes_x);
+  const std::size_t words = 2 * cand_.size() + 1 + static_cast<std::size_t>(din_);
+  if (s.num_at < 0)
+    ++memo.filled_;
+  else
+    memo.live_words_ -= 2 * static_cast<std::size_t>(s.count) + 1 + static_cast<std::size_t>(din_);
+  memo.live_words_ += words;
+  s.num_at = static_cast<std::int64_t>(memo.num_.size());
+  s.cand_at = static_cast<std::int64_t>(memo.cand_.size());
+  s.count = static_cast<std::int64_t>(cand_.size());
+  memo.num_.push_back(cand_d2min_);
+  memo.num_.insert(memo.num_.end(), xp, xp + din_);
+  memo.num_.insert(memo.num_.end(), phi_.begin(), phi_.end());
   memo.cand_.insert(memo.cand_.end(), cand_.begin(), cand_.end());
-  memo.phi_.insert(memo.phi_.end(), phi_.begin(), phi_.end());
 }
 
 // ---- serialisation ------------------------------------------------------------------------------------
@@ -858,9 +985,19 @@ void LocalLinearMap::save(ByteWriter& w) const {
   w.put<double>(r_);
   w.put<double>(cutoff_);
   w.put<std::int64_t>(n_);
-  w.put_vector(centres_);
-  w.put_vector(offsets_);
-  w.put_vector(mats_);
+  // Three arrays (centres, offsets, matrices), each model after model.
+  std::vector<double> cs, os, ms;
+  cs.reserve(static_cast<std::size_t>(n_ * din_));
+  os.reserve(static_cast<std::size_t>(n_ * dout_));
+  ms.reserve(static_cast<std::size_t>(n_ * dout_ * din_));
+  for (Index k = 0; k < n_; ++k) {
+    cs.insert(cs.end(), c_ptr(k), c_ptr(k) + din_);
+    os.insert(os.end(), o_ptr(k), o_ptr(k) + dout_);
+    ms.insert(ms.end(), m_ptr(k), m_ptr(k) + dout_ * din_);
+  }
+  w.put_vector(cs);
+  w.put_vector(os);
+  w.put_vector(ms);
   w.put_eigen(init_value_);
   w.put<double>(init_sd_);
   w.put<std::int32_t>(static_cast<std::int32_t>(search_));
@@ -884,15 +1021,17 @@ void LocalLinearMap::load(ByteReader& r) {
       r.fail("parameters", e.what());
     }
   }();
-  m.centres_ = r.get_vector("centres");
-  m.offsets_ = r.get_vector("offsets");
-  m.mats_ = r.get_vector("matrices");
-  if (m.centres_.size() != std::size_t(n * din) || m.offsets_.size() != std::size_t(n * dout) ||
-      m.mats_.size() != std::size_t(n * dout * din))
+  const std::vector<double> cs = r.get_vector("centres");
+  const std::vector<double> os = r.get_vector("offsets");
+  const std::vector<double> ms = r.get_vector("matrices");
+  if (cs.size() != std::size_t(n * din) || os.size() != std::size_t(n * dout) ||
+      ms.size() != std::size_t(n * dout * din))
     r.fail("models", "array sizes do not match the model count");
-  for (const auto* v : {&m.centres_, &m.offsets_, &m.mats_})
+  for (const auto* v : {&cs, &os, &ms})
     for (double d : *v)
       if (!std::isfinite(d)) r.fail("models", "non-finite parameter");
+  m.models_.reserve(static_cast<std::size_t>(n * (m.stride_ / 8)));
+  for (Index k = 0; k < n; ++k) m.append_record(cs.data() + k * din, os.data() + k * dout, ms.data() + k * dout * din);
   const Eigen::MatrixXd iv = r.get_eigen("init_value");
   if (iv.rows() != dout || iv.cols() != 1 || !iv.allFinite()) r.fail("init_value", "wrong shape or non-finite");
   m.init_value_ = iv.col(0);
@@ -917,8 +1056,8 @@ LocalLinearMap LocalLinearMap::from_bytes(const std::string& data) {
 
 bool LocalLinearMap::operator==(const LocalLinearMap& o) const {
   return din_ == o.din_ && dout_ == o.dout_ && r_ == o.r_ && cutoff_ == o.cutoff_ && n_ == o.n_ &&
-         centres_ == o.centres_ && offsets_ == o.offsets_ && mats_ == o.mats_ && init_value_ == o.init_value_ &&
-         init_sd_ == o.init_sd_ && rng_ == o.rng_;
+         std::equal(rec(0), rec(n_), o.rec(0)) && init_value_ == o.init_value_ && init_sd_ == o.init_sd_ &&
+         rng_ == o.rng_;
 }
 
 }  // namespace lga

@@ -1,6 +1,7 @@
 #include "lga/online/online_lga.hpp"
 
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include "lga/byte_stream.hpp"
@@ -121,27 +122,30 @@ double OnlineLGA::step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const
   f_.ensure_model_unchecked(a);
   ec_.ensure_model_unchecked(c);
   ea_.ensure_model_unchecked(a);
-  // Forward pass (the maps cache their neighbour sets, so the steps below gather no more).
+  // Forward pass (the maps cache their neighbour sets, so the steps below gather no more). The
+  // maps are independent, so their order is free: the updates run in the reverse order of the
+  // evaluations, each map's models still in cache from its evaluation (e^_c, the largest, last
+  // evaluated and first updated).
   h_.predict_unchecked(c, xs_);  // x^*_t = h^(c_t)
   f_.predict_unchecked(a, xh_);  // x^_t = f^(a_t)
-  ec_.predict_unchecked(c, s1_);
-  const double ehc = s1_[0];  // e^_c(c_t)
   ea_.predict_unchecked(a, s1_);
   const double eha = s1_[0];  // e^_a(a_t)
+  ec_.predict_unchecked(c, s1_);
+  const double ehc = s1_[0];  // e^_c(c_t)
   diff_ = xs_ - xh_;          // x^*_t - x^_t
   const double rhat = -diff_.squaredNorm() + ehc + eha + k_;
   const double e = r - rhat;  // e_t
   const double s = e + p_.epsilon * (eha + ehc);
+  // d theta_c = eta_c (e - eps e^_c) de^_c/dtheta_c ; d theta_a = eta_c (e - eps e^_a) de^_a/dtheta_a
+  s1_[0] = e - p_.epsilon * ehc;
+  ec_.update_unchecked(c, s1_, p_.eta_c);
+  s1_[0] = e - p_.epsilon * eha;
+  ea_.update_unchecked(a, s1_, p_.eta_c);
   // d theta_f = +eta_d s (x^* - x^)^T df^/dtheta_f ; d theta_h = -eta_d s (x^* - x^)^T dh^/dtheta_h
   u_ = s * diff_;
   f_.update_unchecked(a, u_, p_.eta_d);
   u_ = -u_;
   h_.update_unchecked(c, u_, p_.eta_d);
-  // d theta_a = eta_c (e - eps e^_a) de^_a/dtheta_a ; d theta_c = eta_c (e - eps e^_c) de^_c/dtheta_c
-  s1_[0] = e - p_.epsilon * eha;
-  ea_.update_unchecked(a, s1_, p_.eta_c);
-  s1_[0] = e - p_.epsilon * ehc;
-  ec_.update_unchecked(c, s1_, p_.eta_c);
   k_ += p_.eta_c * e;  // dk = eta_c e
   ++n_updates_;
   return e;
@@ -152,16 +156,26 @@ double OnlineLGA::update(const Eigen::Ref<const Vector>& c, const Eigen::Ref<con
   check_c(c);
   check_a(a);
   require_finite(r, "r");
+  for (const LocalLinearMap::NeighbourMemo* m : {&memo.h, &memo.f, &memo.ec, &memo.ea})
+    if (slot < 0 || slot >= m->slots())
+      throw std::out_of_range(msg("OnlineLGA.update: slot ", slot, " out of range [0, ", m->slots(), ")"));
   return replay_step(c, a, r, memo, slot);
 }
 
 double OnlineLGA::replay_step(const Eigen::Ref<const Vector>& c, const Eigen::Ref<const Vector>& a, double r,
                               ReplayMemo& memo, Index slot) {
-  h_.prime(c, memo.h, slot);
-  f_.prime(a, memo.f, slot);
-  ec_.prime(c, memo.ec, slot);
-  ea_.prime(a, memo.ea, slot);
-  return step(c, a, r);
+  // (c, a) and slot were checked by the caller. The maps read their memo entries in place for this
+  // one step (borrow) and drop them after it, before the memo can change.
+  h_.prime_unchecked(c.data(), memo.h, slot, true);
+  f_.prime_unchecked(a.data(), memo.f, slot, true);
+  ec_.prime_unchecked(c.data(), memo.ec, slot, true);
+  ea_.prime_unchecked(a.data(), memo.ea, slot, true);
+  const double e = step(c, a, r);
+  h_.release_borrowed();
+  f_.release_borrowed();
+  ec_.release_borrowed();
+  ea_.release_borrowed();
+  return e;
 }
 
 double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<const RowMatrix>& A,
@@ -180,13 +194,14 @@ double OnlineLGA::replay(const Eigen::Ref<const RowMatrix>& C, const Eigen::Ref<
   require_finite(R, "r");
   const Index m = C.rows();
   if (m == 0 || passes == 0) return 0.0;
-  memo.reset(m);
+  memo.prepare(m);
   double sse = 0.0;
   for (Index pass = 0; pass < passes; ++pass) {
     rng.permutation(order, m);
     for (Index k = 0; k < m; ++k) {
       const Index s = order[k];
-      if (k + 1 < m) memo.prefetch(order[k + 1]);  // the next sample's memo entry, while this one runs
+      if (k + 2 < m) memo.prefetch_index(order[k + 2]);  // where the entry after next lies
+      if (k + 1 < m) memo.prefetch(order[k + 1]);        // the next sample's memo entry, while this one runs
       const double e = replay_step(C.row(s).transpose(), A.row(s).transpose(), R(s), memo, s);  // rows checked above
       sse += e * e;
     }

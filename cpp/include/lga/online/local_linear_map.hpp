@@ -157,6 +157,15 @@ class LocalLinearMap {
   // (a replay step makes 12 such calls; the checks were ~4% of a consolidation).
   friend class OnlineLGA;
   bool ensure_model_unchecked(const Eigen::Ref<const Vector>& x);
+  // prime() without its checks. borrow: on a memo hit the gathered set is read in place from the
+  // memo (no copy) until release_borrowed(); OnlineLGA's replay step borrows and releases around
+  // one step, so a borrowed set never outlives the memo contents it points to.
+  void prime_unchecked(const double* x, NeighbourMemo& memo, Index slot, bool borrow) const;
+  void release_borrowed() const noexcept {
+    if (!borrowed_) return;
+    borrowed_ = false;
+    cache_valid_ = false;
+  }
   void predict_unchecked(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const;
   void update_unchecked(const Eigen::Ref<const Vector>& x, const Eigen::Ref<const Vector>& u, double eta);
   // Fill cand_/phi_ with the contributing models at x and their normalised weights.
@@ -166,12 +175,18 @@ class LocalLinearMap {
   void gather_all_impl(const double* x, bool exact) const;
   template <int D>
   void gather_grid_impl(const double* x, const std::array<std::int32_t, kMaxGridDim>& q) const;
-  template <int D, int O>
+  template <int D, int O, bool kLocal>
   void local_outputs_impl(const double* x) const;
   template <int D, int O>
   void step_impl(const double* x, const double* u, double eta);
   void finish_weights() const;
-  void local_outputs(const double* x) const;  // yk_ (ncand x dout) and y_
+  // y_ = y(x) at the gathered models; with local = true also yk_ (ncand x dout), the local models'
+  // outputs y_k (only the Jacobian needs them).
+  void local_outputs(const double* x, bool local = false) const;
+  // The gathered set every consumer reads: cand_/phi_, or the borrowed memo entry.
+  const std::int32_t* g_cand() const noexcept { return borrowed_ ? vcand_ : cand_.data(); }
+  const double* g_phi() const noexcept { return borrowed_ ? vphi_ : phi_.data(); }
+  std::size_t g_size() const noexcept { return borrowed_ ? vm_ : cand_.size(); }
   bool cell_of(const double* x, std::array<std::int32_t, kMaxGridDim>& cell) const;
   std::uint64_t pack(const std::array<std::int32_t, kMaxGridDim>& cell) const;
   void grid_insert(std::int32_t k);
@@ -179,16 +194,30 @@ class LocalLinearMap {
   void transpose_append(Index k);
   void step(const double* x, const double* u, double eta);  // the update on the gathered models
 
-  const double* c_ptr(Index k) const { return centres_.data() + k * din_; }
-  const double* o_ptr(Index k) const { return offsets_.data() + k * dout_; }
-  const double* m_ptr(Index k) const { return mats_.data() + k * dout_ * din_; }
-  double* o_ptr(Index k) { return offsets_.data() + k * dout_; }
-  double* m_ptr(Index k) { return mats_.data() + k * dout_ * din_; }
+  // Model k is one record [c_k | o_k | pad | M_k row-major | pad] of record_stride doubles, a whole
+  // number of cache lines (64-byte aligned), M_k starting at a multiple of 4 doubles: an evaluation
+  // or update touches the few lines of each contributing model only, with whole-vector loads.
+  static constexpr Index matrix_offset(Index din, Index dout) { return (din + dout + 3) / 4 * 4; }
+  static constexpr Index record_stride(Index din, Index dout) {
+    return (matrix_offset(din, dout) + dout * din + 7) / 8 * 8;
+  }
+  const double* rec(Index k) const { return reinterpret_cast<const double*>(models_.data()) + k * stride_; }
+  double* rec(Index k) { return reinterpret_cast<double*>(models_.data()) + k * stride_; }
+  const double* c_ptr(Index k) const { return rec(k); }
+  const double* o_ptr(Index k) const { return rec(k) + din_; }
+  const double* m_ptr(Index k) const { return rec(k) + moff_; }
+  double* o_ptr(Index k) { return rec(k) + din_; }
+  double* m_ptr(Index k) { return rec(k) + moff_; }
+  void append_record(const double* c, const double* o, const double* M);  // M row-major
 
   Index din_, dout_;
   double r_, cutoff_, inv_r2_, R2_;
   Index n_ = 0;
-  std::vector<double> centres_, offsets_, mats_;
+  struct alignas(64) Line {
+    double v[8];
+  };
+  Index stride_ = 0, moff_ = 0;  // doubles per model record (a multiple of 8), offset of M_k in it
+  std::vector<Line> models_;     // n_ records; padding zero
   // Fingerprint of everything the neighbour sets and weights depend on (input_dim, r, cutoff, the
   // centres in order), kept up to date by add_model/load; NeighbourMemo entries carry it.
   std::uint64_t centres_hash_ = 0;
@@ -215,6 +244,11 @@ class LocalLinearMap {
   mutable std::vector<std::int32_t> cand_;
   mutable std::vector<double> z_, phi_, yk_, y_, dx_;
   mutable double cand_d2min_ = 0.0;
+  // A memo entry read in place (prime_unchecked with borrow), valid while borrowed_.
+  mutable const std::int32_t* vcand_ = nullptr;
+  mutable const double* vphi_ = nullptr;
+  mutable std::size_t vm_ = 0;
+  mutable bool borrowed_ = false;
   mutable std::vector<double> d2buf_;  // smallest squared distance among the candidates
   // gather() result cache: the candidates and weights depend only on x and the centres, so a
   // predict followed by an update at the same x (the LGA step) gathers once.
@@ -231,8 +265,8 @@ class LocalLinearMap {
 // The memo empties itself when it is used with a map of other centres (a fingerprint of radius,
 // cutoff and all centres in order, so also after an insertion or a load: a new centre can change
 // every weight) or another search mode, and a slot is refilled when primed with a different x, so
-// a stale entry is never used. Scratch only: not part of any saved state. Memory: slots x (mean
-// neighbour count x 12 bytes + input_dim x 8 bytes).
+// a stale entry is never used. Scratch only: not part of any saved state. Memory: slots x (24 bytes + mean
+// neighbour count x 12 bytes + (1 + input_dim) x 8 bytes).
 class LocalLinearMap::NeighbourMemo {
  public:
   // A memo stores at most max_entries neighbours over all slots (12 bytes each; the default, 2^25,
@@ -245,12 +279,24 @@ class LocalLinearMap::NeighbourMemo {
   std::size_t max_entries() const noexcept { return max_entries_; }
   // slots >= 0; all slots empty (capacity kept, so a reused memo does not reallocate).
   void reset(Index slots);
-  Index slots() const noexcept { return static_cast<Index>(begin_.size()); }
+  // For the next replay of a buffer of `slots` rows: reset(slots) unless the memo has that many
+  // slots already; then its entries stay (each is used only while its input and the map's centres
+  // are unchanged, so the rows the buffer kept, in an epoch that inserted no model, skip their
+  // first gather too). Entries of refilled slots are dead space; once it outgrows the live entries
+  // all entries are dropped.
+  void prepare(Index slots);
+  Index slots() const noexcept { return static_cast<Index>(slot_.size()); }
   Index filled() const noexcept { return filled_; }              // slots holding an entry
   std::size_t entries() const noexcept { return cand_.size(); }  // stored neighbours, all slots
   // Hint the CPU to fetch slot's entry into cache (the replay knows its next sample; an entry is a
   // few KB somewhere in a memo of tens of MB, so without this every visit waits for memory).
   void prefetch(Index slot) const noexcept;
+  // Hint the CPU to fetch slot's bookkeeping (where its entry lies), which prefetch(slot) reads:
+  // the replay asks for this two samples ahead, so that prefetch does not wait for it.
+  void prefetch_index(Index slot) const noexcept {
+    if (slot < 0 || slot >= slots()) return;
+    __builtin_prefetch(slot_.data() + slot);
+  }
 
  private:
   friend class LocalLinearMap;
@@ -262,11 +308,17 @@ class LocalLinearMap::NeighbourMemo {
   Index n_models_ = -1, din_ = 0, filled_ = 0;
   int mode_ = -1;
   std::size_t max_entries_ = kDefaultMaxEntries;
-  std::vector<std::int64_t> begin_;  // offset of the slot's entry in cand_/phi_, -1: empty
-  std::vector<std::int32_t> count_;
-  std::vector<double> d2min_, x_;  // x_: slots x din_
+  // A slot's entry: its m candidate indices at cand_[cand_at..], and [d2min, x (din_), phi (m)] at
+  // num_[num_at..], so that a visit reads one slot record and two contiguous ranges.
+  struct Slot {
+    std::int64_t num_at = -1;  // -1: empty
+    std::int64_t cand_at = 0;
+    std::int64_t count = 0;
+  };
+  std::vector<Slot> slot_;
+  std::size_t live_words_ = 0;  // cand_ + num_ elements of the entries slots point to
   std::vector<std::int32_t> cand_;
-  std::vector<double> phi_;
+  std::vector<double> num_;
 };
 
 }  // namespace lga
