@@ -114,6 +114,39 @@ def test_held_out_split_is_time_ordered():
     assert a is log and b is log
 
 
+def _assert_same_log(a, b):
+    for name in ("timestamps", "displayed", "clicks", "pool_indptr", "pool_indices"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+        assert getattr(a, name).dtype == getattr(b, name).dtype
+    assert (a.contexts != b.contexts).nnz == 0 and a.contexts.shape == b.contexts.shape
+    np.testing.assert_array_equal(a.contexts.indptr, b.contexts.indptr)
+    np.testing.assert_array_equal(a.contexts.indices, b.contexts.indices)
+    assert a.n_articles == b.n_articles and a.article_names == b.article_names
+
+
+def test_slice_equals_subset_and_shares_the_events():
+    log, _ = tiny_log(n=900, seed=3)
+    for lo, hi in ((0, 900), (0, 1), (250, 700), (899, 900), (400, 400)):
+        part = log.slice(lo, hi)
+        _assert_same_log(part, log.subset(np.arange(lo, hi)))
+        if hi > lo:  # views of the log's arrays, not copies
+            assert np.shares_memory(part.pool_indices, log.pool_indices)
+            assert np.shares_memory(part.displayed, log.displayed)
+    with pytest.raises(ValueError, match="slice needs 0 <= start <= stop <= 900"):
+        log.slice(5, 901)
+    with pytest.raises(ValueError, match="slice needs"):
+        log.slice(6, 5)
+
+
+def test_held_out_split_of_a_time_ordered_log_is_views_equal_to_the_copies():
+    log, _ = tiny_log(n=900, seed=2)
+    fit, ev = split_log(log, "held-out", 2.0 / 3.0)
+    _assert_same_log(fit, log.subset(np.arange(600)))
+    _assert_same_log(ev, log.subset(np.arange(600, 900)))
+    assert np.shares_memory(ev.pool_indices, log.pool_indices)
+    assert np.shares_memory(fit.contexts.indices, log.contexts.indices)  # more than half: not copied by scipy
+
+
 def test_blr_svd_keeps_the_bias_row(rng):
     B = rng.normal(size=(6, 5))
     W0, b0 = blr_svd_affine(B, 0)

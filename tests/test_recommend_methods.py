@@ -195,6 +195,57 @@ def test_pca_from_the_statistics_gram_is_sklearns_pca_bit_for_bit(data):
         np.testing.assert_array_equal(pol.bias_, with_stats.policies_[key].bias_)
 
 
+def test_pca_without_the_copy_of_x_equals_the_formula_on_the_copy(data, rng):
+    from lga_cpp.recommend.methods import pca_coordinates, pca_covariance_eigh
+
+    log, _ = data
+    X = log.contexts
+    rest = np.arange(1, X.shape[1])
+    Xr = X[:, rest].tocsr()  # the copy the coordinates are computed without
+    gram = (Xr.T @ Xr).toarray()
+    W, mu = pca_covariance_eigh(Xr, 4, gram)
+    W2, mu2 = pca_covariance_eigh(None, 4, gram, n_rows=X.shape[0], mean=np.asarray(X.mean(axis=0)).ravel()[rest])
+    np.testing.assert_array_equal(W, W2)
+    np.testing.assert_array_equal(mu, mu2)
+    with pytest.raises(ValueError, match="both n_rows and mean"):
+        pca_covariance_eigh(None, 4, gram, n_rows=X.shape[0])
+    x = pca_coordinates(X, rest, W, mu, chunk=777)  # chunks that do not divide N
+    np.testing.assert_array_equal(x[:, 0], 1.0)
+    np.testing.assert_array_equal(x[:, 1:], np.asarray(Xr @ W) - mu @ W)
+    # valued contexts (negative entries too): adding 1·0.0 for the constant column changes no sum
+    Xv = X.copy()
+    Xv.data = rng.normal(size=Xv.nnz)
+    Xv[:, 0] = 1.0
+    Xv = Xv.tocsr()
+    np.testing.assert_array_equal(pca_coordinates(Xv, rest, W, mu)[:, 1:], np.asarray(Xv[:, rest].tocsr() @ W) - mu @ W)
+
+
+def test_select_columns_equals_scipys_selection_and_shares_the_values(data):
+    import scipy.sparse as sp
+
+    from lga_cpp.recommend.methods import select_columns
+
+    log, _ = data
+    X = log.contexts.copy()
+    X.data = np.arange(1.0, X.nnz + 1.0)  # distinct values: any reordering would show
+    X = X[:, :8].tocsr()
+    spread = np.array([0, 1, 2, 4, 5, 7, 8, 9])  # columns 3 and 6 of a 10-column log never active
+    X = sp.csr_matrix((X.data, spread[X.indices], X.indptr), shape=(X.shape[0], 10))
+    cols = active_columns(X)
+    np.testing.assert_array_equal(cols, spread)
+    ref = X[:, cols].tocsr()
+    out = select_columns(X, cols)
+    for name in ("data", "indices", "indptr"):
+        np.testing.assert_array_equal(getattr(out, name), getattr(ref, name))
+    assert out.shape == ref.shape and np.shares_memory(out.data, X.data)
+    out.sort_indices()  # already sorted: the shared values stay where they are
+    np.testing.assert_array_equal(out.data, ref.data)
+    # columns that drop stored entries: scipy's selection (a copy)
+    few = np.array([0, 2, 5])
+    sel = select_columns(X, few)
+    assert (sel != X[:, few]).nnz == 0 and not np.shares_memory(sel.data, X.data)
+
+
 def test_statistics_and_active_columns_computed_once_give_the_fit_on_the_log(data):
     from lga_cpp.recommend.distributed import methods_statistics
     from lga_cpp.recommend.methods import statistics_kinds

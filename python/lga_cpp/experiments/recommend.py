@@ -377,7 +377,7 @@ def _run_progressive(config: RecommendConfig, log, prob_fn, result, say) -> None
     each block (from the second on) every method is refitted on all earlier events, from the running
     sum of the blocks' statistics (each block accumulated once, never re-read), and scores the block.
     nCTR over all scored blocks. With ridge="auto" each refit validates on the latest earlier block."""
-    from ..recommend.methods import accumulate_statistics, active_columns, statistics_kinds
+    from ..recommend.methods import accumulate_statistics, active_columns, select_columns, statistics_kinds
     from ..recommend.progressive import time_blocks
 
     t_start = time.perf_counter()
@@ -399,11 +399,11 @@ def _run_progressive(config: RecommendConfig, log, prob_fn, result, say) -> None
     pop_parts, ridges, n_refits = [], [], 0
     t_stats = t_fit = t_eval = 0.0
     for k, (lo, hi) in enumerate(blocks):
-        block = log.subset(np.arange(lo, hi))
+        block = log.slice(lo, hi)
         if k > 0:
             model = _model(config).set_params(progress=False)
             t0 = time.perf_counter()
-            fit_log = log.subset(np.arange(0, lo))
+            fit_log = log.slice(0, lo)
             if auto and train is not None:
                 model.fit(fit_log, statistics=(train, last), active_columns=cols)
             elif auto:  # one earlier block: its own time-ordered split
@@ -421,7 +421,7 @@ def _run_progressive(config: RecommendConfig, log, prob_fn, result, say) -> None
             pop_parts.append(pop_chosen)
             t_eval += time.perf_counter() - t0
         t0 = time.perf_counter()
-        st = accumulate_statistics(block, block.contexts[:, cols].tocsr(), kinds)
+        st = accumulate_statistics(block, select_columns(block.contexts, cols), kinds)
         if auto:
             train = _merge_into(train, last)
             last = st
@@ -429,7 +429,7 @@ def _run_progressive(config: RecommendConfig, log, prob_fn, result, say) -> None
             total = _merge_into(total, st)
         t_stats += time.perf_counter() - t0
     scored = list(range(1, len(blocks)))
-    eval_log = log.subset(np.arange(first_scored, len(log)))
+    eval_log = log.slice(first_scored, len(log))
     complete = {key: np.concatenate([v[k] for k in scored]) for key, v in parts.items() if len(v) == len(scored)}
     partial = sorted((key for key in parts if key not in complete), key=_key)
     t0 = time.perf_counter()

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import _regression as reg
 from .log import ClickLog
-from .methods import active_columns, statistics_kinds
+from .methods import active_columns, select_columns, statistics_kinds
 
 
 @contextlib.contextmanager
@@ -150,7 +150,7 @@ def methods_statistics(log: ClickLog, methods, n_shards: int = 1, client=None, c
     kinds = statistics_kinds(methods)
     if not kinds:
         return cols, None
-    X = log.contexts[:, cols].tocsr()
+    X = select_columns(log.contexts, cols)
     X.sort_indices()  # in place: the accumulation would otherwise copy X to sort it, once per kind
     return cols, {kind: statistics_from_log(log, kind, n_shards, client, contexts=X) for kind in kinds}
 

@@ -117,8 +117,8 @@ def split_log(log: ClickLog, protocol: str = "held-out", fit_fraction: float = 2
     k = int(round(fit_fraction * len(log)))
     if k < 1 or k >= len(log):
         raise ValueError(f"fit_fraction = {fit_fraction} leaves an empty part of a log of {len(log)} visits")
-    if np.all(order == np.arange(len(log))):  # already time-ordered (the R6B files are): no copies of rows
-        return log.subset(np.arange(k)), log.subset(np.arange(k, len(log)))
+    if np.all(order == np.arange(len(log))):  # already time-ordered (the R6B files are): views, no copies
+        return log.slice(0, k), log.slice(k, len(log))
     return log.subset(order[:k]), log.subset(order[k:])
 
 
@@ -220,7 +220,7 @@ def model_recommend_many(
 def log_nctr_many(models, log: ClickLog, chunk: int = 250_000, z: float = 1.959963984540054) -> list[NCTR]:
     """nCTR of several fitted affine policies on `log`, scored chunk by chunk: the choices of
     :func:`model_recommend_many` on `chunk` visits at a time, reduced at once to the sums of the
-    replay estimator (ΣX, ΣY, ΣX², ΣXY, ΣY² per policy), so that no len(models)×N matrix of
+    replay estimator (ΣX = ΣX², ΣY, ΣXY, ΣY² per policy), so that no len(models)×N matrix of
     choices is held. The nCTR equals :func:`log_nctr` of the whole log's choices up to the
     rounding of ΣY (summed per chunk); the interval uses Σ(X − R·Y)² = ΣX² − 2RΣXY + R²ΣY²."""
     models = list(models)
@@ -230,7 +230,7 @@ def log_nctr_many(models, log: ClickLog, chunk: int = 250_000, z: float = 1.9599
     if n == 0:
         raise ValueError("nctr needs at least one visit, got 0")
     P = len(models)
-    sx, sxx, sxy = np.zeros(P), np.zeros(P), np.zeros(P)
+    sx, sxy = np.zeros(P), np.zeros(P)  # ΣX² = ΣX: X_t ∈ {0, 1}
     sy = syy = 0.0
     ptr, X = log.pool_indptr, log.contexts
     for a in range(0, n, int(chunk)):
@@ -239,8 +239,8 @@ def log_nctr_many(models, log: ClickLog, chunk: int = 250_000, z: float = 1.9599
         r = log.clicks[a:b]
         y = r / np.diff(ptr[a : b + 1])  # Y_t = r_t / |A(t)|
         x = (chosen == log.displayed[a:b]) * r  # X_t = r_t·1[a_t = π(c_t)], one row per policy
+        del chosen
         sx += x.sum(axis=1)
-        sxx += (x * x).sum(axis=1)
         sxy += x @ y
         sy += float(y.sum())
         syy += float(y @ y)
@@ -249,7 +249,7 @@ def log_nctr_many(models, log: ClickLog, chunk: int = 250_000, z: float = 1.9599
     out = []
     for k in range(P):
         R = float(sx[k]) / sy
-        ss = max(float(sxx[k]) - 2.0 * R * float(sxy[k]) + R * R * syy, 0.0)
+        ss = max(float(sx[k]) - 2.0 * R * float(sxy[k]) + R * R * syy, 0.0)
         half = z * float(np.sqrt(ss)) / sy
         out.append(NCTR(R, *_interval(R, half, float(sx[k]), sy, z), int(round(sx[k])), sy, n))
     return out

@@ -88,6 +88,34 @@ class ClickLog:
             list(self.article_names),
         )
 
+    def slice(self, start: int, stop: int) -> ClickLog:
+        """The consecutive visits [start, stop) as a new log with the same vocabulary, equal to
+        ``subset(np.arange(start, stop))`` but sharing the per-event arrays and the pool entries with
+        this log (views; the row offsets are rebased copies, and scipy copies the context entries of
+        a slice holding less than half of them). The time-ordered splits of the protocols take a full
+        day apart without copying its pools (the largest part of a log: |A(t)| ≈ 27 entries per visit)."""
+        n = len(self)
+        start, stop = int(start), int(stop)
+        if not 0 <= start <= stop <= n:
+            raise ValueError(f"slice needs 0 <= start <= stop <= {n} (the visits of the log), got [{start}, {stop})")
+        ptr = self.pool_indptr
+        c = self.contexts
+        cb, ce = int(c.indptr[start]), int(c.indptr[stop])
+        # indptr in the dtype of indices: scipy would otherwise unify them by copying the indices
+        cptr = (c.indptr[start : stop + 1] - cb).astype(c.indices.dtype, copy=False)
+        contexts = sp.csr_matrix((c.data[cb:ce], c.indices[cb:ce], cptr), shape=(stop - start, c.shape[1]), copy=False)
+        contexts.has_sorted_indices = c.has_sorted_indices
+        return ClickLog(
+            self.timestamps[start:stop],
+            self.displayed[start:stop],
+            self.clicks[start:stop],
+            contexts,
+            ptr[start : stop + 1] - ptr[start],
+            self.pool_indices[ptr[start] : ptr[stop]],
+            self.n_articles,
+            list(self.article_names),
+        )
+
     def pool_mask(self) -> sp.csr_matrix:
         """The pools as a binary N×m CSR matrix (row t = indicator of A(t))."""
         data = np.ones(self.pool_indices.shape[0])

@@ -268,14 +268,14 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
             if columns is None
             else _check_columns(columns, log.n_features, self.constant_feature)
         )
-        train = log.subset(np.arange(len(log) - n_val))
-        val = log.subset(np.arange(len(log) - n_val, len(log)))
+        train = log.slice(0, len(log) - n_val)
+        val = log.slice(len(log) - n_val, len(log))
         kinds = statistics_kinds(methods)
         if statistics is not None and kinds:
             st_train, st_val = statistics
         else:
-            st_train = accumulate_statistics(train, train.contexts[:, cols].tocsr(), kinds)
-            st_val = accumulate_statistics(val, val.contexts[:, cols].tocsr(), kinds)
+            st_train = accumulate_statistics(train, select_columns(train.contexts, cols), kinds)
+            st_val = accumulate_statistics(val, select_columns(val.contexts, cols), kinds)
         search = []
         for lam in grid:
             sub = clone(self).set_params(ridge=lam, progress=False)
@@ -360,7 +360,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         self.n_features_in_ = log.n_features
         self.n_articles_ = log.n_articles
         c0 = int(np.searchsorted(cols, self.constant_feature))  # the constant feature among them
-        return log.contexts[:, cols].tocsr(), c0
+        return select_columns(log.contexts, cols), c0
 
     def _expand(self, W: np.ndarray) -> np.ndarray:
         """Rows of the fitted columns -> rows of every context column (zero where not fitted)."""
@@ -454,29 +454,30 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         (pca-blr) regression on the first n principal coordinates, for every n."""
         from sklearn.decomposition import PCA
 
-        p, m = X.shape[1], log.n_articles
-        rest = np.delete(np.arange(p), c)
-        Xr = X[:, rest].tocsr()  # ψc with the constant feature set aside
-        n_max = min(max(ns), Xr.shape[1], max(len(log) - 1, 0))
+        p, m, N = X.shape[1], log.n_articles, len(log)
+        rest = np.delete(np.arange(p), c)  # ψc with the constant feature set aside (column c is 1 on every visit)
+        n_max = min(max(ns), rest.shape[0], max(N - 1, 0))
         t0 = time.perf_counter()
         stats = (self.statistics_ or {}).get("quadratic") or (self.statistics_ or {}).get("bilinear")
-        if n_max > 0 and stats is not None and stats.n_events == len(log) and Xr.nnz and np.all(Xr.data == 1.0):
-            # binary contexts: XᵀX is a matrix of exact counts, already in the statistics
-            axes, mu = pca_covariance_eigh(Xr, n_max, np.asarray(stats.context_gram)[np.ix_(rest, rest)])
+        binary = X.nnz > N and np.all(X.data == 1.0)  # some non-constant entry, all entries 1
+        if n_max > 0 and stats is not None and stats.n_events == N and binary:
+            # binary contexts: XᵀX is a matrix of exact counts, already in the statistics, and the column
+            # means of X are exact counts / N, so no copy of X without its constant column is needed
+            mu_all = np.asarray(X.mean(axis=0)).reshape(-1)
+            axes, mu = pca_covariance_eigh(
+                None, n_max, np.asarray(stats.context_gram)[np.ix_(rest, rest)], n_rows=N, mean=mu_all[rest]
+            )
         elif n_max > 0:
-            pca = PCA(n_components=n_max, svd_solver="covariance_eigh", random_state=self.random_state).fit(Xr)
+            pca = PCA(n_components=n_max, svd_solver="covariance_eigh", random_state=self.random_state)
+            pca.fit(X[:, rest].tocsr())
             axes, mu = pca.components_.T, pca.mean_  # W (p'−1 × n_max), μ
         else:
-            axes, mu = np.zeros((Xr.shape[1], 0)), np.asarray(Xr.mean(axis=0)).ravel()
+            axes, mu = np.zeros((rest.shape[0], 0)), np.asarray(X.mean(axis=0)).ravel()[rest]
         self.pca_axes_, self.pca_mean_ = axes, mu
-        centred = np.asarray(Xr @ axes) - mu @ axes  # Wᵀ(ψc − μ) for all n_max axes
         # x for n is the prefix [1, first n coordinates] of x for n_max, so the regression features
         # z of n are a subset of those of n_max: one accumulation at n_max, then the statistics of
         # every n are sub-blocks (G[idx, idx], b[idx]) -- exact, no re-reading. Built once for both.
-        x_max = np.empty((len(log), centred.shape[1] + 1))  # x = [1; Wᵀ(ψc − μ)]
-        x_max[:, 0] = 1.0
-        x_max[:, 1:] = centred
-        del centred
+        x_max = pca_coordinates(X, rest, axes, mu)  # x = [1; Wᵀ(ψc − μ)]
         self.timings_["pca"] = time.perf_counter() - t0
         for mm in pca_methods:
             kind = "quadratic" if mm == "pca-qr" else "bilinear"
@@ -513,14 +514,38 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
             self.timings_[mm] = time.perf_counter() - t0
 
 
-def pca_covariance_eigh(X, n_components: int, gram) -> tuple[np.ndarray, np.ndarray]:
+def pca_coordinates(X, rest, axes, mu, chunk: int = 65_536) -> np.ndarray:
+    """x = [1; Wᵀ(ψc[rest] − μ)] of every row of the CSR `X` (N × (1 + n) float64), equal to
+    ``[1, X[:, rest] @ W − μᵀW]`` without the copy X[:, rest] nor an N × n temporary: X times W
+    with zero rows outside `rest` (adding 1·0.0 changes no sum), chunk by chunk of rows."""
+    p, n = X.shape[1], axes.shape[1]
+    W = np.zeros((p, n))
+    W[rest] = axes
+    shift = mu @ axes  # μᵀW
+    x = np.empty((X.shape[0], n + 1))
+    x[:, 0] = 1.0
+    for a in range(0, X.shape[0], chunk):
+        b = min(a + chunk, X.shape[0])
+        np.subtract(X[a:b] @ W, shift, out=x[a:b, 1:])
+    return x
+
+
+def pca_covariance_eigh(
+    X, n_components: int, gram, n_rows: int | None = None, mean=None
+) -> tuple[np.ndarray, np.ndarray]:
     """(axes W (p × n_components), mean μ) of ``sklearn.decomposition.PCA(n_components,
     svd_solver="covariance_eigh").fit(X)`` with XᵀX given as `gram`: the same operations as
     scikit-learn's solver (C = XᵀX − N μμᵀ, C /= N − 1, eigh, descending, sign flip of each axis
     so that its largest-magnitude entry is positive), without the sparse product XᵀX. For binary
-    X the counts XᵀX are exact, so the axes are bit-identical to scikit-learn's (checked by a test)."""
-    n = X.shape[0]
-    mean = np.asarray(X.mean(axis=0)).reshape(-1)  # as sklearn: xp.mean(X, axis=0)
+    X the counts XᵀX are exact, so the axes are bit-identical to scikit-learn's (checked by a test).
+    With `n_rows` and `mean` (X's row count and column means) X itself is not needed (None)."""
+    if (n_rows is None) != (mean is None):
+        raise ValueError("pca_covariance_eigh takes both n_rows and mean, or neither (then X gives them)")
+    if n_rows is None:
+        n = X.shape[0]
+        mean = np.asarray(X.mean(axis=0)).reshape(-1)  # as sklearn: xp.mean(X, axis=0)
+    else:
+        n, mean = int(n_rows), np.asarray(mean, dtype=np.float64).reshape(-1)
     C = np.array(gram, dtype=np.float64)
     C -= n * mean.reshape(-1, 1) * mean.reshape(1, -1)
     C /= n - 1
@@ -568,6 +593,24 @@ def active_columns(contexts, constant_feature: int = 0) -> np.ndarray:
     return np.flatnonzero(nz)
 
 
+def select_columns(contexts, columns) -> sp.csr_matrix:
+    """``contexts[:, columns].tocsr()`` for sorted distinct `columns` (e.g. :func:`active_columns`),
+    without its copies when every stored entry lies in `columns`: the entries keep their order, so
+    only the column indices are renumbered (a new array) and the values and row offsets are shared
+    with `contexts` (whose indices must be sorted, so that sorting the result cannot permute the shared
+    values). Otherwise (entries outside `columns`, unsorted rows) the scipy selection."""
+    c = sp.csr_matrix(contexts)
+    cols = np.asarray(columns, dtype=np.int64)
+    remap = np.full(c.shape[1], -1, dtype=c.indices.dtype)
+    remap[cols] = np.arange(cols.shape[0], dtype=c.indices.dtype)
+    indices = remap[c.indices]
+    if not c.has_sorted_indices or (indices.size and indices.min() < 0):
+        return c[:, cols].tocsr()
+    out = sp.csr_matrix((c.data, indices, c.indptr), shape=(c.shape[0], cols.shape[0]), copy=False)
+    out.has_sorted_indices = True  # a monotone renumbering of sorted rows
+    return out
+
+
 def _check_columns(columns, p: int, constant_feature: int) -> np.ndarray:
     """`columns` as sorted distinct int64 column indices in [0, p) that include the constant feature."""
     cols = np.asarray(columns)
@@ -608,7 +651,7 @@ def oracle_policy(log: ClickLog, probabilities, chunk: int = 100_000) -> np.ndar
     if callable(probabilities):
         out = []
         for a in range(0, len(log), chunk):
-            part = log.subset(np.arange(a, min(a + chunk, len(log))))
+            part = log.slice(a, min(a + chunk, len(log)))
             P = np.asarray(probabilities(part), dtype=np.float64)
             if P.shape != (len(part), log.n_articles):
                 raise ValueError(f"probabilities returned shape {P.shape}, expected {(len(part), log.n_articles)}")
