@@ -9,24 +9,27 @@ namespace lga_py {
 
 namespace {
 
+// One capsule per vector: an array frees its vector as soon as it is dropped, whatever the batch's other
+// arrays do (ClickLog keeps int64 copies of the int32 pools, so their int32 originals die with read_log).
 template <class T>
-py::array_t<T> own(std::vector<T>& v, const py::capsule& owner) {
-  return py::array_t<T>({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner);
+py::array_t<T> own(std::vector<T>&& v) {
+  auto* held = new std::vector<T>(std::move(v));
+  py::capsule owner(held, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>({static_cast<py::ssize_t>(held->size())}, {static_cast<py::ssize_t>(sizeof(T))}, held->data(),
+                        owner);
 }
 
 py::object batch_to_dict(std::unique_ptr<lga::R6BBatch> b) {
-  lga::R6BBatch* raw = b.release();
-  py::capsule owner(raw, [](void* p) { delete static_cast<lga::R6BBatch*>(p); });
   py::dict d;
-  d["timestamps"] = own(raw->timestamp, owner);
-  d["displayed"] = own(raw->displayed, owner);
-  d["clicks"] = own(raw->click, owner);
-  d["feature_indptr"] = own(raw->feature_indptr, owner);
-  d["feature_indices"] = own(raw->feature_indices, owner);
-  d["pool_indptr"] = own(raw->pool_indptr, owner);
-  d["pool_indices"] = own(raw->pool_indices, owner);
-  d["line_numbers"] = own(raw->line, owner);
-  d["file_indices"] = own(raw->file_index, owner);
+  d["timestamps"] = own(std::move(b->timestamp));
+  d["displayed"] = own(std::move(b->displayed));
+  d["clicks"] = own(std::move(b->click));
+  d["feature_indptr"] = own(std::move(b->feature_indptr));
+  d["feature_indices"] = own(std::move(b->feature_indices));
+  d["pool_indptr"] = own(std::move(b->pool_indptr));
+  d["pool_indices"] = own(std::move(b->pool_indices));
+  d["line_numbers"] = own(std::move(b->line));
+  d["file_indices"] = own(std::move(b->file_index));
   return std::move(d);
 }
 

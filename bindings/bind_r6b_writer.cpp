@@ -22,8 +22,9 @@ void bind_r6b_writer(py::module_& m) {
            py::arg("article_names"), py::arg("gzip_level") = 0, py::arg("append") = false)
       .def(
           "write",
-          [](lga::R6BWriter& w, const Int64Array& timestamps, const I32& displayed, const U8& clicks,
-             const I32& feature_indptr, const I32& feature_indices, const I32& pool_indptr, const I32& pool_indices) {
+          [](lga::R6BWriter& w, const Int64Array& timestamps, const Int64Array& displayed, const U8& clicks,
+             const I32& feature_indptr, const I32& feature_indices, const Int64Array& pool_indptr,
+             const Int64Array& pool_indices) {
             const std::size_t n = len1(timestamps, "timestamps");
             lga::require(len1(displayed, "displayed") == n, "displayed must have ", n, " entries, got ",
                          displayed.shape(0));

@@ -55,7 +55,7 @@ lga::R6BBatch read_all(const std::vector<std::string>& paths, lga::R6BReaderOpti
       all.displayed.push_back(b.displayed[t]);
       all.click.push_back(b.click[t]);
       all.feature_indptr.push_back(static_cast<std::int32_t>(f0) + b.feature_indptr[t + 1]);
-      all.pool_indptr.push_back(static_cast<std::int32_t>(p0) + b.pool_indptr[t + 1]);
+      all.pool_indptr.push_back(static_cast<std::int64_t>(p0) + b.pool_indptr[t + 1]);
       all.line.push_back(b.line[t]);
       all.file_index.push_back(b.file_index[t]);
     }
@@ -76,12 +76,12 @@ TEST(R6BReader, KnownValuesAndWhitespaceRuns) {
   ASSERT_EQ(b.size(), 3u);
   EXPECT_EQ(b.timestamp, (std::vector<std::int64_t>{1317513291, 1317513292, 1317513293}));
   // indices by first appearance: id-560620 (displayed, line 1), id-552077, id-555224
-  EXPECT_EQ(b.displayed, (std::vector<std::int32_t>{0, 1, 2}));
+  EXPECT_EQ(b.displayed, (std::vector<std::int64_t>{0, 1, 2}));
   EXPECT_EQ(b.click, (std::vector<std::uint8_t>{0, 1, 0}));
   EXPECT_EQ(b.feature_indptr, (std::vector<std::int32_t>{0, 4, 6, 7}));
   EXPECT_EQ(b.feature_indices, (std::vector<std::int32_t>{0, 8, 10, 12, 0, 135, 0}));  // id k -> column k-1
-  EXPECT_EQ(b.pool_indptr, (std::vector<std::int32_t>{0, 3, 5, 7}));
-  EXPECT_EQ(b.pool_indices, (std::vector<std::int32_t>{1, 0, 2, 1, 0, 1, 2}));
+  EXPECT_EQ(b.pool_indptr, (std::vector<std::int64_t>{0, 3, 5, 7}));
+  EXPECT_EQ(b.pool_indices, (std::vector<std::int64_t>{1, 0, 2, 1, 0, 1, 2}));
   EXPECT_EQ(b.line, (std::vector<std::int64_t>{1, 2, 3}));
   lga::R6BReader r({p});
   lga::R6BBatch tmp;
@@ -271,8 +271,8 @@ TEST(R6BReader, FixedVocabulary) {
   lga::R6BReaderOptions o;
   o.articles = {"id-555224", "id-552077", "id-560620", "id-999999"};
   const auto b = read_all({p}, o);
-  EXPECT_EQ(b.displayed, (std::vector<std::int32_t>{2, 1, 0}));
-  EXPECT_EQ(b.pool_indices, (std::vector<std::int32_t>{1, 2, 0, 1, 2, 1, 0}));
+  EXPECT_EQ(b.displayed, (std::vector<std::int64_t>{2, 1, 0}));
+  EXPECT_EQ(b.pool_indices, (std::vector<std::int64_t>{1, 2, 0, 1, 2, 1, 0}));
   o.articles = {"id-552077", "id-560620"};
   try {
     read_all({p}, o);
@@ -322,10 +322,10 @@ TEST(R6BWriter, RoundTripPlainAndGzip) {
   // 3 events; article indices into names; feature columns 0..135.
   const std::vector<std::string> names = {"id-552077", "id-560620", "id-555224"};
   const std::vector<std::int64_t> ts = {1317513291, 1317513291, 1317513300};
-  const std::vector<std::int32_t> shown = {1, 0, 2};
+  const std::vector<std::int64_t> shown = {1, 0, 2};
   const std::vector<std::uint8_t> click = {0, 1, 0};
   const std::vector<std::int32_t> findptr = {0, 3, 4, 6}, find = {0, 8, 135, 0, 0, 12};
-  const std::vector<std::int32_t> pindptr = {0, 2, 4, 7}, pind = {0, 1, 0, 1, 0, 1, 2};
+  const std::vector<std::int64_t> pindptr = {0, 2, 4, 7}, pind = {0, 1, 0, 1, 0, 1, 2};
   lga::R6BEventsView v;
   v.n = 3;
   v.timestamp = ts.data();
@@ -362,7 +362,7 @@ TEST(R6BWriter, RoundTripPlainAndGzip) {
   // invalid views are rejected before anything is written
   lga::R6BWriter w(temp_path("wbad"), names);
   auto bad = v;
-  const std::vector<std::int32_t> shown_bad = {2, 0, 2};  // 2 not in the pool {0, 1}
+  const std::vector<std::int64_t> shown_bad = {2, 0, 2};  // 2 not in the pool {0, 1}
   bad.displayed = shown_bad.data();
   EXPECT_THROW(w.write(bad), std::invalid_argument);
   bad = v;

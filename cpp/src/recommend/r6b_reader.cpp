@@ -379,7 +379,7 @@ void R6BReader::parse_line(const char* p, const char* e, R6BBatch& batch) {
       batch.feature_indices.push_back(w * 64 + __builtin_ctzll(bits) - 1);  // id k -> column k-1
   batch.feature_indptr.push_back(static_cast<std::int32_t>(batch.feature_indices.size()));
   batch.pool_indices.insert(batch.pool_indices.end(), m.pool_idx.begin(), m.pool_idx.end());
-  batch.pool_indptr.push_back(static_cast<std::int32_t>(batch.pool_indices.size()));
+  batch.pool_indptr.push_back(static_cast<std::int64_t>(batch.pool_indices.size()));
   batch.line.push_back(ln);
   batch.file_index.push_back(static_cast<std::int32_t>(file_idx_));
 }

@@ -36,7 +36,8 @@ R6BWriter::~R6BWriter() {
 }
 
 namespace {
-void check_csr(const std::int32_t* indptr, std::size_t n, std::size_t nnz, const char* name) {
+template <class I>
+void check_csr(const I* indptr, std::size_t n, std::size_t nnz, const char* name) {
   require(indptr != nullptr || n == 0, name, "_indptr is missing");
   if (n == 0) return;
   require(indptr[0] == 0, name, "_indptr[0] must be 0, got ", indptr[0]);
@@ -72,7 +73,7 @@ void R6BWriter::write(const R6BEventsView& ev) {
     require(ev.click[t] <= 1, "click[", t, "] must be 0 or 1, got ", int(ev.click[t]));
     require(ev.pool_indptr[t + 1] > ev.pool_indptr[t], "pool of event ", t, " is empty");
     bool found = false;
-    for (std::int32_t j = ev.pool_indptr[t]; j < ev.pool_indptr[t + 1]; ++j)
+    for (std::int64_t j = ev.pool_indptr[t]; j < ev.pool_indptr[t + 1]; ++j)
       found |= ev.pool_indices[j] == ev.displayed[t];
     require(found, "displayed[", t, "] = ", ev.displayed[t], " is not in the pool of event ", t);
   }
@@ -86,7 +87,7 @@ void R6BWriter::write(const R6BEventsView& ev) {
       s += ' ';
       put_int(s, ev.feature_indices[j] + 1);  // column j -> feature id j+1
     }
-    for (std::int32_t j = ev.pool_indptr[t]; j < ev.pool_indptr[t + 1]; ++j) {
+    for (std::int64_t j = ev.pool_indptr[t]; j < ev.pool_indptr[t + 1]; ++j) {
       s += " |";
       s += m.names[static_cast<std::size_t>(ev.pool_indices[j])];
     }

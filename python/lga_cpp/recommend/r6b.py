@@ -9,8 +9,8 @@ c_t (id k -> column k-1 of ``n_features = 136`` columns; id 1 is the constant), 
 The parser is C++ (``lga_cpp._core.R6BReader``): plain or gzip files, streamed batch by batch, the
 GIL released while parsing. See docs/r6b.md.
 
-Pools are returned as CSR-style arrays ``pool_indptr`` / ``pool_indices`` (int32, article indices
-in file order): the pool of event t is ``pool_indices[pool_indptr[t]:pool_indptr[t+1]]``
+Pools are returned as CSR-style arrays ``pool_indptr`` / ``pool_indices`` (int64, article indices
+in file order, the dtype :class:`~lga_cpp.recommend.log.ClickLog` holds: no copy): the pool of event t is ``pool_indices[pool_indptr[t]:pool_indptr[t+1]]``
 (``batch.pool(t)``); ``batch.pools_matrix()`` builds the N x n_articles indicator CSR matrix.
 """
 
@@ -57,9 +57,9 @@ def expand_paths(paths: str | os.PathLike | Iterable[str | os.PathLike]) -> list
 class R6BBatch:
     """A stretch of the log as flat arrays (N events).
 
-    timestamps (int64, unix s), displayed (int32 article index a_t), clicks (uint8 r_t),
+    timestamps (int64, unix s), displayed (int64 article index a_t), clicks (uint8 r_t),
     contexts (scipy.sparse.csr_matrix N x 136 of float64 ones: c_t), pool_indptr / pool_indices
-    (int32, A(t) in file order), line_numbers (int64, 1-based line in its file), file_indices
+    (int64, A(t) in file order), line_numbers (int64, 1-based line in its file), file_indices
     (int32 into the reader's ``paths``), n_articles (vocabulary size when the batch was read).
     """
 
@@ -128,11 +128,11 @@ class R6BBatch:
             e64, e32 = np.zeros(0, np.int64), np.zeros(0, np.int32)
             return cls(
                 e64,
-                e32,
+                e64,
                 np.zeros(0, np.uint8),
                 sp.csr_matrix((0, n_features)),
-                np.zeros(1, np.int32),
-                e32,
+                np.zeros(1, np.int64),
+                e64,
                 e64,
                 e32,
                 n_articles,
@@ -143,17 +143,15 @@ class R6BBatch:
             b.n_articles, b.articles = n_articles, articles
             return b
         offs = np.cumsum([0] + [b.pool_indices.shape[0] for b in batches])
-        if offs[-1] > np.iinfo(np.int32).max:
-            raise ValueError("read_r6b: more than 2^31 pool entries; iterate R6BReader batch by batch instead")
         pool_indptr = np.concatenate(
-            [batches[0].pool_indptr[:1]] + [b.pool_indptr[1:] + np.int32(o) for b, o in zip(batches, offs[:-1])]
+            [batches[0].pool_indptr[:1]] + [b.pool_indptr[1:] + np.int64(o) for b, o in zip(batches, offs[:-1])]
         )
         return cls(
             np.concatenate([b.timestamps for b in batches]),
             np.concatenate([b.displayed for b in batches]),
             np.concatenate([b.clicks for b in batches]),
             sp.vstack([b.contexts for b in batches], format="csr"),
-            pool_indptr.astype(np.int32, copy=False),
+            pool_indptr.astype(np.int64, copy=False),
             np.concatenate([b.pool_indices for b in batches]),
             np.concatenate([b.line_numbers for b in batches]),
             np.concatenate([b.file_indices for b in batches]),

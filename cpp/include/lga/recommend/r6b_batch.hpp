@@ -16,12 +16,12 @@ constexpr int kR6BFeatureCount = 136;
 
 struct R6BBatch {
   std::vector<std::int64_t> timestamp;        // t, unix seconds (UTC)
-  std::vector<std::int32_t> displayed;        // a_t, article index
+  std::vector<std::int64_t> displayed;        // a_t, article index (int64: what ClickLog holds, no copy)
   std::vector<std::uint8_t> click;            // r_t in {0, 1}
   std::vector<std::int32_t> feature_indptr;   // size n+1; row t = feature_indices[indptr[t]:indptr[t+1]]
   std::vector<std::int32_t> feature_indices;  // column k-1 of feature id k, in file order
-  std::vector<std::int32_t> pool_indptr;      // size n+1
-  std::vector<std::int32_t> pool_indices;     // A(t): article indices, in file order
+  std::vector<std::int64_t> pool_indptr;      // size n+1
+  std::vector<std::int64_t> pool_indices;     // A(t): article indices, in file order
   std::vector<std::int64_t> line;             // 1-based line number of the event in its file
   std::vector<std::int32_t> file_index;       // index of the event's file in the reader's paths
 
@@ -34,13 +34,13 @@ struct R6BBatch {
 struct R6BEventsView {
   std::size_t n = 0;
   const std::int64_t* timestamp = nullptr;
-  const std::int32_t* displayed = nullptr;
+  const std::int64_t* displayed = nullptr;
   const std::uint8_t* click = nullptr;
   const std::int32_t* feature_indptr = nullptr;  // n+1 entries
   const std::int32_t* feature_indices = nullptr;
   std::size_t feature_nnz = 0;
-  const std::int32_t* pool_indptr = nullptr;  // n+1 entries
-  const std::int32_t* pool_indices = nullptr;
+  const std::int64_t* pool_indptr = nullptr;  // n+1 entries
+  const std::int64_t* pool_indices = nullptr;
   std::size_t pool_nnz = 0;
 
   static R6BEventsView of(const R6BBatch& b);
