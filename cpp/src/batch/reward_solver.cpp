@@ -99,6 +99,29 @@ Index pivoted_cholesky(Matrix& A, std::vector<Index>& piv, double cut) {
   return n;
 }
 
+// M.col(k) ← M.col(perm[k]) for every k (perm a permutation of the columns), in place: one cycle of the
+// permutation at a time through one column of scratch.
+void permute_columns(Matrix& M, const std::vector<Index>& perm) {
+  const Index n = M.cols();
+  std::vector<char> done(static_cast<std::size_t>(n), 0);
+  Vector first(M.rows());
+  for (Index s = 0; s < n; ++s) {
+    if (done[static_cast<std::size_t>(s)] || perm[static_cast<std::size_t>(s)] == s) continue;
+    first = M.col(s);
+    Index j = s;
+    for (;;) {
+      done[static_cast<std::size_t>(j)] = 1;
+      const Index next = perm[static_cast<std::size_t>(j)];
+      if (next == s) {
+        M.col(j) = first;
+        break;
+      }
+      M.col(j) = M.col(next);
+      j = next;
+    }
+  }
+}
+
 // Factorisation of H = G + diag(shift) on a basis of the active parameters: independent blocks
 // (eliminated first) and the rest (Schur complement S). Within each block, then within the Schur
 // complement, a pivoted Cholesky picks the basis; a parameter whose Schur diagonal is ≤ cut is not
@@ -176,14 +199,12 @@ struct BlockFactor {
     std::vector<Index> piv;
     const Index rank = pivoted_cholesky(S, piv, cut);
     std::vector<Index> R(static_cast<std::size_t>(rank));
-    Matrix Wr(W.rows(), rank);
     Wd.resize(W.rows(), nr - rank);
     rest_lost.clear();
     for (Index k = 0; k < nr; ++k) {
       const Index t = rest[piv[static_cast<std::size_t>(k)]];
       if (k < rank) {
         R[static_cast<std::size_t>(k)] = t;
-        Wr.col(k) = W.col(piv[static_cast<std::size_t>(k)]);
       } else {
         dropped.push_back(t);
         rest_lost.push_back(t);
@@ -191,7 +212,10 @@ struct BlockFactor {
       }
     }
     rest = std::move(R);
-    W = std::move(Wr);
+    // W's columns in pivot order, in place (column k ← column piv[k], cycle by cycle), then its first
+    // rank columns kept: the values of a copy W[:, piv[:rank]] without a second W (Σ|J_a| × nr doubles).
+    permute_columns(W, piv);
+    W.conservativeResize(Eigen::NoChange, rank);  // column-major, rows unchanged: a shrinking realloc
     L21 = S.block(rank, 0, nr - rank, rank);
     S.conservativeResize(rank, rank);
   }
