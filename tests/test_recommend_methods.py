@@ -244,6 +244,12 @@ def test_select_columns_equals_scipys_selection_and_shares_the_values(data):
     few = np.array([0, 2, 5])
     sel = select_columns(X, few)
     assert (sel != X[:, few]).nnz == 0 and not np.shares_memory(sel.data, X.data)
+    # rows with a duplicate entry (not canonical): a copy too, so summing it leaves X alone
+    dup = sp.csr_matrix((np.ones(3), np.array([1, 1, 4]), np.array([0, 2, 3])), shape=(2, 5))
+    sel = select_columns(dup, np.arange(5))
+    sel.sum_duplicates()
+    np.testing.assert_array_equal(dup.indices, [1, 1, 4])
+    assert sel[0, 1] == 2.0
 
 
 def test_statistics_and_active_columns_computed_once_give_the_fit_on_the_log(data):

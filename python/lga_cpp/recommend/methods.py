@@ -597,17 +597,18 @@ def select_columns(contexts, columns) -> sp.csr_matrix:
     """``contexts[:, columns].tocsr()`` for sorted distinct `columns` (e.g. :func:`active_columns`),
     without its copies when every stored entry lies in `columns`: the entries keep their order, so
     only the column indices are renumbered (a new array) and the values and row offsets are shared
-    with `contexts` (whose indices must be sorted, so that sorting the result cannot permute the shared
-    values). Otherwise (entries outside `columns`, unsorted rows) the scipy selection."""
+    with `contexts` (whose rows must be in canonical format, sorted without duplicates, so that no
+    in-place canonicalisation of the result can rewrite the shared arrays). Otherwise (entries outside
+    `columns`, rows not canonical) the scipy selection."""
     c = sp.csr_matrix(contexts)
     cols = np.asarray(columns, dtype=np.int64)
     remap = np.full(c.shape[1], -1, dtype=c.indices.dtype)
     remap[cols] = np.arange(cols.shape[0], dtype=c.indices.dtype)
     indices = remap[c.indices]
-    if not c.has_sorted_indices or (indices.size and indices.min() < 0):
+    if not c.has_canonical_format or (indices.size and indices.min() < 0):
         return c[:, cols].tocsr()
     out = sp.csr_matrix((c.data, indices, c.indptr), shape=(c.shape[0], cols.shape[0]), copy=False)
-    out.has_sorted_indices = True  # a monotone renumbering of sorted rows
+    out.has_canonical_format = True  # a monotone renumbering of canonical rows
     return out
 
 
