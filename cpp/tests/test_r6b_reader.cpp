@@ -130,6 +130,40 @@ TEST(R6BReader, PlainEqualsGzipAndBatchSizesAgree) {
   EXPECT_EQ(a.line, b.line);
 }
 
+// One batch past the reader's sizing probe (2^17 events: the batch is then reserved for the events the
+// file's remaining bytes predict) holds exactly what small batches hold, whether the estimate is short
+// (plain: the lines grow longer after the probe) or long (gzip of repetitive text).
+TEST(R6BReader, OneLargeBatchPastTheSizingProbeEqualsSmallBatches) {
+  std::string text;
+  const int n = (1 << 17) + 20000;
+  for (int i = 0; i < n; ++i) {
+    text += std::to_string(1317513291 + i) + " id-55100" + std::to_string(i % 5) + " " + std::to_string(i % 4 == 0) +
+            " |user 1 " + std::to_string(2 + i % 90);
+    if (i >= (1 << 17)) text += " 95 96 97 98 99 100 101 102";  // longer lines than the probe's
+    text += " |id-551000 |id-551001 |id-551002 |id-551003 |id-551004";
+    if (i >= (1 << 17)) text += " |id-551005 |id-551006 |id-551007 |id-551008";
+    text += "\n";
+  }
+  for (const auto& p : {write_text("probe.txt", text), write_gz("probe.txt.gz", text)}) {
+    lga::R6BReaderOptions one, small;
+    one.batch_size = std::size_t(1) << 40;
+    small.batch_size = 4096;
+    lga::R6BReader r({p}, one);
+    lga::R6BBatch a;
+    ASSERT_TRUE(r.next(a));
+    const auto b = read_all({p}, small);
+    ASSERT_EQ(a.size(), static_cast<std::size_t>(n));
+    EXPECT_EQ(a.timestamp, b.timestamp);
+    EXPECT_EQ(a.displayed, b.displayed);
+    EXPECT_EQ(a.feature_indptr, b.feature_indptr);
+    EXPECT_EQ(a.feature_indices, b.feature_indices);
+    EXPECT_EQ(a.pool_indptr, b.pool_indptr);
+    EXPECT_EQ(a.pool_indices, b.pool_indices);
+    EXPECT_EQ(a.line, b.line);
+    EXPECT_FALSE(r.next(a));
+  }
+}
+
 TEST(R6BReader, ConcatenatedGzipMembersAndSeveralFiles) {
   const std::string l1 = "1 id-1 0 |user 1 |id-1\n", l2 = "2 id-2 1 |user 1 2 |id-1 |id-2\n";
   const auto g1 = write_gz("m1.gz", l1), g2 = write_gz("m2.gz", l2);

@@ -26,6 +26,18 @@ struct WsTable {
 constexpr WsTable kWs{};
 inline bool is_ws(char c) { return kWs.t[static_cast<unsigned char>(c)]; }
 
+// Reserves the arrays of `batch` for about n_total events, at the per-event sizes of its events so far:
+// the largest arrays (pools, features) then fill their capacity without regrowth copies. Capacity
+// never written stays virtual.
+void reserve_events(R6BBatch& batch, std::size_t n_total) {
+  const std::size_t n = batch.size();
+  if (n == 0 || n_total <= n) return;
+  const double scale = static_cast<double>(n_total) / static_cast<double>(n);
+  auto like = [scale](auto& v) { v.reserve(static_cast<std::size_t>(scale * static_cast<double>(v.size())) + 1); };
+  like(batch.timestamp), like(batch.displayed), like(batch.click), like(batch.line), like(batch.file_index);
+  like(batch.feature_indptr), like(batch.feature_indices), like(batch.pool_indptr), like(batch.pool_indices);
+}
+
 // Printable excerpt of a token for error messages (at most 40 bytes).
 std::string excerpt(const char* b, const char* e) {
   std::string s(b, static_cast<std::size_t>(std::min<std::ptrdiff_t>(e - b, 40)));
@@ -390,10 +402,23 @@ bool R6BReader::next(R6BBatch& batch) {
   const std::size_t want = opt_.batch_size;
   batch.timestamp.reserve(std::min<std::size_t>(want, 1 << 20));
   const char *b = nullptr, *e = nullptr;
+  // After kProbe events, the bytes they took (compressed for gzip; up to one read buffer of error)
+  // estimate the events left in the files: the batch is reserved for them, with a margin.
+  constexpr std::size_t kProbe = std::size_t(1) << 17;
+  const std::uint64_t start = bytes_read();
+  bool sized = want <= kProbe;
   while (batch.size() < want && read_line(&b, &e)) {
     const std::size_t before = batch.size();
     parse_line(b, e, batch);
     events_read_ += batch.size() - before;
+    if (!sized && batch.size() == kProbe) {
+      sized = true;
+      const std::uint64_t now = bytes_read(), used = now - start, left = total_bytes_ > now ? total_bytes_ - now : 0;
+      if (used > 0) {
+        const double more = 1.12 * static_cast<double>(left) * static_cast<double>(kProbe) / static_cast<double>(used);
+        reserve_events(batch, kProbe + static_cast<std::size_t>(std::min(more, static_cast<double>(want - kProbe))));
+      }
+    }
   }
   return batch.size() > 0;
 }
