@@ -334,11 +334,19 @@ TEST(LocalLinearMap, BadParametersRaise) {
 // The fixed-shape kernels (e^_c's 6 -> 1 with four models per vector, the others unrolled) against
 // the formula written out one model at a time with the operations of the header's definition, in
 // the brute-force search's candidate order (ascending index): y, o_k and M_k agree bit for bit.
-// 4 -> 2 takes the generic loop, whose rounding is the compiler's: agreement to 1e-14 there.
+// 4 -> 2 takes the generic loop, whose rounding is the compiler's: agreement to 1e-14 there. The
+// unrolled kernels' a·b + c are fused only where the target has FMA (-march=native on an FMA
+// machine); a build without it (the sanitizer build, portable wheels) rounds them separately, so
+// there too the agreement is to 1e-14.
 TEST(LocalLinearMap, KernelsMatchTheOneModelAtATimeFormulaBitForBit) {
+#if defined(__FMA__)
+  constexpr bool kFusedMultiplyAdd = true;
+#else
+  constexpr bool kFusedMultiplyAdd = false;
+#endif
   const std::vector<std::pair<Index, Index>> shapes = {{6, 1}, {3, 2}, {6, 2}, {3, 1}, {2, 3}, {4, 2}};
   for (const auto& [din, dout] : shapes) {
-    const bool fixed = din != 4;
+    const bool fixed = din != 4 && kFusedMultiplyAdd;
     for (Index n : {1, 5, 203}) {  // fewer than, and not a multiple of, four contributing models
       LocalLinearMap m = random_map(din, dout, 0.6, n, 1.0, 40 + din + n);
       m.set_neighbour_search(LocalLinearMap::NeighbourSearch::Brute);
