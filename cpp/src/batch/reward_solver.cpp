@@ -226,24 +226,32 @@ struct BlockFactor {
   // the rest's part is X[J_R] = L_S⁻ᵀL21ᵀ, and block a's part is L_a⁻ᵀ(W_a[:,F_R] − W_a X[J_R]) (block
   // elimination, as solve() on the columns H[J,F_R], whose first stage gives exactly W[:,F_R] and S[J_R,F_R]).
   Matrix solve_rest_lost(Index q) const {
-    const Index nb = static_cast<Index>(blocks.size()), nr = static_cast<Index>(rest.size());
+    const Index nr = static_cast<Index>(rest.size());
     const Index k = static_cast<Index>(rest_lost.size());
     Matrix X = Matrix::Zero(q, k);
     if (k == 0) return X;
     Matrix xr = L21.transpose();  // rank × k
     if (nr > 0) S.triangularView<Eigen::Lower>().transpose().solveInPlace(xr);
     for (Index r = 0; r < nr; ++r) X.row(rest[r]) = xr.row(r);
+    back_substitute_blocks(Wd, xr, X);
+    return X;
+  }
+
+  // The blocks' part of a block elimination: X[J_a] = L_a⁻ᵀ(Y_a − W_a xr) for every block a, with Y
+  // holding W's rows (Y_a = Y[block_row[a] .. block_row[a+1]]) and xr the rest's solution. The
+  // blocks are independent, so they run in parallel and the result does not depend on the threads.
+  void back_substitute_blocks(const Matrix& Y, const Matrix& xr, Matrix& X) const {
+    const Index nb = static_cast<Index>(blocks.size()), nr = static_cast<Index>(rest.size());
 #pragma omp parallel for schedule(dynamic)
     for (Index a = 0; a < nb; ++a) {
       const auto& I = blocks[a];
       const Index na = static_cast<Index>(I.size());
       if (na == 0) continue;
-      Matrix v = Wd.middleRows(block_row[a], na);
+      Matrix v = Y.middleRows(block_row[a], na);
       if (nr > 0) v.noalias() -= W.middleRows(block_row[a], na) * xr;
       L[a].triangularView<Eigen::Lower>().transpose().solveInPlace(v);
       for (Index r = 0; r < na; ++r) X.row(I[r]) = v.row(r);
     }
-    return X;
   }
 
   // Solves H[J, J] X[J] = RHS[J] column by column (X is 0 outside the basis J).
@@ -268,15 +276,7 @@ struct BlockFactor {
     }
     Matrix X = Matrix::Zero(rhs.rows(), k);
     for (Index r = 0; r < nr; ++r) X.row(rest[r]) = xr.row(r);
-    for (Index a = 0; a < nb; ++a) {
-      const auto& I = blocks[a];
-      const Index na = static_cast<Index>(I.size());
-      if (na == 0) continue;
-      Matrix v = Y.middleRows(block_row[a], na);
-      if (nr > 0) v.noalias() -= W.middleRows(block_row[a], na) * xr;
-      L[a].triangularView<Eigen::Lower>().transpose().solveInPlace(v);
-      for (Index r = 0; r < na; ++r) X.row(I[r]) = v.row(r);
-    }
+    back_substitute_blocks(Y, xr, X);
     return X;
   }
 };
