@@ -394,7 +394,7 @@ def add_parser(sub) -> None:
         help="reaching experiment (paper Sec. V, Fig. 5): goals from visual saliency",
         description="Online LGA + goal babbling on a 3-joint planar arm with a visual-saliency "
         "reward. Writes results.json, fig5_curves.png, fig5_arm_*.png and fig5_reaching.gif. "
-        "Paper reproduction: --trials 5 --samples 1000000 --workers 5 (19 min on 2 cores).",
+        "Paper reproduction: --trials 5 --samples 1000000 --workers 5 (about 9 min on 2 idle cores).",
     )
     p.add_argument("--trials", type=int, default=2, help="independent trials (paper: 5; default 2)")
     p.add_argument(
