@@ -65,6 +65,18 @@ lga::R6BBatch read_all(const std::vector<std::string>& paths, lga::R6BReaderOpti
   return all;
 }
 
+// Every array of two batches is equal: the same events, whatever the batching or compression.
+void expect_same_events(const lga::R6BBatch& a, const lga::R6BBatch& b) {
+  EXPECT_EQ(a.timestamp, b.timestamp);
+  EXPECT_EQ(a.displayed, b.displayed);
+  EXPECT_EQ(a.click, b.click);
+  EXPECT_EQ(a.feature_indptr, b.feature_indptr);
+  EXPECT_EQ(a.feature_indices, b.feature_indices);
+  EXPECT_EQ(a.pool_indptr, b.pool_indptr);
+  EXPECT_EQ(a.pool_indices, b.pool_indices);
+  EXPECT_EQ(a.line, b.line);
+}
+
 const char* kGood =
     "1317513291 id-560620 0 |user 1 9 11 13 |id-552077 |id-560620 |id-555224\n"
     "1317513292  id-552077\t1 |user  1\t\t136 |id-552077   |id-560620\r\n"
@@ -120,14 +132,7 @@ TEST(R6BReader, PlainEqualsGzipAndBatchSizesAgree) {
   const auto a = read_all({plain});
   const auto b = read_all({gz}, small);
   ASSERT_EQ(a.size(), 3000u);
-  EXPECT_EQ(a.timestamp, b.timestamp);
-  EXPECT_EQ(a.displayed, b.displayed);
-  EXPECT_EQ(a.click, b.click);
-  EXPECT_EQ(a.feature_indptr, b.feature_indptr);
-  EXPECT_EQ(a.feature_indices, b.feature_indices);
-  EXPECT_EQ(a.pool_indptr, b.pool_indptr);
-  EXPECT_EQ(a.pool_indices, b.pool_indices);
-  EXPECT_EQ(a.line, b.line);
+  expect_same_events(a, b);
 }
 
 // One batch past the reader's sizing probe (2^17 events: the batch is then reserved for the events the
@@ -153,13 +158,7 @@ TEST(R6BReader, OneLargeBatchPastTheSizingProbeEqualsSmallBatches) {
     ASSERT_TRUE(r.next(a));
     const auto b = read_all({p}, small);
     ASSERT_EQ(a.size(), static_cast<std::size_t>(n));
-    EXPECT_EQ(a.timestamp, b.timestamp);
-    EXPECT_EQ(a.displayed, b.displayed);
-    EXPECT_EQ(a.feature_indptr, b.feature_indptr);
-    EXPECT_EQ(a.feature_indices, b.feature_indices);
-    EXPECT_EQ(a.pool_indptr, b.pool_indptr);
-    EXPECT_EQ(a.pool_indices, b.pool_indices);
-    EXPECT_EQ(a.line, b.line);
+    expect_same_events(a, b);
     EXPECT_FALSE(r.next(a));
   }
 }
