@@ -24,7 +24,7 @@ void bind_r6b_writer(py::module_& m) {
           "write",
           [](lga::R6BWriter& w, const Int64Array& timestamps, const Int64Array& displayed, const U8& clicks,
              const I32& feature_indptr, const I32& feature_indices, const Int64Array& pool_indptr,
-             const Int64Array& pool_indices) {
+             const I32& pool_indices) {
             const std::size_t n = len1(timestamps, "timestamps");
             lga::require(len1(displayed, "displayed") == n, "displayed must have ", n, " entries, got ",
                          displayed.shape(0));

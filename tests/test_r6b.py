@@ -262,19 +262,19 @@ def test_batches_are_views_of_the_cpp_arrays(tmp_path):
         b.pool(5)
 
 
-def test_the_log_holds_the_readers_int64_pools_without_copies(tmp_path):
+def test_the_log_holds_the_readers_pools_without_copies(tmp_path):
     from lga_cpp import _core
     from lga_cpp.recommend.log import log_from_batch
     from lga_cpp.recommend.r6b import R6BBatch as B
 
     r = _core.R6BReader([write(tmp_path, "v.txt", GOOD)])
     d = r.next_batch()
-    for name in ("displayed", "pool_indptr", "pool_indices"):
-        assert d[name].dtype == np.int64, name
+    for name, dtype in (("displayed", np.int64), ("pool_indptr", np.int64), ("pool_indices", np.int32)):
+        assert d[name].dtype == dtype, name
     b = B._from_core(d, r.n_articles, r.article_names())
     log = log_from_batch(b, r.article_names())
     for name in ("displayed", "pool_indptr", "pool_indices", "timestamps"):
-        assert getattr(log, name) is getattr(b, name), name  # int64 already: no copy
+        assert getattr(log, name) is getattr(b, name), name  # the dtypes ClickLog holds: no copy
     # every array owns its own C++ vector (one capsule each): dropping one frees it whatever the others do
     owners = [d[k].base for k in d]
     assert all(o is not None for o in owners) and len({id(o) for o in owners}) == len(d)

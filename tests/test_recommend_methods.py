@@ -261,7 +261,7 @@ def test_statistics_and_active_columns_computed_once_give_the_fit_on_the_log(dat
     assert statistics_kinds(methods) == ("quadratic", "bilinear") and statistics_kinds(("pca-qr",)) == ()
     columns, stats = methods_statistics(log, methods, n_shards=3)
     np.testing.assert_array_equal(columns, active_columns(log.contexts))
-    assert set(stats) == {"quadratic", "bilinear"}
+    assert set(stats) == {"quadratic"}  # binary contexts: blr-svd reads its statistics off the quadratic ones
     given = RecommenderMethods(n_components=2, methods=methods, gauges=("ranking",))
     given.fit(log, statistics=stats, active_columns=columns)
     alone = RecommenderMethods(n_components=2, methods=methods, gauges=("ranking",)).fit(log)
@@ -282,3 +282,42 @@ def test_statistics_and_active_columns_computed_once_give_the_fit_on_the_log(dat
         model.fit(log, active_columns=[1, 2])
     with pytest.raises(ValueError, match="quadratic statistics have 10 context features"):
         model.fit(log, statistics={"quadratic": stats["quadratic"]}, active_columns=columns[:-1])
+
+
+def test_the_bilinear_statistics_of_binary_contexts_are_read_off_the_quadratic_ones(data):
+    from lga_cpp.recommend import _regression as reg
+    from lga_cpp.recommend.methods import (
+        accumulate_statistics,
+        accumulated_kinds,
+        bilinear_statistics,
+        select_columns,
+    )
+
+    log, _ = data
+    cols = active_columns(log.contexts)
+    X = select_columns(log.contexts, cols)
+    kinds = ("quadratic", "bilinear")
+    assert accumulated_kinds(kinds, X) == ("quadratic",) and accumulated_kinds(("bilinear",), X) == ("bilinear",)
+    valued = X.copy()
+    valued.data = valued.data * 0.5
+    assert accumulated_kinds(kinds, valued) == kinds  # valued contexts: accumulated on their own
+    st = accumulate_statistics(log, X, kinds)
+    assert set(st) == {"quadratic"}
+    direct = reg.statistics("bilinear", X, log.displayed, log.clicks, log.n_articles)
+    derived = bilinear_statistics(st, X)
+    np.testing.assert_array_equal(np.asarray(derived.gram), np.asarray(direct.gram))
+    np.testing.assert_array_equal(np.asarray(derived.moment), np.asarray(direct.moment))
+
+    # blr-svd fitted on given bilinear statistics and on those read off: the same policies, bit for bit
+    def fit(statistics):
+        model = RecommenderMethods(n_components=2, methods=("lga", "blr-svd"), gauges=("ranking",))
+        return model.fit(log, statistics=statistics, active_columns=cols)
+
+    a, b = fit({"quadratic": st["quadratic"], "bilinear": direct}), fit(st)
+    for key, pol in a.policies_.items():
+        np.testing.assert_array_equal(b.policies_[key].W_, pol.W_)
+        np.testing.assert_array_equal(b.policies_[key].bias_, pol.bias_)
+    with pytest.raises(ValueError, match=r"blr-svd needs bilinear statistics .*got \['quadratic'\] on non-binary"):
+        bilinear_statistics(st, valued)
+    with pytest.raises(ValueError, match=r"the statistics given lack \['quadratic'\]"):
+        fit({"bilinear": direct})

@@ -93,7 +93,7 @@ TEST(R6BReader, KnownValuesAndWhitespaceRuns) {
   EXPECT_EQ(b.feature_indptr, (std::vector<std::int32_t>{0, 4, 6, 7}));
   EXPECT_EQ(b.feature_indices, (std::vector<std::int32_t>{0, 8, 10, 12, 0, 135, 0}));  // id k -> column k-1
   EXPECT_EQ(b.pool_indptr, (std::vector<std::int64_t>{0, 3, 5, 7}));
-  EXPECT_EQ(b.pool_indices, (std::vector<std::int64_t>{1, 0, 2, 1, 0, 1, 2}));
+  EXPECT_EQ(b.pool_indices, (std::vector<std::int32_t>{1, 0, 2, 1, 0, 1, 2}));
   EXPECT_EQ(b.line, (std::vector<std::int64_t>{1, 2, 3}));
   lga::R6BReader r({p});
   lga::R6BBatch tmp;
@@ -305,7 +305,7 @@ TEST(R6BReader, FixedVocabulary) {
   o.articles = {"id-555224", "id-552077", "id-560620", "id-999999"};
   const auto b = read_all({p}, o);
   EXPECT_EQ(b.displayed, (std::vector<std::int64_t>{2, 1, 0}));
-  EXPECT_EQ(b.pool_indices, (std::vector<std::int64_t>{1, 2, 0, 1, 2, 1, 0}));
+  EXPECT_EQ(b.pool_indices, (std::vector<std::int32_t>{1, 2, 0, 1, 2, 1, 0}));
   o.articles = {"id-552077", "id-560620"};
   try {
     read_all({p}, o);
@@ -358,7 +358,8 @@ TEST(R6BWriter, RoundTripPlainAndGzip) {
   const std::vector<std::int64_t> shown = {1, 0, 2};
   const std::vector<std::uint8_t> click = {0, 1, 0};
   const std::vector<std::int32_t> findptr = {0, 3, 4, 6}, find = {0, 8, 135, 0, 0, 12};
-  const std::vector<std::int64_t> pindptr = {0, 2, 4, 7}, pind = {0, 1, 0, 1, 0, 1, 2};
+  const std::vector<std::int64_t> pindptr = {0, 2, 4, 7};
+  const std::vector<std::int32_t> pind = {0, 1, 0, 1, 0, 1, 2};
   lga::R6BEventsView v;
   v.n = 3;
   v.timestamp = ts.data();

@@ -17,7 +17,7 @@ import numpy as np
 
 from . import _regression as reg
 from .log import ClickLog
-from .methods import active_columns, select_columns, statistics_kinds
+from .methods import accumulated_kinds, active_columns, select_columns, statistics_kinds
 
 
 @contextlib.contextmanager
@@ -143,8 +143,9 @@ def statistics_from_log(log: ClickLog, kind: str = "quadratic", n_shards: int = 
 def methods_statistics(log: ClickLog, methods, n_shards: int = 1, client=None, constant_feature: int = 0):
     """(columns, statistics) for ``RecommenderMethods(methods=...).fit(log, statistics=statistics,
     active_columns=columns)``: the active context columns of `log` and, on them, the statistics of
-    every regression `methods` fit (:func:`~lga_cpp.recommend.methods.statistics_kinds`), each
-    accumulated in `n_shards` shards (on `client`, or in-process). statistics is None when no method
+    every regression `methods` fit (:func:`~lga_cpp.recommend.methods.statistics_kinds`; those of
+    :func:`~lga_cpp.recommend.methods.accumulated_kinds`: the bilinear statistics of binary contexts
+    are read off the quadratic ones at the fit), each accumulated in `n_shards` shards (on `client`, or in-process). statistics is None when no method
     needs any."""
     cols = active_columns(log.contexts, constant_feature)
     kinds = statistics_kinds(methods)
@@ -152,7 +153,9 @@ def methods_statistics(log: ClickLog, methods, n_shards: int = 1, client=None, c
         return cols, None
     X = select_columns(log.contexts, cols)
     X.sort_indices()  # in place: the accumulation would otherwise copy X to sort it, once per kind
-    return cols, {kind: statistics_from_log(log, kind, n_shards, client, contexts=X) for kind in kinds}
+    return cols, {
+        kind: statistics_from_log(log, kind, n_shards, client, contexts=X) for kind in accumulated_kinds(kinds, X)
+    }
 
 
 def split_r6b_file(path: str, n_shards: int, out_dir: str) -> list[str]:

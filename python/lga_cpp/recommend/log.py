@@ -15,6 +15,18 @@ import numpy as np
 import scipy.sparse as sp
 
 
+def _article_indices(a, n_articles: int, name: str) -> np.ndarray:
+    """`a` as contiguous int32 article indices, checked against [0, n_articles) before narrowing."""
+    if n_articles < 1:
+        raise ValueError(f"n_articles must be >= 1, got {n_articles}")
+    arr = np.asarray(a)
+    if arr.size and arr.dtype.kind not in "iu":
+        raise ValueError(f"{name} must be integer article indices, got dtype {arr.dtype}")
+    if arr.size and (arr.min() < 0 or arr.max() >= n_articles):
+        raise ValueError(f"{name} must hold article indices in [0, {n_articles})")
+    return np.ascontiguousarray(arr, dtype=np.int32)
+
+
 @dataclass
 class ClickLog:
     timestamps: np.ndarray  # (N,) int64, unix seconds
@@ -22,7 +34,7 @@ class ClickLog:
     clicks: np.ndarray  # (N,) float64 r_t ∈ {0, 1}
     contexts: sp.csr_matrix  # (N, p') binary ψc
     pool_indptr: np.ndarray  # (N+1,) int64
-    pool_indices: np.ndarray  # int64 article indices
+    pool_indices: np.ndarray  # int32 article indices (≈ 27 per visit: the largest part of a log)
     n_articles: int
     article_names: list = field(default_factory=list)
 
@@ -31,7 +43,7 @@ class ClickLog:
         self.displayed = np.ascontiguousarray(self.displayed, dtype=np.int64)
         self.clicks = np.ascontiguousarray(self.clicks, dtype=np.float64)
         self.pool_indptr = np.ascontiguousarray(self.pool_indptr, dtype=np.int64)
-        self.pool_indices = np.ascontiguousarray(self.pool_indices, dtype=np.int64)
+        self.pool_indices = _article_indices(self.pool_indices, self.n_articles, "pool_indices")
         self.contexts = sp.csr_matrix(self.contexts)
         n = self.timestamps.shape[0]
         for name in ("displayed", "clicks"):
@@ -51,11 +63,8 @@ class ClickLog:
             raise ValueError(f"pools must not be empty: the pool of visit {t} has {int(sizes[t])} articles")
         if not np.all((self.clicks == 0) | (self.clicks == 1)):
             raise ValueError("clicks must be 0 or 1")
-        if self.n_articles < 1:
-            raise ValueError(f"n_articles must be >= 1, got {self.n_articles}")
-        for name, arr in (("displayed", self.displayed), ("pool_indices", self.pool_indices)):
-            if arr.size and (arr.min() < 0 or arr.max() >= self.n_articles):
-                raise ValueError(f"{name} must hold article indices in [0, {self.n_articles})")
+        if self.displayed.size and (self.displayed.min() < 0 or self.displayed.max() >= self.n_articles):
+            raise ValueError(f"displayed must hold article indices in [0, {self.n_articles})")
 
     def __len__(self) -> int:
         return int(self.timestamps.shape[0])

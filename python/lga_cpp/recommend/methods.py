@@ -147,18 +147,42 @@ def statistics_kinds(methods: Iterable[str]) -> tuple[str, ...]:
     return kinds + (("bilinear",) if "blr-svd" in methods else ())
 
 
+def _binary(X) -> bool:
+    return bool(X.nnz) and bool(np.all(X.data == 1.0))
+
+
+def accumulated_kinds(kinds, X) -> tuple[str, ...]:
+    """The kinds of `kinds` whose statistics are accumulated from the events of X. With "quadratic"
+    among them and binary contexts, "bilinear" is not: its statistics are a scaled sub-block of the
+    quadratic ones (``bilinear_part``, bit-identical to accumulating them), read off when blr-svd is
+    fitted (:func:`bilinear_statistics`). That saves a pass over the events, and the bilinear G
+    (0.26 GB for a full R6B day) is not held beside the quadratic one while that is solved."""
+    kinds = tuple(kinds)
+    if "bilinear" in kinds and "quadratic" in kinds and _binary(X):
+        return tuple(k for k in kinds if k != "bilinear")
+    return kinds
+
+
+def bilinear_statistics(statistics: dict | None, X):
+    """The bilinear statistics of X: ``statistics["bilinear"]``, or, for binary contexts, read off
+    ``statistics["quadratic"]`` (G[ca, ca]/4, b[ca]/2: bit-identical to accumulating them)."""
+    statistics = statistics or {}
+    if "bilinear" in statistics:
+        return statistics["bilinear"]
+    if "quadratic" in statistics and _binary(X):
+        return statistics["quadratic"].bilinear_part()
+    raise ValueError(
+        "blr-svd needs bilinear statistics (statistics['bilinear']), or quadratic ones on binary contexts; "
+        f"got {sorted(statistics) or 'none'}" + ("" if _binary(X) else " on non-binary contexts")
+    )
+
+
 def accumulate_statistics(log: ClickLog, X, kinds) -> dict:
-    """{kind: statistics} of `kinds` on (X, the log's displayed articles and clicks)."""
-    m, statistics = log.n_articles, {}
-    if "quadratic" in kinds:
-        statistics["quadratic"] = reg.statistics("quadratic", X, log.displayed, log.clicks, m)
-    if "bilinear" in kinds and "quadratic" in kinds and X.nnz and np.all(X.data == 1.0):
-        # binary contexts: the bilinear statistics are a scaled sub-block of the quadratic
-        # ones (bit-identical to accumulating them, one pass over the events less)
-        statistics["bilinear"] = statistics["quadratic"].bilinear_part()
-    elif "bilinear" in kinds:
-        statistics["bilinear"] = reg.statistics("bilinear", X, log.displayed, log.clicks, m)
-    return statistics
+    """{kind: statistics} on (X, the log's displayed articles and clicks) for the kinds of
+    :func:`accumulated_kinds` (the bilinear ones of binary contexts come from
+    :func:`bilinear_statistics`)."""
+    m = log.n_articles
+    return {kind: reg.statistics(kind, X, log.displayed, log.clicks, m) for kind in accumulated_kinds(kinds, X)}
 
 
 def _policy_key(k):
@@ -323,7 +347,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         if "quadratic" in kinds:
             self._fit_lga(methods, ns, solvers, gauges, bar)
         if "bilinear" in kinds:
-            self._fit_blr_svd(ns, solvers, c0, bar)
+            self._fit_blr_svd(X, ns, solvers, c0, bar)
         pca_methods = [mm for mm in ("pca-qr", "pca-blr") if mm in methods]
         if pca_methods:
             self._fit_pca(log, X, c0, ns, solvers, pca_methods, bar)
@@ -380,6 +404,12 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                     f"{kind} statistics have {st.n_context_features} context features and "
                     f"{st.n_action_features} actions; this log needs {pa} (its active columns) and {m}"
                 )
+        missing = [k for k in accumulated_kinds(kinds, X) if k not in (statistics or {})]
+        if missing:
+            raise ValueError(
+                f"the statistics given lack {missing} (the methods {self.methods!r} fit on {list(kinds)}); "
+                f"got {sorted(statistics or {}) or 'none'}"
+            )
         self.timings_["statistics"] = time.perf_counter() - t0
         return statistics
 
@@ -427,11 +457,11 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                 W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
                 self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, self._expand(W), b, gauge, solver)
 
-    def _fit_blr_svd(self, ns, solvers, c0, bar) -> None:
+    def _fit_blr_svd(self, X, ns, solvers, c0, bar) -> None:
         """The bilinear regression B once per solver, truncated to every n."""
         for solver in solvers:
             t0 = time.perf_counter()
-            bl = reg.fit_bilinear(self.statistics_["bilinear"], solver=solver, ridge=self._ridge_value())
+            bl = reg.fit_bilinear(bilinear_statistics(self.statistics_, X), solver=solver, ridge=self._ridge_value())
             self.models_[("bilinear", None, solver)] = bl
             B = np.asarray(bl.B_)
             for n in ns:

@@ -9,9 +9,9 @@ c_t (id k -> column k-1 of ``n_features = 136`` columns; id 1 is the constant), 
 The parser is C++ (``lga_cpp._core.R6BReader``): plain or gzip files, streamed batch by batch, the
 GIL released while parsing. See docs/r6b.md.
 
-Pools are returned as CSR-style arrays ``pool_indptr`` / ``pool_indices`` (int64, article indices
-in file order; the dtype :class:`~lga_cpp.recommend.log.ClickLog` holds, so it takes them without
-a copy): the pool of event t is ``pool_indices[pool_indptr[t]:pool_indptr[t+1]]``
+Pools are returned as CSR-style arrays ``pool_indptr`` (int64) / ``pool_indices`` (int32, article
+indices in file order; the dtypes :class:`~lga_cpp.recommend.log.ClickLog` holds, so it takes them
+without a copy): the pool of event t is ``pool_indices[pool_indptr[t]:pool_indptr[t+1]]``
 (``batch.pool(t)``); ``batch.pools_matrix()`` builds the N x n_articles indicator CSR matrix.
 """
 

@@ -21,7 +21,7 @@ struct R6BBatch {
   std::vector<std::int32_t> feature_indptr;   // size n+1; row t = feature_indices[indptr[t]:indptr[t+1]]
   std::vector<std::int32_t> feature_indices;  // column k-1 of feature id k, in file order
   std::vector<std::int64_t> pool_indptr;      // size n+1
-  std::vector<std::int64_t> pool_indices;     // A(t): article indices, in file order
+  std::vector<std::int32_t> pool_indices;     // A(t): article indices, in file order (int32: ≈ 27 per event)
   std::vector<std::int64_t> line;             // 1-based line number of the event in its file
   std::vector<std::int32_t> file_index;       // index of the event's file in the reader's paths
 
@@ -40,7 +40,7 @@ struct R6BEventsView {
   const std::int32_t* feature_indices = nullptr;
   std::size_t feature_nnz = 0;
   const std::int64_t* pool_indptr = nullptr;  // n+1 entries
-  const std::int64_t* pool_indices = nullptr;
+  const std::int32_t* pool_indices = nullptr;
   std::size_t pool_nnz = 0;
 
   static R6BEventsView of(const R6BBatch& b);
