@@ -99,9 +99,10 @@ def step_table(times: dict, work: dict, peaks: dict) -> str:
     return "\n".join(lines)
 
 
-def run_steps(path: str, components: int = 20) -> tuple[float, dict, object, object]:
+def run_steps(path: str, components: int = 20, low_rank: bool = True) -> tuple[float, dict, object, object]:
     """Read `path`, fit every method (exact, ranking gauge) for n = 0..components and evaluate every
-    policy, as compare_vw.py's ratio run; returns (total s, {step: s}, log, model)."""
+    policy, as compare_vw.py's ratio run (`low_rank`: the nested families from their factors, else every
+    policy from its W_); returns (total s, {step: s}, log, model)."""
     from lga_cpp.recommend import RecommenderMethods, model_recommend_many
     from lga_cpp.recommend.log import read_log
 
@@ -110,7 +111,9 @@ def run_steps(path: str, components: int = 20) -> tuple[float, dict, object, obj
     log = read_log(path, timings=read_t)
     model = RecommenderMethods(n_components=components, solvers=("exact",), gauges=("ranking",)).fit(log)
     t0 = time.perf_counter()
-    chosen = model_recommend_many(list(model.policies_.values()), log.pool_indptr, log.pool_indices, log.contexts)
+    chosen = model_recommend_many(
+        list(model.policies_.values()), log.pool_indptr, log.pool_indices, log.contexts, low_rank=low_rank
+    )
     t_eval = time.perf_counter() - t0
     total = time.perf_counter() - t_all
     del chosen
@@ -138,6 +141,17 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--components", type=int, default=20)
     ap.add_argument("--out", default="out/recommend_steps")
+    ap.add_argument(
+        "--exact-evaluation",
+        action="store_true",
+        help="score every policy from its W_ (the nested families too, not from their low-rank factors)",
+    )
+    ap.add_argument(
+        "--agreement",
+        action="store_true",
+        help="then score the policies both ways and print how many choices agree, the largest exact-score gap "
+        "of a disagreement and the largest nCTR difference",
+    )
     args = ap.parse_args(argv)
     path = args.data
     if path is None:
@@ -145,11 +159,47 @@ def main(argv=None) -> int:
 
         path = simulated_day(args.out, args.events, args.seed)
     peaks = machine_peaks()
-    total, times, log, model = run_steps(path, args.components)
+    total, times, log, model = run_steps(path, args.components, low_rank=not args.exact_evaluation)
     work = step_work(log, model, os.path.getsize(path), len(model.policies_))
     print(f"file {path}: {len(log)} events, {len(model.policies_)} policies; total {total:.2f} s")
+    print(f"evaluation: {'every policy from W_' if args.exact_evaluation else 'nested families from their factors'}")
     print(step_table(times, work, peaks))
+    if args.agreement:
+        print(agreement(log, model))
     return 0
+
+
+def agreement(log, model) -> str:
+    """The choices of the low-rank scoring of the nested families against the exact W_ path on `log`:
+    choices agreeing, the largest relative exact-score gap of a disagreement, the largest nCTR difference."""
+    from lga_cpp.recommend import log_nctr, model_recommend_many
+    from lga_cpp.recommend.evaluation import relative_score_gaps
+
+    pols = list(model.policies_.values())
+    low = [k for k, p in enumerate(pols) if p.factors is not None]
+    sub = [pols[k] for k in low]
+    got = model_recommend_many(sub, log.pool_indptr, log.pool_indices, log.contexts)
+    exact = model_recommend_many(sub, log.pool_indptr, log.pool_indices, log.contexts, low_rank=False)
+    differ = got != exact
+    worst_gap, worst_nctr, worst_policy = 0.0, 0.0, 0
+    for k in range(len(sub)):
+        t = np.flatnonzero(differ[k])
+        if t.size:
+            gaps = relative_score_gaps(
+                sub[k], log.contexts, log.pool_indptr, log.pool_indices, t, exact[k, t], got[k, t]
+            )
+            worst_gap = max(worst_gap, float(np.abs(gaps).max()))
+        d = abs(log_nctr(log, got[k]).nctr - log_nctr(log, exact[k]).nctr)
+        if d >= worst_nctr:
+            worst_nctr, worst_policy = d, k
+    n = differ.size
+    per_visit = int(np.count_nonzero(differ.any(axis=0)))
+    return (
+        f"low-rank vs exact: {len(sub)} policies x {len(log)} visits; choices agreeing {n - int(differ.sum())} of {n} "
+        f"({100.0 * (1 - differ.mean()):.5f}%); visits with any disagreement {per_visit}; "
+        f"largest relative exact-score gap of a disagreement {worst_gap:.3g}; "
+        f"largest nCTR difference {worst_nctr:.3g} ({sub[worst_policy].method}, n = {sub[worst_policy].n})"
+    )
 
 
 if __name__ == "__main__":

@@ -1,8 +1,22 @@
 // Bindings of lga/recommend/greedy_policy.hpp: the batched greedy policy over a score matrix and a pool CSR.
 #include "common.hpp"
 #include "lga/recommend/greedy_policy.hpp"
+#include "lga/recommend/low_rank_policy.hpp"
 
 namespace lga_py {
+
+namespace {
+
+// Hand a choice matrix to NumPy without a copy (N·P entries: ~0.7 GB for a day of visits and 105 policies).
+py::array_t<std::int32_t> choice_array(lga::ChoiceMatrix&& out) {
+  auto* held = new lga::ChoiceMatrix(std::move(out));
+  py::capsule owner(held, [](void* q) { delete static_cast<lga::ChoiceMatrix*>(q); });
+  const py::ssize_t rows = held->rows(), cols = held->cols();
+  return py::array_t<std::int32_t>(
+      {rows, cols}, {cols * py::ssize_t(sizeof(std::int32_t)), py::ssize_t(sizeof(std::int32_t))}, held->data(), owner);
+}
+
+}  // namespace
 
 void bind_greedy_policy(py::module_& m) {
   m.def(
@@ -89,13 +103,7 @@ or non-finite inputs; IndexError for a feature or article index out of range.)do
           py::gil_scoped_release release;
           out = lga::recommend_linear_many(ci, cj, cd, w, b, p, i, n_threads, deduplicate);
         }
-        // Hand the result to NumPy without a copy (N·P entries: ~0.7 GB for a day of visits and 105 policies).
-        auto* held = new lga::ChoiceMatrix(std::move(out));
-        py::capsule owner(held, [](void* q) { delete static_cast<lga::ChoiceMatrix*>(q); });
-        const py::ssize_t rows = held->rows(), cols = held->cols();
-        return py::array_t<std::int32_t>({rows, cols},
-                                         {cols * py::ssize_t(sizeof(std::int32_t)), py::ssize_t(sizeof(std::int32_t))},
-                                         held->data(), owner);
+        return choice_array(std::move(out));
       },
       py::arg("context_indptr"), py::arg("context_indices"), py::arg("context_data"), py::arg("W_stacked"),
       py::arg("biases"), py::arg("pool_indptr"), py::arg("pool_indices"), py::arg("n_threads") = 0,
@@ -108,6 +116,39 @@ for recommend_linear. The visits are sorted by (context, pool): equal (context, 
 their choices and consecutive contexts share the sums of their common prefix (deduplicate=False:
 every visit computed on its own; the same result). n_threads ≤ 0: OpenMP default; the result does
 not depend on it. Returns an int32 array (N, P) of article indices.)doc");
+  m.def(
+      "recommend_low_rank_many",
+      [](const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,
+         const DoubleArray& U, const DoubleArray& V, const DoubleArray& biases, const Int64Array& ranks,
+         const Int64Array& pool_indptr, const Int64Array& pool_indices, int n_threads, bool deduplicate) {
+        auto ci = as_index_vector(context_indptr, "context_indptr");
+        auto cj = as_index_vector(context_indices, "context_indices");
+        auto cd = as_vector(context_data, "context_data");
+        auto u = as_matrix(U, "U");
+        auto v = as_matrix(V, "V");
+        auto b = as_matrix(biases, "biases");
+        auto r = as_index_vector(ranks, "ranks");
+        auto p = as_index_vector(pool_indptr, "pool_indptr");
+        auto i = as_index_vector(pool_indices, "pool_indices");
+        lga::ChoiceMatrix out;
+        {
+          py::gil_scoped_release release;
+          out = lga::recommend_low_rank_many(ci, cj, cd, u, v, b, r, p, i, n_threads, deduplicate);
+        }
+        return choice_array(std::move(out));
+      },
+      py::arg("context_indptr"), py::arg("context_indices"), py::arg("context_data"), py::arg("U"), py::arg("V"),
+      py::arg("biases"), py::arg("ranks"), py::arg("pool_indptr"), py::arg("pool_indices"), py::arg("n_threads") = 0,
+      py::arg("deduplicate") = true,
+      R"doc(Greedy choices of the truncations of one nested low-rank family in one pass:
+out[t, j] = argmax_{a ∈ A(t)} biases[j, a] + Σ_{k < ranks[j]} (U[:, k]ᵀψc(t)) V[k, a], ties to the
+lowest article index (W_j = U[:, :ranks[j]] V[:ranks[j]], up to rounding).
+
+U: (p, R); V: (R, m); biases: (J, m); ranks: (J,) in [0, R]. Contexts and pools as for
+recommend_linear_many (the same ordering and reuse of repeated visits). n_threads ≤ 0: OpenMP
+default; the result does not depend on it. Returns an int32 array (N, J) of article indices.
+ValueError for inconsistent shapes, non-finite inputs or a rank out of range; IndexError for a
+feature or article index out of range.)doc");
 }
 
 }  // namespace lga_py

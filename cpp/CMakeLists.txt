@@ -21,6 +21,7 @@ set(LGA_CORE_SOURCES
   src/recommend/r6b_reader.cpp
   src/recommend/r6b_writer.cpp
   src/recommend/greedy_policy.cpp
+  src/recommend/low_rank_policy.cpp
   # reaching: the arm, its rendering, the saliency reward, the object, the experiment (Sec. V)
   src/reaching/planar_arm.cpp
   src/reaching/scene_renderer.cpp

@@ -221,7 +221,13 @@ def test_model_recommend_many_equals_per_policy_exactly():
     for dedup in (True, False):
         for threads in (0, 1, 2):
             got = model_recommend_many(
-                pols, log.pool_indptr, log.pool_indices, log.contexts, n_threads=threads, deduplicate=dedup
+                pols,
+                log.pool_indptr,
+                log.pool_indices,
+                log.contexts,
+                n_threads=threads,
+                deduplicate=dedup,
+                low_rank=False,
             )
             assert got.shape == ref.shape
             np.testing.assert_array_equal(got, ref)
@@ -267,10 +273,10 @@ def test_log_nctr_many_in_chunks_equals_log_nctr_of_the_whole_log():
         for p in pols
     ]
     assert min(r.matched_clicks for r in ref_small) < SMALL_COUNT_CLICKS
-    for g, r in zip(log_nctr_many(pols, small, chunk=16), ref_small):
+    for g, r in zip(log_nctr_many(pols, small, chunk=16, low_rank=False), ref_small):
         assert (g.ci_low, g.ci_high) == pytest.approx((r.ci_low, r.ci_high), rel=1e-9)
     for chunk in (1000, 777, 5000):
-        got = log_nctr_many(pols, log, chunk=chunk)
+        got = log_nctr_many(pols, log, chunk=chunk, low_rank=False)
         assert len(got) == len(ref)
         for g, r in zip(got, ref):
             assert g.matched_clicks == r.matched_clicks and g.n_events == r.n_events
@@ -279,3 +285,107 @@ def test_log_nctr_many_in_chunks_equals_log_nctr_of_the_whole_log():
             assert g.ci_high == pytest.approx(r.ci_high, rel=1e-9)
     with pytest.raises(ValueError, match="chunk"):
         log_nctr_many(pols, log, chunk=0)
+
+
+def _anonymous_log(n, p, m, pool, seed, every=3):
+    """tiny_log with every `every`-th visit anonymous (the constant feature only)."""
+    log, _ = tiny_log(n=n, p=p, m=m, pool=pool, seed=seed)
+    X = log.contexts.tolil()
+    for t in range(0, len(log), every):
+        X.rows[t], X.data[t] = [0], [1.0]
+    return ClickLog(
+        log.timestamps,
+        log.displayed,
+        log.clicks,
+        X.tocsr(),
+        log.pool_indptr,
+        log.pool_indices,
+        log.n_articles,
+        log.article_names,
+    )
+
+
+def test_low_rank_scoring_of_the_nested_families_agrees_with_the_exact_path():
+    from lga_cpp.recommend.evaluation import log_nctr_many, relative_score_gaps
+
+    log = _anonymous_log(n=30000, p=16, m=12, pool=6, seed=8)
+    model = RecommenderMethods(n_components=8, gauges=("ranking", "minimum-norm")).fit(log)
+    items = sorted(model.policies_.items(), key=lambda kv: (kv[0][0], kv[0][1] or "", kv[0][3]))
+    pols = [p for _, p in items] + [model.popularity_]
+    # the factored form: LGA and LGA without ê_a of one gauge share one family, BLR-SVD has its own,
+    # the PCA methods and popularity none; W_ = U[:, :rank] V[:rank] to rounding
+    fam = {}
+    for (method, gauge, _, n), pol in items:
+        if method in ("pca-qr", "pca-blr"):
+            assert pol.factors is None
+            continue
+        assert pol.factors is not None and pol.rank == n
+        fam.setdefault(gauge if method != "blr-svd" else "blr", set()).add(id(pol.factors))
+        W = pol.factors.weights(pol.rank)
+        assert np.abs(W - pol.W_).max() <= 1e-10 * max(np.abs(pol.W_).max(), 1.0)
+    assert sorted(fam) == ["blr", "minimum-norm", "ranking"] and all(len(v) == 1 for v in fam.values())
+    assert model.popularity_.factors is None
+
+    exact = model_recommend_many(pols, log.pool_indptr, log.pool_indices, log.contexts, low_rank=False)
+    got = model_recommend_many(pols, log.pool_indptr, log.pool_indices, log.contexts)
+    assert got.shape == exact.shape == (len(pols), len(log))
+    assert got.dtype == np.int32
+    for dedup in (True, False):
+        for threads in (1, 2):
+            again = model_recommend_many(
+                pols, log.pool_indptr, log.pool_indices, log.contexts, n_threads=threads, deduplicate=dedup
+            )
+            np.testing.assert_array_equal(again, got)
+    # the policies without factors take the exact path: identical
+    plain = [k for k, p in enumerate(pols) if getattr(p, "factors", None) is None]
+    np.testing.assert_array_equal(got[plain], exact[plain])
+    # agreement, and every disagreement an exact tie of the exact scores to rounding
+    differ = got != exact
+    assert differ.mean() <= 1e-3
+    for k in np.flatnonzero(differ.any(axis=1)):
+        t = np.flatnonzero(differ[k])
+        gaps = relative_score_gaps(pols[k], log.contexts, log.pool_indptr, log.pool_indices, t, exact[k, t], got[k, t])
+        assert np.all(np.abs(gaps) <= 1e-12)
+    # nCTR within 0.001 (chunks of the log_nctr_many path included)
+    a = log_nctr_many(pols, log, chunk=7000)
+    b = log_nctr_many(pols, log, chunk=7000, low_rank=False)
+    assert max(abs(x.nctr - y.nctr) for x, y in zip(a, b)) <= 1e-3
+    for x, k in zip(a, range(len(pols))):
+        assert x.nctr == pytest.approx(log_nctr(log, got[k]).nctr, rel=1e-12)
+
+
+def test_low_rank_factors_are_checked():
+    from lga_cpp.recommend.methods import LowRankFactors
+
+    log = _anonymous_log(n=2000, p=8, m=6, pool=4, seed=1)
+    p, m = log.n_features, log.n_articles
+    f = LowRankFactors(np.ones((p - 1, 2)), np.ones((2, m)))
+    pol = AffinePolicy("x", 1, np.zeros((p, m)), np.zeros(m), factors=f, rank=1)
+    with pytest.raises(ValueError, match=r"models\[0\]\.factors must have U with 8 rows"):
+        model_recommend_many([pol], log.pool_indptr, log.pool_indices, log.contexts)
+    with pytest.raises(ValueError, match="rank must be in"):
+        AffinePolicy(
+            "x", 3, np.zeros((p, m)), np.zeros(m), factors=LowRankFactors(np.ones((p, 2)), np.ones((2, m))), rank=3
+        )
+    with pytest.raises(ValueError, match="the same R"):
+        LowRankFactors(np.ones((p, 2)), np.ones((3, m)))
+    bad = AffinePolicy(
+        "x", 1, np.zeros((p, m)), np.zeros(m), factors=LowRankFactors(np.full((p, 1), np.nan), np.ones((1, m))), rank=1
+    )
+    with pytest.raises(ValueError, match="U"):
+        model_recommend_many([bad], log.pool_indptr, log.pool_indices, log.contexts)
+    # exactly the affine path on dyadic factors (all sums exact), ties included
+    rng = np.random.default_rng(0)
+    U = rng.integers(-2, 3, size=(p, 3)) * 0.25
+    V = rng.integers(-1, 2, size=(3, m)) * 0.5
+    fam = LowRankFactors(U, V)
+    pols = [
+        AffinePolicy("x", r, U[:, :r] @ V[:r], rng.integers(0, 2, size=m) * 0.125, factors=fam, rank=r)
+        for r in (0, 1, 2, 3)
+    ]
+    C = log.contexts.copy()
+    C.data = rng.integers(1, 4, size=C.nnz) * 0.5
+    np.testing.assert_array_equal(
+        model_recommend_many(pols, log.pool_indptr, log.pool_indices, C),
+        model_recommend_many(pols, log.pool_indptr, log.pool_indices, C, low_rank=False),
+    )

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_low_rank_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -1513,6 +1513,18 @@ def recommend_linear_many(context_indptr: typing.Annotated[numpy.typing.ArrayLik
     their choices and consecutive contexts share the sums of their common prefix (deduplicate=False:
     every visit computed on its own; the same result). n_threads ≤ 0: OpenMP default; the result does
     not depend on it. Returns an int32 array (N, P) of article indices.
+    """
+def recommend_low_rank_many(context_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], U: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ranks: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], n_threads: typing.SupportsInt | typing.SupportsIndex = 0, deduplicate: bool = True) -> numpy.typing.NDArray[numpy.int32]:
+    """
+    Greedy choices of the truncations of one nested low-rank family in one pass:
+    out[t, j] = argmax_{a ∈ A(t)} biases[j, a] + Σ_{k < ranks[j]} (U[:, k]ᵀψc(t)) V[k, a], ties to the
+    lowest article index (W_j = U[:, :ranks[j]] V[:ranks[j]], up to rounding).
+    
+    U: (p, R); V: (R, m); biases: (J, m); ranks: (J,) in [0, R]. Contexts and pools as for
+    recommend_linear_many (the same ordering and reuse of repeated visits). n_threads ≤ 0: OpenMP
+    default; the result does not depend on it. Returns an int32 array (N, J) of article indices.
+    ValueError for inconsistent shapes, non-finite inputs or a rank out of range; IndexError for a
+    feature or article index out of range.
     """
 def recommend_matches(scores: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], displayed: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.bool]:
     """

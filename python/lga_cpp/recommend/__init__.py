@@ -3,11 +3,12 @@ the batched greedy policy, Dask scale-out. See docs/recommend.md."""
 
 from .evaluation import NCTR, PROTOCOLS, log_nctr, model_recommend, model_recommend_many, nctr, random_policy, split_log
 from .log import ClickLog, concatenate
-from .methods import METHODS, REFERENCES, AffinePolicy, RecommenderMethods, oracle_policy
+from .methods import METHODS, REFERENCES, AffinePolicy, LowRankFactors, RecommenderMethods, oracle_policy
 
 __all__ = [
     "AffinePolicy",
     "ClickLog",
+    "LowRankFactors",
     "METHODS",
     "NCTR",
     "PROTOCOLS",

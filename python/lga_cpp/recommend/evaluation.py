@@ -169,18 +169,26 @@ def model_recommend(scores_or_model, pool_indptr, pool_indices, contexts=None) -
 
 
 def model_recommend_many(
-    models, pool_indptr, pool_indices, contexts, n_threads: int = 0, deduplicate: bool = True
+    models, pool_indptr, pool_indices, contexts, n_threads: int = 0, deduplicate: bool = True, low_rank: bool = True
 ) -> np.ndarray:
     """The greedy choices of several fitted affine policies (objects with ``W_`` (p', m) and
-    ``bias_`` (m,)) on the same visits, in one C++ pass: row k equals
-    ``model_recommend(models[k], pool_indptr, pool_indices, contexts=contexts)`` exactly.
+    ``bias_`` (m,)) on the same visits, in shared C++ passes. Returns an int32 array of article
+    indices of shape (len(models), N) (a transposed view of an (N, len(models)) array; int32 halves
+    the memory of N·len(models) choices).
 
-    The pass is shared: visits with the same context and pool (e.g. anonymous visits) are scored
-    once, consecutive contexts (sorted) share the sums of their common prefix of features, and the
-    policies are processed in cache-sized blocks, on n_threads threads (≤ 0: OpenMP default; the
-    result does not depend on it). Returns an int32 array of article indices of shape
-    (len(models), N) (a transposed view of the (N, len(models)) result; int32 halves the memory of
-    N·len(models) choices)."""
+    Every pass is shared: visits with the same context and pool (e.g. anonymous visits) are scored
+    once, consecutive contexts (sorted) share the sums of their common prefix of features, on
+    n_threads threads (≤ 0: OpenMP default; the result does not depend on it).
+
+    - Policies that carry ``factors`` (:class:`~lga_cpp.recommend.methods.LowRankFactors`, the
+      truncations of a nested family: LGA, LGA without ê_a, BLR-SVD) and ``rank``, with
+      ``low_rank=True``: all policies of one family (the same ``factors`` object) in one pass of
+      ``_core.recommend_low_rank_many``, one projection u = Uᵀψc per distinct visit and one running
+      sum over the components per pool article. The scores equal those of W_ up to rounding, so a
+      choice can differ from the exact one where two articles' exact scores tie to rounding.
+    - The others (and all with ``low_rank=False``): ``_core.recommend_linear_many`` on W_ and bias_,
+      policies in cache-sized blocks; row k equals
+      ``model_recommend(models[k], pool_indptr, pool_indices, contexts=contexts)`` exactly."""
     import scipy.sparse as sp
 
     models = list(models)
@@ -203,23 +211,74 @@ def model_recommend_many(
     c = sp.csr_matrix(contexts)
     _check_weights(Ws[0], c, "models[0].W_")
     data = c.data if not np.all(c.data == 1.0) else np.empty(0)
-    out = _core.recommend_linear_many(
+    rows = (
         c.indptr.astype(np.int64, copy=False),
         c.indices.astype(np.int64, copy=False),
         data,
-        np.concatenate(Ws, axis=0),
-        np.stack(bs),
-        _index_array(pool_indptr, "pool_indptr"),
-        _index_array(pool_indices, "pool_indices"),
-        int(n_threads),
-        bool(deduplicate),
     )
+    pools = (_index_array(pool_indptr, "pool_indptr"), _index_array(pool_indices, "pool_indices"))
+    families: dict[int, list[int]] = {}  # id(factors) -> the models of that family
+    linear = []
+    for k, mdl in enumerate(models):
+        f = getattr(mdl, "factors", None) if low_rank else None
+        (families.setdefault(id(f), []) if f is not None else linear).append(k)
+    if not families:  # one pass: its (N, P) result as it is
+        out = _core.recommend_linear_many(
+            *rows, np.concatenate(Ws, axis=0), np.stack(bs), *pools, int(n_threads), bool(deduplicate)
+        )
+        return out.T
+    out = np.empty((c.shape[0], len(models)), dtype=np.int32)
+    if linear:
+        out[:, linear] = _core.recommend_linear_many(
+            *rows,
+            np.concatenate([Ws[k] for k in linear], axis=0),
+            np.stack([bs[k] for k in linear]),
+            *pools,
+            int(n_threads),
+            bool(deduplicate),
+        )
+    for ks in families.values():
+        f = models[ks[0]].factors
+        if f.U.shape[0] != shape[0] or f.V.shape[1] != shape[1]:
+            raise ValueError(
+                f"models[{ks[0]}].factors must have U with {shape[0]} rows and V with {shape[1]} columns "
+                f"(the shape of W_), got U {f.U.shape} and V {f.V.shape}"
+            )
+        out[:, ks] = _core.recommend_low_rank_many(
+            *rows,
+            f.U,
+            f.V,
+            np.stack([bs[k] for k in ks]),
+            np.array([int(models[k].rank) for k in ks], dtype=np.int64),
+            *pools,
+            int(n_threads),
+            bool(deduplicate),
+        )
     return out.T
 
 
-def log_nctr_many(models, log: ClickLog, chunk: int = 250_000, z: float = 1.959963984540054) -> list[NCTR]:
+def relative_score_gaps(model, contexts, pool_indptr, pool_indices, visits, best, other) -> np.ndarray:
+    """(s(t, best[i]) − s(t, other[i])) / max(1, max_{a ∈ A(t)} |s(t, a)|) for t = visits[i], with the
+    exact affine score s = ψcᵀ W_ + bias_ of `model`: how far `other` is from the maximum that `best`
+    attains (a disagreement of two scorings of the same policy that is a tie to rounding has a gap of
+    order 1e-16)."""
+    import scipy.sparse as sp
+
+    visits = _index_array(visits, "visits")
+    ptr = _index_array(pool_indptr, "pool_indptr")
+    idx = _index_array(pool_indices, "pool_indices")
+    S = np.asarray(sp.csr_matrix(contexts)[visits] @ np.asarray(model.W_)) + np.asarray(model.bias_)
+    rows = np.arange(visits.shape[0])
+    scale = np.array([max(1.0, np.abs(S[i, idx[ptr[t] : ptr[t + 1]]]).max()) for i, t in enumerate(visits)])
+    return (S[rows, np.asarray(best)] - S[rows, np.asarray(other)]) / scale
+
+
+def log_nctr_many(
+    models, log: ClickLog, chunk: int = 250_000, z: float = 1.959963984540054, low_rank: bool = True
+) -> list[NCTR]:
     """nCTR of several fitted affine policies on `log`, scored chunk by chunk: the choices of
-    :func:`model_recommend_many` on `chunk` visits at a time, reduced at once to the sums of the
+    :func:`model_recommend_many` (with `low_rank`: the nested families scored from their factors)
+    on `chunk` visits at a time, reduced at once to the sums of the
     replay estimator (ΣX = ΣX², ΣY, ΣXY, ΣY² per policy), so that no len(models)×N matrix of
     choices is held. The nCTR equals :func:`log_nctr` of the whole log's choices up to the
     rounding of ΣY (summed per chunk); the interval uses Σ(X − R·Y)² = ΣX² − 2RΣXY + R²ΣY²."""
@@ -235,7 +294,9 @@ def log_nctr_many(models, log: ClickLog, chunk: int = 250_000, z: float = 1.9599
     ptr, X = log.pool_indptr, log.contexts
     for a in range(0, n, int(chunk)):
         b = min(a + int(chunk), n)
-        chosen = model_recommend_many(models, ptr[a : b + 1] - ptr[a], log.pool_indices[ptr[a] : ptr[b]], X[a:b])
+        chosen = model_recommend_many(
+            models, ptr[a : b + 1] - ptr[a], log.pool_indices[ptr[a] : ptr[b]], X[a:b], low_rank=low_rank
+        )
         r = log.clicks[a:b]
         y = r / np.diff(ptr[a : b + 1])  # Y_t = r_t / |A(t)|
         x = (chosen == log.displayed[a:b]) * r  # X_t = r_t·1[a_t = π(c_t)], one row per policy

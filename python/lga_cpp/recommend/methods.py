@@ -47,9 +47,41 @@ REFERENCES = ("random", "popularity", "oracle")
 LGA_METHODS = ("lga", "lga-no-cost")
 
 
+@dataclass(eq=False)
+class LowRankFactors:
+    """The factored form of a nested family of affine policies: the policy of rank r has
+    W_ = U[:, :r] @ V[:r] (up to rounding) and its own bias_. U: (p', R) (left singular vectors,
+    one row per context column), V: (R, m) (the singular values and constant factors folded in).
+    Shared (the same object) by every truncation of the family: LGA and LGA without ê_a of one
+    (gauge, solver) share U and V (W = 2HᵀM = 2U'S'V'ᵀ), BLR-SVD has its own."""
+
+    U: np.ndarray
+    V: np.ndarray
+
+    def __post_init__(self) -> None:
+        self.U = np.ascontiguousarray(self.U, dtype=np.float64)
+        self.V = np.ascontiguousarray(self.V, dtype=np.float64)
+        if self.U.ndim != 2 or self.V.ndim != 2 or self.U.shape[1] != self.V.shape[0]:
+            raise ValueError(
+                f"LowRankFactors needs U (p', R) and V (R, m) with the same R, got {self.U.shape} and {self.V.shape}"
+            )
+
+    @property
+    def n_components(self) -> int:
+        return int(self.V.shape[0])
+
+    def weights(self, rank: int) -> np.ndarray:
+        """U[:, :rank] @ V[:rank] (p', m): W_ of the rank-`rank` truncation, up to rounding."""
+        return self.U[:, :rank] @ self.V[:rank]
+
+
 @dataclass
 class AffinePolicy:
-    """A fitted greedy policy with the score ψcᵀ W_[:, a] + bias_[a] (one-hot actions)."""
+    """A fitted greedy policy with the score ψcᵀ W_[:, a] + bias_[a] (one-hot actions).
+
+    A truncation of a nested family also carries the family's ``factors`` (:class:`LowRankFactors`)
+    and its ``rank`` (W_ = factors.weights(rank) up to rounding), which the batched evaluation
+    (:func:`model_recommend_many`) uses to score all truncations of a family together."""
 
     method: str
     n: int
@@ -58,10 +90,16 @@ class AffinePolicy:
     gauge: str | None = None
     solver: str | None = None
     info: dict = field(default_factory=dict)
+    factors: LowRankFactors | None = None
+    rank: int = 0
 
     def __post_init__(self) -> None:
         self.W_ = np.ascontiguousarray(self.W_, dtype=np.float64)
         self.bias_ = np.ascontiguousarray(self.bias_, dtype=np.float64).reshape(-1)
+        if self.factors is not None and not 0 <= int(self.rank) <= self.factors.n_components:
+            raise ValueError(
+                f"rank must be in [0, {self.factors.n_components}] (the components of factors), got {self.rank!r}"
+            )
 
     def scores(self, contexts) -> np.ndarray:
         """(N, m) scores (up to per-visit constants)."""
@@ -116,17 +154,45 @@ def lga_affine(model, Kaa_diag: np.ndarray, with_action_cost: bool) -> tuple[np.
     return W, bias
 
 
+def _blr_svd(B: np.ndarray, constant_feature: int):
+    """(rest, U, s, Vt): the SVD of B without the constant feature's row (rows `rest`)."""
+    rest = np.delete(np.arange(B.shape[0]), constant_feature)
+    U, s, Vt = np.linalg.svd(B[rest], full_matrices=False)
+    return rest, U, s, Vt
+
+
 def blr_svd_affine(B: np.ndarray, n: int, constant_feature: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """(W, bias) of BLR-SVD: bias = B[constant, :] (kept), the other rows truncated to rank n."""
     B = np.asarray(B, dtype=np.float64)
-    rest = np.delete(np.arange(B.shape[0]), constant_feature)
     bias = B[constant_feature].copy()
     W = np.zeros_like(B)
     if n > 0:
-        U, s, Vt = np.linalg.svd(B[rest], full_matrices=False)
+        rest, U, s, Vt = _blr_svd(B, constant_feature)
         k = min(n, s.shape[0])
         W[rest] = (U[:, :k] * s[:k]) @ Vt[:k]
     return W, bias
+
+
+def blr_svd_factors(B: np.ndarray, n_max: int, constant_feature: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """(U, V) of BLR-SVD's truncations n = 0..n_max: W of :func:`blr_svd_affine` at n is
+    U[:, :min(n, R)] @ V[:min(n, R)] up to rounding (U: B's rows, zero at the constant feature;
+    V = S Vᵀ; R = min(n_max, rank of the SVD))."""
+    B = np.asarray(B, dtype=np.float64)
+    rest, Ur, s, Vt = _blr_svd(B, constant_feature)
+    k = min(int(n_max), s.shape[0])
+    U = np.zeros((B.shape[0], k))
+    U[rest] = Ur[:, :k]
+    return U, s[:k, None] * Vt[:k]
+
+
+def lga_factors(model, n_max: int) -> tuple[np.ndarray, np.ndarray]:
+    """(U, V) of the LGA truncations n = 0..n_max of one K: W = 2HᵀM of :func:`lga_affine` at n is
+    U[:, :n] @ V[:n] up to rounding, U = U' (Kca's left singular vectors), V = 2 S' V'ᵀ (the latent
+    basis v, s of each n cancels in HᵀM = U'ₙS'ₙV'ₙᵀ)."""
+    k = int(n_max)
+    U = np.asarray(model.U_)[:, :k]
+    sv = np.asarray(model.singular_values_)[:k]
+    return U, 2.0 * sv[:, None] * np.asarray(model.V_)[:, :k].T
 
 
 def popularity_affine(log: ClickLog) -> tuple[np.ndarray, np.ndarray]:
@@ -407,15 +473,25 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                 rank = reg.numerical_rank(K[:pa, pa:])  # the rank LatentGoalAnalysis checks n against
                 self.ranks_[(gauge, solver)] = rank
                 t0 = time.perf_counter()
+                largest = None  # the LGA of the largest n: its U', V' hold every n's leading columns
                 for n in ns:
                     if n > rank:
                         self.skipped_.append(("lga", gauge, solver, n, f"n > rank(Kca) = {rank}"))
                     else:
-                        self._fit_lga_n(K, pa, n, gauge, solver, methods)
+                        largest = self._fit_lga_n(K, pa, n, gauge, solver, methods), n
                     bar.update(1)
+                if largest is not None:  # the SVD of Kca is the same for every n: one family
+                    U, V = lga_factors(*largest)
+                    factors = LowRankFactors(self._expand(U), V)
+                    for mm in LGA_METHODS:
+                        for n in ns:
+                            pol = self.policies_.get((mm, gauge, solver, n))
+                            if pol is not None:
+                                pol.factors, pol.rank = factors, n
                 self.timings_[f"lga[{solver},{gauge}]"] = time.perf_counter() - t0
 
-    def _fit_lga_n(self, K, pa, n, gauge, solver, methods) -> None:
+    def _fit_lga_n(self, K, pa, n, gauge, solver, methods):
+        """LGA with n components of K: the policies of lga and lga-no-cost; returns the fitted LGA."""
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             lga = reg.fit_lga(K, pa, n, norm=self.lga_norm, solver=self.lga_solver, seed=self.random_state)
@@ -426,6 +502,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
             if mm in methods:
                 W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
                 self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, self._expand(W), b, gauge, solver)
+        return lga
 
     def _fit_blr_svd(self, ns, solvers, c0, bar) -> None:
         """The bilinear regression B once per solver, truncated to every n."""
@@ -434,10 +511,12 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
             bl = reg.fit_bilinear(self.statistics_["bilinear"], solver=solver, ridge=self._ridge_value())
             self.models_[("bilinear", None, solver)] = bl
             B = np.asarray(bl.B_)
+            U, V = blr_svd_factors(B, max(ns), c0)
+            factors = LowRankFactors(self._expand(U), V)
             for n in ns:
                 W, b = blr_svd_affine(B, n, c0)
                 self.policies_[("blr-svd", None, solver, n)] = AffinePolicy(
-                    "blr-svd", n, self._expand(W), b, None, solver
+                    "blr-svd", n, self._expand(W), b, None, solver, factors=factors, rank=min(n, V.shape[0])
                 )
                 bar.update(1)
             self.timings_[f"blr-svd[{solver}]"] = time.perf_counter() - t0
