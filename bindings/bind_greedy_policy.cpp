@@ -116,6 +116,65 @@ for recommend_linear. The visits are sorted by (context, pool): equal (context, 
 their choices and consecutive contexts share the sums of their common prefix (deduplicate=False:
 every visit computed on its own; the same result). n_threads ≤ 0: OpenMP default; the result does
 not depend on it. Returns an int32 array (N, P) of article indices.)doc");
+  py::class_<lga::VisitPlan>(m, "VisitPlan",
+                             R"doc(The preparation shared by batched evaluations of policies on the same visits:
+the contexts (CSR: context_indptr (N+1,), context_indices, context_data of the same length or empty
+for binary contexts) and pools (CSR of article indices) validated for n_features context columns and
+n_articles articles, the distinct pools, the visits sorted by (context, pool) with the reuse of
+repeated visits and the shared prefixes of consecutive contexts, the shards of n_threads threads
+(≤ 0: OpenMP default). ``recommend_linear(W_stacked, biases)`` and ``recommend_low_rank(U, V,
+biases, ranks)`` score policies on it (equal to recommend_linear_many / recommend_low_rank_many on
+the same inputs). ValueError / IndexError as recommend_linear.)doc")
+      .def(py::init([](const Int64Array& context_indptr, const Int64Array& context_indices,
+                       const DoubleArray& context_data, const Int64Array& pool_indptr, const Int64Array& pool_indices,
+                       lga::Index n_features, lga::Index n_articles, int n_threads, bool deduplicate) {
+             auto ci = as_index_vector(context_indptr, "context_indptr");
+             auto cj = as_index_vector(context_indices, "context_indices");
+             auto cd = as_vector(context_data, "context_data");
+             auto p = as_index_vector(pool_indptr, "pool_indptr");
+             auto i = as_index_vector(pool_indices, "pool_indices");
+             py::gil_scoped_release release;
+             return new lga::VisitPlan(ci, cj, cd, p, i, n_features, n_articles, n_threads, deduplicate);
+           }),
+           py::arg("context_indptr"), py::arg("context_indices"), py::arg("context_data"), py::arg("pool_indptr"),
+           py::arg("pool_indices"), py::arg("n_features"), py::arg("n_articles"), py::arg("n_threads") = 0,
+           py::arg("deduplicate") = true)
+      .def_property_readonly("n_visits", &lga::VisitPlan::n_visits)
+      .def_property_readonly("n_features", &lga::VisitPlan::n_features)
+      .def_property_readonly("n_articles", &lga::VisitPlan::n_articles)
+      .def(
+          "recommend_linear",
+          [](const lga::VisitPlan& plan, const DoubleArray& W_stacked, const DoubleArray& biases) {
+            auto w = as_matrix(W_stacked, "W_stacked");
+            auto b = as_matrix(biases, "biases");
+            lga::ChoiceMatrix out;
+            {
+              py::gil_scoped_release release;
+              out = lga::recommend_linear_many(plan, w, b);
+            }
+            return choice_array(std::move(out));
+          },
+          py::arg("W_stacked"), py::arg("biases"),
+          "recommend_linear_many on the plan's visits: W_stacked (P·n_features, n_articles), biases (P, n_articles); "
+          "int32 (N, P).")
+      .def(
+          "recommend_low_rank",
+          [](const lga::VisitPlan& plan, const DoubleArray& U, const DoubleArray& V, const DoubleArray& biases,
+             const Int64Array& ranks) {
+            auto u = as_matrix(U, "U");
+            auto v = as_matrix(V, "V");
+            auto b = as_matrix(biases, "biases");
+            auto r = as_index_vector(ranks, "ranks");
+            lga::ChoiceMatrix out;
+            {
+              py::gil_scoped_release release;
+              out = lga::recommend_low_rank_many(plan, u, v, b, r);
+            }
+            return choice_array(std::move(out));
+          },
+          py::arg("U"), py::arg("V"), py::arg("biases"), py::arg("ranks"),
+          "recommend_low_rank_many on the plan's visits: U (n_features, R), V (R, n_articles), biases (J, n_articles), "
+          "ranks (J,) in [0, R]; int32 (N, J).");
   m.def(
       "recommend_low_rank_many",
       [](const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,

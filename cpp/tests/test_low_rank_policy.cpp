@@ -218,3 +218,35 @@ TEST(RecommendLowRankMany, TiesToLowestIndexAndBadInputsNameTheArgument) {
                 .rows(),
             0);
 }
+
+TEST(VisitPlan, SharedByBothScorersEqualsTheirOwnPasses) {
+  const FamilyCase c = make_family_case(31, true, false);
+  const lga::RowMatrix W = stacked_weights(c);
+  for (bool dedup : {true, false}) {
+    const lga::VisitPlan plan(c.ci, c.cj, c.cd, c.pi, c.pj, c.p, c.m, 2, dedup);
+    EXPECT_EQ(plan.n_visits(), c.n);
+    EXPECT_TRUE(
+        (lga::recommend_low_rank_many(plan, c.U, c.V, c.B, c.ranks).array() == low_rank(c, 1, true).array()).all());
+    EXPECT_TRUE((lga::recommend_linear_many(plan, W, c.B).array() ==
+                 lga::recommend_linear_many(c.ci, c.cj, c.cd, W, c.B, c.pi, c.pj, 1, true).array())
+                    .all());
+  }
+  const lga::VisitPlan plan(c.ci, c.cj, c.cd, c.pi, c.pj, c.p, c.m);
+  using IA = std::invalid_argument;
+  EXPECT_NE(thrown<IA>([&] {
+              lga::recommend_low_rank_many(plan, c.U.topRows(c.p - 1), c.V, c.B, c.ranks);
+            }).find("U must have n_features = 9 rows"),
+            std::string::npos);
+  EXPECT_NE(thrown<IA>([&] {
+              lga::recommend_linear_many(plan, W.topRows(W.rows() - 1), c.B);
+            }).find("W_stacked must have P·p = 90 rows"),
+            std::string::npos);
+  EXPECT_NE(thrown<IA>([&] {
+              lga::recommend_linear_many(plan, W.leftCols(c.m - 1), c.B.leftCols(c.m - 1));
+            }).find("biases must have n_articles = 11 columns"),
+            std::string::npos);
+  // the plan validates its visits for its feature and article counts
+  EXPECT_THROW(lga::VisitPlan(c.ci, c.cj, c.cd, c.pi, c.pj, c.p - 1, c.m), std::out_of_range);
+  EXPECT_THROW(lga::VisitPlan(c.ci, c.cj, c.cd, c.pi, c.pj, c.p, c.m - 1), std::out_of_range);
+  EXPECT_THROW(lga::VisitPlan(c.ci, c.cj, c.cd, c.pi, c.pj, c.p, 0), std::invalid_argument);
+}

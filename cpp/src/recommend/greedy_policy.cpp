@@ -165,7 +165,6 @@ namespace {
 using detail::ContextRows;
 using detail::DistinctPools;
 using detail::PrefixProgram;
-using detail::visit_order;
 
 // The policies in blocks of kBlock, interleaved: column a·kBlock + kk of a block's W (p × m·kBlock) is
 // W_{k0+kk}[:, a], so one context feature adds one contiguous row for all policies of the block and the
@@ -196,11 +195,11 @@ struct InterleavedPolicies {
 // The kernel: for every shard and block, the scores along the prefix tree and the argmax over the pool.
 // Choices in sorted order, block-major (block, position, policy of the block): written sequentially.
 std::vector<std::int32_t> choose_in_sorted_order(const PrefixProgram& prog, const InterleavedPolicies& pol,
-                                                 const DistinctPools& pools, const std::vector<Index>& order, Index P,
-                                                 bool binary, int T) {
+                                                 const DistinctPools& pools,
+                                                 const std::vector<std::int64_t>& pool_sorted,
+                                                 const std::vector<Index>& order, Index P, bool binary, int T) {
   const Index n = static_cast<Index>(order.size());
   const int n_shards = static_cast<int>(prog.shard.size()) - 1;
-  const std::vector<std::int64_t> pool_sorted = pools.sorted_articles();
   std::vector<std::int32_t> chosen(static_cast<std::size_t>(pol.n_blocks) * n * kBlock);
 #pragma omp parallel num_threads(T)
   {
@@ -240,6 +239,52 @@ std::vector<std::int32_t> choose_in_sorted_order(const PrefixProgram& prog, cons
 
 }  // namespace
 
+VisitPlan::VisitPlan(const Eigen::Ref<const IndexVector>& context_indptr,
+                     const Eigen::Ref<const IndexVector>& context_indices, const Eigen::Ref<const Vector>& context_data,
+                     const Eigen::Ref<const IndexVector>& pool_indptr,
+                     const Eigen::Ref<const IndexVector>& pool_indices, Index n_features, Index n_articles,
+                     int n_threads, bool deduplicate) {
+  require(n_features >= 0, "n_features must be >= 0, got ", n_features);
+  require(n_articles >= 1, "n_articles must be >= 1, got ", n_articles);
+  require(n_articles < (Index{1} << 31), "n_articles must be below 2^31, got ", n_articles);
+  check_linear(context_indptr, context_indices, context_data, n_features, n_articles, pool_indptr, pool_indices);
+  const ContextRows X{context_indptr, context_indices, context_data, context_data.size() == 0};
+  data_ = std::make_shared<const detail::PlanData>(X, pool_indptr, pool_indices, n_features, n_articles, n_threads,
+                                                   deduplicate);
+}
+
+Index VisitPlan::n_visits() const { return data_->n; }
+Index VisitPlan::n_features() const { return data_->p; }
+Index VisitPlan::n_articles() const { return data_->m; }
+
+ChoiceMatrix recommend_linear_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& W_stacked,
+                                   const Eigen::Ref<const RowMatrix>& biases) {
+  const detail::PlanData& D = plan.data();
+  const Index n = D.n, p = D.p, m = D.m, P = biases.rows();
+  require(P >= 1, "biases must have one row per policy (at least one), got shape (", P, ", ", biases.cols(), ")");
+  require(biases.cols() == m, "biases must have n_articles = ", m, " columns, got ", biases.cols());
+  require(W_stacked.cols() == m, "W_stacked must have n_articles = ", m, " columns, got ", W_stacked.cols());
+  require(W_stacked.rows() == P * p, "W_stacked must have P·p = ", P * p, " rows for P = biases.shape[0] = ", P,
+          " policies of p = ", p, " features, got ", W_stacked.rows());
+  require_finite(W_stacked, "W_stacked");
+  require_finite(biases, "biases");
+  ChoiceMatrix out(n, P);
+  if (n == 0) return out;
+  const InterleavedPolicies pol(W_stacked, biases, p);
+  const std::vector<std::int32_t> chosen =
+      choose_in_sorted_order(D.prog, pol, D.pools, D.pool_sorted, D.order, P, D.binary, D.T);
+  // The choices into the rows of out (visit order[i], policy blk·kBlock + kk).
+#pragma omp parallel for schedule(static) num_threads(D.T)
+  for (Index i = 0; i < n; ++i) {
+    std::int32_t* row = out.data() + static_cast<std::size_t>(D.order[i]) * P;
+    for (Index blk = 0; blk < pol.n_blocks; ++blk) {
+      const std::int32_t* ch = chosen.data() + (static_cast<std::size_t>(blk) * n + i) * kBlock;
+      for (Index kk = 0; kk < kBlock && blk * kBlock + kk < P; ++kk) row[blk * kBlock + kk] = ch[kk];
+    }
+  }
+  return out;
+}
+
 ChoiceMatrix recommend_linear_many(const Eigen::Ref<const IndexVector>& context_indptr,
                                    const Eigen::Ref<const IndexVector>& context_indices,
                                    const Eigen::Ref<const Vector>& context_data,
@@ -248,7 +293,6 @@ ChoiceMatrix recommend_linear_many(const Eigen::Ref<const IndexVector>& context_
                                    const Eigen::Ref<const IndexVector>& pool_indptr,
                                    const Eigen::Ref<const IndexVector>& pool_indices, int n_threads, bool deduplicate) {
   require(context_indptr.size() >= 1, "context_indptr must have at least one entry (N+1 offsets), got 0");
-  const Index n = context_indptr.size() - 1;
   const Index P = biases.rows(), m = biases.cols();
   require(P >= 1, "biases must have one row per policy (at least one), got shape (", P, ", ", m, ")");
   require(m >= 1, "biases must have at least one column (article), got shape (", P, ", ", m, ")");
@@ -259,27 +303,9 @@ ChoiceMatrix recommend_linear_many(const Eigen::Ref<const IndexVector>& context_
   require(m < (Index{1} << 31), "biases must have fewer than 2^31 columns (articles), got ", m);
   require_finite(W_stacked, "W_stacked");
   require_finite(biases, "biases");
-  check_linear(context_indptr, context_indices, context_data, p, m, pool_indptr, pool_indices);
-  const ContextRows X{context_indptr, context_indices, context_data, context_data.size() == 0};
-  ChoiceMatrix out(n, P);
-  if (n == 0) return out;
-
-  const int T = detail::pass_threads(n_threads, n);
-  const DistinctPools pools(n, pool_indptr, pool_indices);
-  const std::vector<Index> order = visit_order(X, pools.id, p, deduplicate, T);
-  const PrefixProgram prog(X, order, pools.id, deduplicate, T);
-  const InterleavedPolicies pol(W_stacked, biases, p);
-  const std::vector<std::int32_t> chosen = choose_in_sorted_order(prog, pol, pools, order, P, X.binary, T);
-  // The choices into the rows of out (visit order[i], policy blk·kBlock + kk).
-#pragma omp parallel for schedule(static) num_threads(T)
-  for (Index i = 0; i < n; ++i) {
-    std::int32_t* row = out.data() + static_cast<std::size_t>(order[i]) * P;
-    for (Index blk = 0; blk < pol.n_blocks; ++blk) {
-      const std::int32_t* ch = chosen.data() + (static_cast<std::size_t>(blk) * n + i) * kBlock;
-      for (Index kk = 0; kk < kBlock && blk * kBlock + kk < P; ++kk) row[blk * kBlock + kk] = ch[kk];
-    }
-  }
-  return out;
+  const VisitPlan plan(context_indptr, context_indices, context_data, pool_indptr, pool_indices, p, m, n_threads,
+                       deduplicate);
+  return recommend_linear_many(plan, W_stacked, biases);
 }
 
 IndexVector recommend(const Eigen::Ref<const RowMatrix>& scores, const Eigen::Ref<const IndexVector>& pool_indptr,

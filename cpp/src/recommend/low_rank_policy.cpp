@@ -18,7 +18,6 @@ namespace lga {
 
 namespace {
 
-using detail::ContextRows;
 using detail::DistinctPools;
 using detail::PrefixProgram;
 
@@ -35,9 +34,8 @@ struct PoolBlocks {
   std::vector<double> v, b;
   Index max_width = 0;
 
-  PoolBlocks(const DistinctPools& pools, const Eigen::Ref<const RowMatrix>& V,
+  PoolBlocks(const DistinctPools& pools, const std::vector<std::int64_t>& sorted, const Eigen::Ref<const RowMatrix>& V,
              const Eigen::Ref<const RowMatrix>& biases, Index r_used) {
-    const std::vector<std::int64_t> sorted = pools.sorted_articles();
     const Index n_pools = static_cast<Index>(pools.ptr.size()) - 1, J = biases.rows();
     for (Index c = 0; c < n_pools; ++c) {
       const Index lb = pools.ptr[c], le = pools.ptr[c + 1], l = le - lb;
@@ -79,15 +77,26 @@ inline void running_sums(const double* u, const double* v, Index r, Index L, dou
 // lowest article among the maxima, the articles being in increasing order.
 inline Index first_argmax(const double* b, const double* s, Index L) {
 #ifdef __AVX2__
-  __m256d mx = _mm256_add_pd(_mm256_loadu_pd(b), _mm256_loadu_pd(s));
-  for (Index i = kLane; i < L; i += kLane)
-    mx = _mm256_max_pd(mx, _mm256_add_pd(_mm256_loadu_pd(b + i), _mm256_loadu_pd(s + i)));
+  // the maximum (two running maxima), then the lowest position equal to it: a bit mask of 64 positions
+  // at a time, without a data-dependent branch inside a block of 64 (the pools are short)
+  __m256d m0 = _mm256_add_pd(_mm256_loadu_pd(b), _mm256_loadu_pd(s)), m1 = m0;
+  Index i = kLane;
+  for (; i + kLane < L; i += 2 * kLane) {
+    m0 = _mm256_max_pd(m0, _mm256_add_pd(_mm256_loadu_pd(b + i), _mm256_loadu_pd(s + i)));
+    m1 = _mm256_max_pd(m1, _mm256_add_pd(_mm256_loadu_pd(b + i + kLane), _mm256_loadu_pd(s + i + kLane)));
+  }
+  if (i < L) m0 = _mm256_max_pd(m0, _mm256_add_pd(_mm256_loadu_pd(b + i), _mm256_loadu_pd(s + i)));
+  const __m256d mx = _mm256_max_pd(m0, m1);
   const __m128d h = _mm_max_pd(_mm256_castpd256_pd128(mx), _mm256_extractf128_pd(mx, 1));
   const __m256d best = _mm256_set1_pd(std::max(_mm_cvtsd_f64(h), _mm_cvtsd_f64(_mm_unpackhi_pd(h, h))));
-  for (Index i = 0; i < L; i += kLane) {
-    const int hit = _mm256_movemask_pd(
-        _mm256_cmp_pd(_mm256_add_pd(_mm256_loadu_pd(b + i), _mm256_loadu_pd(s + i)), best, _CMP_EQ_OQ));
-    if (hit) return i + __builtin_ctz(static_cast<unsigned>(hit));
+  for (Index base = 0; base < L; base += 64) {
+    std::uint64_t hits = 0;
+    const Index end = std::min<Index>(L, base + 64);
+    for (Index k = base; k < end; k += kLane) {
+      const __m256d v = _mm256_add_pd(_mm256_loadu_pd(b + k), _mm256_loadu_pd(s + k));
+      hits |= static_cast<std::uint64_t>(_mm256_movemask_pd(_mm256_cmp_pd(v, best, _CMP_EQ_OQ))) << (k - base);
+    }
+    if (hits) return base + __builtin_ctzll(hits);
   }
   return 0;  // only for non-finite sums (overflow): no score equals the maximum
 #else
@@ -103,22 +112,16 @@ inline Index first_argmax(const double* b, const double* s, Index L) {
 
 }  // namespace
 
-ChoiceMatrix recommend_low_rank_many(const Eigen::Ref<const IndexVector>& context_indptr,
-                                     const Eigen::Ref<const IndexVector>& context_indices,
-                                     const Eigen::Ref<const Vector>& context_data, const Eigen::Ref<const RowMatrix>& U,
+ChoiceMatrix recommend_low_rank_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& U,
                                      const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>& biases,
-                                     const Eigen::Ref<const IndexVector>& ranks,
-                                     const Eigen::Ref<const IndexVector>& pool_indptr,
-                                     const Eigen::Ref<const IndexVector>& pool_indices, int n_threads,
-                                     bool deduplicate) {
-  require(context_indptr.size() >= 1, "context_indptr must have at least one entry (N+1 offsets), got 0");
-  const Index n = context_indptr.size() - 1;
-  const Index p = U.rows(), R = U.cols(), J = biases.rows(), m = biases.cols();
-  require(J >= 1, "biases must have one row per policy (at least one), got shape (", J, ", ", m, ")");
-  require(m >= 1, "biases must have at least one column (article), got shape (", J, ", ", m, ")");
-  require(m < (Index{1} << 31), "biases must have fewer than 2^31 columns (articles), got ", m);
+                                     const Eigen::Ref<const IndexVector>& ranks) {
+  const detail::PlanData& D = plan.data();
+  const Index n = D.n, p = D.p, m = D.m, R = U.cols(), J = biases.rows();
+  require(J >= 1, "biases must have one row per policy (at least one), got shape (", J, ", ", biases.cols(), ")");
+  require(biases.cols() == m, "biases must have n_articles = ", m, " columns, got ", biases.cols());
+  require(U.rows() == p, "U must have n_features = ", p, " rows (one per context feature), got ", U.rows());
   require(V.rows() == R, "V must have U.shape[1] = ", R, " rows (one per component), got ", V.rows());
-  require(V.cols() == m, "V must have biases.shape[1] = ", m, " columns (one per article), got ", V.cols());
+  require(V.cols() == m, "V must have n_articles = ", m, " columns (one per article), got ", V.cols());
   require(ranks.size() == J, "ranks must have one entry per row of biases (", J, "), got ", ranks.size());
   Index r_used = 0;
   for (Index j = 0; j < J; ++j) {
@@ -129,20 +132,16 @@ ChoiceMatrix recommend_low_rank_many(const Eigen::Ref<const IndexVector>& contex
   require_finite(U, "U");
   require_finite(V, "V");
   require_finite(biases, "biases");
-  detail::check_linear(context_indptr, context_indices, context_data, p, m, pool_indptr, pool_indices);
-  const ContextRows X{context_indptr, context_indices, context_data, context_data.size() == 0};
   ChoiceMatrix out(n, J);
   if (n == 0) return out;
 
-  const int T = detail::pass_threads(n_threads, n);
-  const DistinctPools pools(n, pool_indptr, pool_indices);
-  const std::vector<Index> order = detail::visit_order(X, pools.id, p, deduplicate, T);
-  const PrefixProgram prog(X, order, pools.id, deduplicate, T);
-  const PoolBlocks blocks(pools, V, biases, r_used);
+  const PrefixProgram& prog = D.prog;
+  const PoolBlocks blocks(D.pools, D.pool_sorted, V, biases, r_used);
   const int n_shards = static_cast<int>(prog.shard.size()) - 1;
   // U restricted to the components used, contiguous (one row per feature: the prefix additions)
   const RowMatrix Ur = U.leftCols(r_used);
-#pragma omp parallel num_threads(T)
+  const std::vector<Index> rk(ranks.data(), ranks.data() + J);
+#pragma omp parallel num_threads(D.T)
   {
     RowMatrix S(prog.max_len + 1, std::max<Index>(r_used, 1));  // S.row(d): u after the first d features
     S.setZero();
@@ -150,9 +149,9 @@ ChoiceMatrix recommend_low_rank_many(const Eigen::Ref<const IndexVector>& contex
 #pragma omp for schedule(dynamic, 1)
     for (int sh = 0; sh < n_shards; ++sh) {
       for (Index i = prog.shard[sh]; i < prog.shard[sh + 1]; ++i) {
-        std::int32_t* row = out.data() + static_cast<std::size_t>(order[i]) * J;
+        std::int32_t* row = out.data() + static_cast<std::size_t>(D.order[i]) * J;
         if (prog.repeat[i]) {  // the context and pool of position i − 1 (same shard): its choices
-          const std::int32_t* prev = out.data() + static_cast<std::size_t>(order[i - 1]) * J;
+          const std::int32_t* prev = out.data() + static_cast<std::size_t>(D.order[i - 1]) * J;
           std::copy(prev, prev + J, row);
           continue;
         }
@@ -160,23 +159,50 @@ ChoiceMatrix recommend_low_rank_many(const Eigen::Ref<const IndexVector>& contex
         Index d = prog.lcp[i];
         if (r_used > 0)
           for (Index k = prog.suf_ptr[i]; k < prog.suf_ptr[i + 1]; ++k, ++d) {
-            if (X.binary) {
+            if (D.binary) {
               S.row(d + 1) = S.row(d) + Ur.row(prog.suf_j[k]);
             } else {
               S.row(d + 1) = S.row(d);
               S.row(d + 1).noalias() += prog.suf_x[k] * Ur.row(prog.suf_j[k]);
             }
           }
-        const std::int32_t c = pools.id[order[i]];
+        const std::int32_t c = D.pool_at[i];
         const Index L = blocks.ptr[c + 1] - blocks.ptr[c];
         running_sums(S.row(prog.len[i]).data(), blocks.v.data() + blocks.v_off[c], r_used, L, sums.data());
         const std::int32_t* art = blocks.article.data() + blocks.ptr[c];
         const double* b = blocks.b.data() + blocks.b_off[c];
-        for (Index j = 0; j < J; ++j) row[j] = art[first_argmax(b + j * L, sums.data() + ranks(j) * L, L)];
+        for (Index j = 0; j < J; ++j) row[j] = art[first_argmax(b + j * L, sums.data() + rk[j] * L, L)];
       }
     }
   }
   return out;
+}
+
+ChoiceMatrix recommend_low_rank_many(const Eigen::Ref<const IndexVector>& context_indptr,
+                                     const Eigen::Ref<const IndexVector>& context_indices,
+                                     const Eigen::Ref<const Vector>& context_data, const Eigen::Ref<const RowMatrix>& U,
+                                     const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>& biases,
+                                     const Eigen::Ref<const IndexVector>& ranks,
+                                     const Eigen::Ref<const IndexVector>& pool_indptr,
+                                     const Eigen::Ref<const IndexVector>& pool_indices, int n_threads,
+                                     bool deduplicate) {
+  require(context_indptr.size() >= 1, "context_indptr must have at least one entry (N+1 offsets), got 0");
+  const Index J = biases.rows(), m = biases.cols();
+  require(J >= 1, "biases must have one row per policy (at least one), got shape (", J, ", ", m, ")");
+  require(m >= 1, "biases must have at least one column (article), got shape (", J, ", ", m, ")");
+  require(m < (Index{1} << 31), "biases must have fewer than 2^31 columns (articles), got ", m);
+  require(V.rows() == U.cols(), "V must have U.shape[1] = ", U.cols(), " rows (one per component), got ", V.rows());
+  require(V.cols() == m, "V must have biases.shape[1] = ", m, " columns (one per article), got ", V.cols());
+  require(ranks.size() == J, "ranks must have one entry per row of biases (", J, "), got ", ranks.size());
+  for (Index j = 0; j < J; ++j)
+    require(ranks(j) >= 0 && ranks(j) <= U.cols(), "ranks[", j, "] = ", ranks(j),
+            " is not a number of components in [0, ", U.cols(), "] (U has ", U.cols(), " columns)");
+  require_finite(U, "U");
+  require_finite(V, "V");
+  require_finite(biases, "biases");
+  const VisitPlan plan(context_indptr, context_indices, context_data, pool_indptr, pool_indices, U.rows(), m, n_threads,
+                       deduplicate);
+  return recommend_low_rank_many(plan, U, V, biases, ranks);
 }
 
 }  // namespace lga

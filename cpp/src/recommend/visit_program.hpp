@@ -276,4 +276,33 @@ inline int pass_threads(int n_threads, Index n) {
   return static_cast<int>(std::max<Index>(1, std::min<Index>(T, n / 1024)));
 }
 
+// Everything a batched policy evaluation needs of its visits, computed once (lga::VisitPlan): the
+// distinct pools (and their articles in increasing order), the sorted visit order and its prefix
+// program. Owns its data (no reference to the input arrays survives the construction).
+struct PlanData {
+  Index n, p, m;
+  bool binary;
+  int T;
+  DistinctPools pools;
+  std::vector<Index> order;
+  PrefixProgram prog;
+  std::vector<std::int64_t> pool_sorted;
+  std::vector<std::int32_t> pool_at;  // the pool id of sorted position i (pools.id[order[i]], read in order)
+
+  PlanData(const ContextRows& X, const IndexRef& pool_indptr, const IndexRef& pool_indices, Index p_, Index m_,
+           int n_threads, bool deduplicate)
+      : n(X.indptr.size() - 1),
+        p(p_),
+        m(m_),
+        binary(X.binary),
+        T(pass_threads(n_threads, X.indptr.size() - 1)),
+        pools(n, pool_indptr, pool_indices),
+        order(visit_order(X, pools.id, p, deduplicate, T)),
+        prog(X, order, pools.id, deduplicate, T),
+        pool_sorted(pools.sorted_articles()),
+        pool_at(n) {
+    for (Index i = 0; i < n; ++i) pool_at[i] = pools.id[order[i]];
+  }
+};
+
 }  // namespace lga::detail

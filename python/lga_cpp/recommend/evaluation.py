@@ -211,31 +211,29 @@ def model_recommend_many(
     c = sp.csr_matrix(contexts)
     _check_weights(Ws[0], c, "models[0].W_")
     data = c.data if not np.all(c.data == 1.0) else np.empty(0)
-    rows = (
+    # the visits sorted and deduplicated once, for every pass below
+    plan = _core.VisitPlan(
         c.indptr.astype(np.int64, copy=False),
         c.indices.astype(np.int64, copy=False),
         data,
+        _index_array(pool_indptr, "pool_indptr"),
+        _index_array(pool_indices, "pool_indices"),
+        int(shape[0]),
+        int(shape[1]),
+        int(n_threads),
+        bool(deduplicate),
     )
-    pools = (_index_array(pool_indptr, "pool_indptr"), _index_array(pool_indices, "pool_indices"))
     families: dict[int, list[int]] = {}  # id(factors) -> the models of that family
     linear = []
     for k, mdl in enumerate(models):
         f = getattr(mdl, "factors", None) if low_rank else None
         (families.setdefault(id(f), []) if f is not None else linear).append(k)
     if not families:  # one pass: its (N, P) result as it is
-        out = _core.recommend_linear_many(
-            *rows, np.concatenate(Ws, axis=0), np.stack(bs), *pools, int(n_threads), bool(deduplicate)
-        )
-        return out.T
+        return plan.recommend_linear(np.concatenate(Ws, axis=0), np.stack(bs)).T
     out = np.empty((c.shape[0], len(models)), dtype=np.int32)
     if linear:
-        out[:, linear] = _core.recommend_linear_many(
-            *rows,
-            np.concatenate([Ws[k] for k in linear], axis=0),
-            np.stack([bs[k] for k in linear]),
-            *pools,
-            int(n_threads),
-            bool(deduplicate),
+        out[:, linear] = plan.recommend_linear(
+            np.concatenate([Ws[k] for k in linear], axis=0), np.stack([bs[k] for k in linear])
         )
     for ks in families.values():
         f = models[ks[0]].factors
@@ -244,15 +242,8 @@ def model_recommend_many(
                 f"models[{ks[0]}].factors must have U with {shape[0]} rows and V with {shape[1]} columns "
                 f"(the shape of W_), got U {f.U.shape} and V {f.V.shape}"
             )
-        out[:, ks] = _core.recommend_low_rank_many(
-            *rows,
-            f.U,
-            f.V,
-            np.stack([bs[k] for k in ks]),
-            np.array([int(models[k].rank) for k in ks], dtype=np.int64),
-            *pools,
-            int(n_threads),
-            bool(deduplicate),
+        out[:, ks] = plan.recommend_low_rank(
+            f.U, f.V, np.stack([bs[k] for k in ks]), np.array([int(models[k].rank) for k in ks], dtype=np.int64)
         )
     return out.T
 

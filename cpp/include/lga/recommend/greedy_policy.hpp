@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 
 #include "lga/types.hpp"
 
@@ -43,6 +44,31 @@ IndexVector recommend_linear(const Eigen::Ref<const IndexVector>& context_indptr
 // Choices of several policies, one row per visit (int32 article indices: N·P entries can be many).
 using ChoiceMatrix = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+namespace detail {
+struct PlanData;
+}
+
+// The preparation shared by the batched evaluations of policies on the same visits
+// (recommend_linear_many, recommend_low_rank_many): the contexts ψc(t) and pools A(t) validated (as in
+// recommend_linear, for n_features context columns and n_articles articles), the distinct pools, the
+// visits sorted by (context row, pool) with the reuse of repeated (context, pool) visits and the shared
+// prefixes of consecutive contexts, and the balanced shards of n_threads threads (≤ 0: OpenMP default).
+// deduplicate = false: every visit on its own (the same results). Holds no reference to its inputs.
+class VisitPlan {
+ public:
+  VisitPlan(const Eigen::Ref<const IndexVector>& context_indptr, const Eigen::Ref<const IndexVector>& context_indices,
+            const Eigen::Ref<const Vector>& context_data, const Eigen::Ref<const IndexVector>& pool_indptr,
+            const Eigen::Ref<const IndexVector>& pool_indices, Index n_features, Index n_articles, int n_threads = 0,
+            bool deduplicate = true);
+  Index n_visits() const;
+  Index n_features() const;
+  Index n_articles() const;
+  const detail::PlanData& data() const { return *data_; }
+
+ private:
+  std::shared_ptr<const detail::PlanData> data_;
+};
+
 // P affine policies on the same visits in one pass: out(t, k) = π_k(c_t) (int32) = argmax_{a ∈ A(t)}
 // ψc(t)ᵀ W_k[:, a] + bias_k[a], with W_k = rows [k·p, (k+1)·p) of W_stacked ((P·p)×m) and bias_k = row k
 // of biases (P×m). Exactly recommend_linear per policy (the same additions in the same order, the same
@@ -62,5 +88,10 @@ ChoiceMatrix recommend_linear_many(
     const Eigen::Ref<const Vector>& context_data, const Eigen::Ref<const RowMatrix>& W_stacked,
     const Eigen::Ref<const RowMatrix>& biases, const Eigen::Ref<const IndexVector>& pool_indptr,
     const Eigen::Ref<const IndexVector>& pool_indices, int n_threads = 0, bool deduplicate = true);
+
+// The same on the visits of a plan: W_stacked (P·plan.n_features() × plan.n_articles()), biases
+// (P × plan.n_articles()). Equal to the call above on the plan's inputs.
+ChoiceMatrix recommend_linear_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& W_stacked,
+                                   const Eigen::Ref<const RowMatrix>& biases);
 
 }  // namespace lga

@@ -36,4 +36,9 @@ ChoiceMatrix recommend_low_rank_many(const Eigen::Ref<const IndexVector>& contex
                                      const Eigen::Ref<const IndexVector>& pool_indices, int n_threads = 0,
                                      bool deduplicate = true);
 
+// The same on the visits of a plan (U: plan.n_features() rows; V, biases: plan.n_articles() columns).
+ChoiceMatrix recommend_low_rank_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& U,
+                                     const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>& biases,
+                                     const Eigen::Ref<const IndexVector>& ranks);
+
 }  // namespace lga
