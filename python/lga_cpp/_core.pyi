@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_low_rank_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'VisitPlan', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_low_rank_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -1472,6 +1472,36 @@ class SceneRenderer:
         ...
     @property
     def size(self) -> int:
+        ...
+class VisitPlan:
+    """
+    The preparation shared by batched evaluations of policies on the same visits:
+    the contexts (CSR: context_indptr (N+1,), context_indices, context_data of the same length or empty
+    for binary contexts) and pools (CSR of article indices) validated for n_features context columns and
+    n_articles articles, the distinct pools, the visits sorted by (context, pool) with the reuse of
+    repeated visits and the shared prefixes of consecutive contexts, the shards of n_threads threads
+    (≤ 0: OpenMP default). ``recommend_linear(W_stacked, biases)`` and ``recommend_low_rank(U, V,
+    biases, ranks)`` score policies on it (equal to recommend_linear_many / recommend_low_rank_many on
+    the same inputs). ValueError / IndexError as recommend_linear.
+    """
+    def __init__(self, context_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], n_features: typing.SupportsInt | typing.SupportsIndex, n_articles: typing.SupportsInt | typing.SupportsIndex, n_threads: typing.SupportsInt | typing.SupportsIndex = 0, deduplicate: bool = True) -> None:
+        ...
+    def recommend_linear(self, W_stacked: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        recommend_linear_many on the plan's visits: W_stacked (P·n_features, n_articles), biases (P, n_articles); int32 (N, P).
+        """
+    def recommend_low_rank(self, U: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ranks: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        recommend_low_rank_many on the plan's visits: U (n_features, R), V (R, n_articles), biases (J, n_articles), ranks (J,) in [0, R]; int32 (N, J).
+        """
+    @property
+    def n_articles(self) -> int:
+        ...
+    @property
+    def n_features(self) -> int:
+        ...
+    @property
+    def n_visits(self) -> int:
         ...
 def ridge_penalty(statistics: RewardStatistics, constant_feature: typing.SupportsInt | typing.SupportsIndex = -1) -> numpy.typing.NDArray[numpy.float64]:
     """
