@@ -217,7 +217,8 @@ def main(argv=None) -> int:
     fit_s = time.perf_counter() - t0
     t0 = time.perf_counter()
     keys = list(model.policies_)
-    # every policy (and popularity) in one shared C++ pass: the choices of model_recommend per policy
+    # every policy (and popularity) on one shared C++ visit plan: the nested families (LGA, BLR-SVD)
+    # from their low-rank factors, the others as model_recommend
     chosen = model_recommend_many(
         [model.policies_[k] for k in keys] + [model.popularity_],
         eval_log.pool_indptr,

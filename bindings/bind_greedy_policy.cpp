@@ -16,6 +16,15 @@ py::array_t<std::int32_t> choice_array(lga::ChoiceMatrix&& out) {
       {rows, cols}, {cols * py::ssize_t(sizeof(std::int32_t)), py::ssize_t(sizeof(std::int32_t))}, held->data(), owner);
 }
 
+// A writable C-contiguous int32 (N, P) NumPy array as an Eigen map (no conversion: the writes must
+// reach the caller's array).
+Eigen::Map<lga::ChoiceMatrix> writable_choices(py::array& out) {
+  if (!out.dtype().is(py::dtype::of<std::int32_t>()) || out.ndim() != 2 || !(out.flags() & py::array::c_style) ||
+      !out.writeable())
+    throw py::value_error("out must be a writable C-contiguous int32 array of shape (N, P)");
+  return Eigen::Map<lga::ChoiceMatrix>(static_cast<std::int32_t*>(out.mutable_data()), out.shape(0), out.shape(1));
+}
+
 }  // namespace
 
 void bind_greedy_policy(py::module_& m) {
@@ -157,6 +166,35 @@ the same inputs). ValueError / IndexError as recommend_linear.)doc")
           py::arg("W_stacked"), py::arg("biases"),
           "recommend_linear_many on the plan's visits: W_stacked (P·n_features, n_articles), biases (P, n_articles); "
           "int32 (N, P).")
+      .def(
+          "recommend_linear_into",
+          [](const lga::VisitPlan& plan, const DoubleArray& W_stacked, const DoubleArray& biases, py::array& out,
+             const Int64Array& columns) {
+            auto w = as_matrix(W_stacked, "W_stacked");
+            auto b = as_matrix(biases, "biases");
+            auto o = writable_choices(out);
+            auto c = as_index_vector(columns, "columns");
+            py::gil_scoped_release release;
+            lga::recommend_linear_many_into(plan, w, b, o, c);
+          },
+          py::arg("W_stacked"), py::arg("biases"), py::arg("out"), py::arg("columns"),
+          "recommend_linear, written into out[:, columns] (out: a writable C-contiguous int32 (N, Q) array; "
+          "columns: P distinct column indices); the other columns are not touched.")
+      .def(
+          "recommend_low_rank_into",
+          [](const lga::VisitPlan& plan, const DoubleArray& U, const DoubleArray& V, const DoubleArray& biases,
+             const Int64Array& ranks, py::array& out, const Int64Array& columns) {
+            auto u = as_matrix(U, "U");
+            auto v = as_matrix(V, "V");
+            auto b = as_matrix(biases, "biases");
+            auto r = as_index_vector(ranks, "ranks");
+            auto o = writable_choices(out);
+            auto c = as_index_vector(columns, "columns");
+            py::gil_scoped_release release;
+            lga::recommend_low_rank_many_into(plan, u, v, b, r, o, c);
+          },
+          py::arg("U"), py::arg("V"), py::arg("biases"), py::arg("ranks"), py::arg("out"), py::arg("columns"),
+          "recommend_low_rank, written into out[:, columns] (as recommend_linear_into).")
       .def(
           "recommend_low_rank",
           [](const lga::VisitPlan& plan, const DoubleArray& U, const DoubleArray& V, const DoubleArray& biases,

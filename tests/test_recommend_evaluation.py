@@ -374,6 +374,20 @@ def test_low_rank_factors_are_checked():
     )
     with pytest.raises(ValueError, match="U"):
         model_recommend_many([bad], log.pool_indptr, log.pool_indices, log.contexts)
+    from lga_cpp import _core
+
+    c = log.contexts
+    plan = _core.VisitPlan(c.indptr, c.indices, np.empty(0), log.pool_indptr, log.pool_indices, p, m)
+    assert (plan.n_visits, plan.n_features, plan.n_articles) == (len(log), p, m)
+    for out in (
+        np.empty((len(log), 2), np.int64),
+        np.empty((len(log), 2), np.int32)[:, ::2],
+        np.empty(len(log), np.int32),
+    ):
+        with pytest.raises(ValueError, match="out must be a writable C-contiguous int32"):
+            plan.recommend_linear_into(np.zeros((p, m)), np.zeros((1, m)), out, np.array([0]))
+    with pytest.raises(IndexError, match="columns"):
+        plan.recommend_linear_into(np.zeros((p, m)), np.zeros((1, m)), np.empty((len(log), 2), np.int32), np.array([2]))
     # exactly the affine path on dyadic factors (all sums exact), ties included
     rng = np.random.default_rng(0)
     U = rng.integers(-2, 3, size=(p, 3)) * 0.25

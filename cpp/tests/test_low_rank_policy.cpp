@@ -245,6 +245,33 @@ TEST(VisitPlan, SharedByBothScorersEqualsTheirOwnPasses) {
               lga::recommend_linear_many(plan, W.leftCols(c.m - 1), c.B.leftCols(c.m - 1));
             }).find("biases must have n_articles = 11 columns"),
             std::string::npos);
+  // both passes into the columns of one shared matrix; a column outside it or repeated is an error
+  lga::ChoiceMatrix shared = lga::ChoiceMatrix::Constant(c.n, 2 * c.J + 1, -7);
+  lga::IndexVector even(c.J), odd(c.J);
+  for (lga::Index j = 0; j < c.J; ++j) even(j) = 2 * j, odd(j) = 2 * j + 1;
+  lga::recommend_low_rank_many_into(plan, c.U, c.V, c.B, c.ranks, shared, odd);
+  lga::recommend_linear_many_into(plan, W, c.B, shared, even);
+  const lga::ChoiceMatrix lr = lga::recommend_low_rank_many(plan, c.U, c.V, c.B, c.ranks);
+  const lga::ChoiceMatrix li = lga::recommend_linear_many(plan, W, c.B);
+  for (lga::Index j = 0; j < c.J; ++j) {
+    EXPECT_TRUE((shared.col(2 * j + 1).array() == lr.col(j).array()).all()) << "low-rank policy " << j;
+    EXPECT_TRUE((shared.col(2 * j).array() == li.col(j).array()).all()) << "affine policy " << j;
+  }
+  EXPECT_TRUE((shared.col(2 * c.J).array() == -7).all()) << "a column no pass owns is not touched";
+  lga::IndexVector bad = odd;
+  bad(3) = 2 * c.J + 1;
+  EXPECT_NE(thrown<std::out_of_range>([&] {
+              lga::recommend_low_rank_many_into(plan, c.U, c.V, c.B, c.ranks, shared, bad);
+            }).find("columns[3] = 21"),
+            std::string::npos);
+  bad(3) = odd(2);
+  EXPECT_NE(thrown<IA>([&] { lga::recommend_linear_many_into(plan, W, c.B, shared, bad); }).find("distinct"),
+            std::string::npos);
+  lga::ChoiceMatrix short_out(c.n - 1, c.J);
+  EXPECT_NE(thrown<IA>([&] {
+              lga::recommend_linear_many_into(plan, W, c.B, short_out, even.array() / 2);
+            }).find("out must have one row per visit"),
+            std::string::npos);
   // the plan validates its visits for its feature and article counts
   EXPECT_THROW(lga::VisitPlan(c.ci, c.cj, c.cd, c.pi, c.pj, c.p - 1, c.m), std::out_of_range);
   EXPECT_THROW(lga::VisitPlan(c.ci, c.cj, c.cd, c.pi, c.pj, c.p, c.m - 1), std::out_of_range);

@@ -1490,6 +1490,14 @@ class VisitPlan:
         """
         recommend_linear_many on the plan's visits: W_stacked (P·n_features, n_articles), biases (P, n_articles); int32 (N, P).
         """
+    def recommend_linear_into(self, W_stacked: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], out: numpy.ndarray, columns: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> None:
+        """
+        recommend_linear, written into out[:, columns] (out: a writable C-contiguous int32 (N, Q) array; columns: P distinct column indices); the other columns are not touched.
+        """
+    def recommend_low_rank_into(self, U: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ranks: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], out: numpy.ndarray, columns: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> None:
+        """
+        recommend_low_rank, written into out[:, columns] (as recommend_linear_into).
+        """
     def recommend_low_rank(self, U: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ranks: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int32]:
         """
         recommend_low_rank_many on the plan's visits: U (n_features, R), V (R, n_articles), biases (J, n_articles), ranks (J,) in [0, R]; int32 (N, J).

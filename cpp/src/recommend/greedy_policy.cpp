@@ -257,8 +257,23 @@ Index VisitPlan::n_visits() const { return data_->n; }
 Index VisitPlan::n_features() const { return data_->p; }
 Index VisitPlan::n_articles() const { return data_->m; }
 
-ChoiceMatrix recommend_linear_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& W_stacked,
-                                   const Eigen::Ref<const RowMatrix>& biases) {
+void detail::check_choice_columns(Index n, Index P, const Eigen::Ref<ChoiceMatrix>& out,
+                                  const Eigen::Ref<const IndexVector>& columns) {
+  require(out.rows() == n, "out must have one row per visit (", n, "), got ", out.rows());
+  require(columns.size() == P, "columns must have one entry per policy (", P, "), got ", columns.size());
+  std::vector<char> used(static_cast<std::size_t>(out.cols()), 0);
+  for (Index k = 0; k < P; ++k) {
+    if (columns(k) < 0 || columns(k) >= out.cols())
+      throw std::out_of_range(
+          msg("columns[", k, "] = ", columns(k), " is not a column of out (", out.cols(), " columns)"));
+    require(!used[columns(k)], "columns must be distinct, but columns[", k, "] = ", columns(k), " repeats");
+    used[columns(k)] = 1;
+  }
+}
+
+void recommend_linear_many_into(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& W_stacked,
+                                const Eigen::Ref<const RowMatrix>& biases, Eigen::Ref<ChoiceMatrix> out,
+                                const Eigen::Ref<const IndexVector>& columns) {
   const detail::PlanData& D = plan.data();
   const Index n = D.n, p = D.p, m = D.m, P = biases.rows();
   require(P >= 1, "biases must have one row per policy (at least one), got shape (", P, ", ", biases.cols(), ")");
@@ -268,20 +283,31 @@ ChoiceMatrix recommend_linear_many(const VisitPlan& plan, const Eigen::Ref<const
           " policies of p = ", p, " features, got ", W_stacked.rows());
   require_finite(W_stacked, "W_stacked");
   require_finite(biases, "biases");
-  ChoiceMatrix out(n, P);
-  if (n == 0) return out;
+  detail::check_choice_columns(n, P, out, columns);
+  if (n == 0) return;
   const InterleavedPolicies pol(W_stacked, biases, p);
   const std::vector<std::int32_t> chosen =
       choose_in_sorted_order(D.prog, pol, D.pools, D.pool_sorted, D.order, P, D.binary, D.T);
-  // The choices into the rows of out (visit order[i], policy blk·kBlock + kk).
+  // The choices into the rows of out (visit order[i], policy blk·kBlock + kk → column columns[·]).
+  const std::vector<Index> col(columns.data(), columns.data() + P);
+  const Index stride = out.outerStride();
 #pragma omp parallel for schedule(static) num_threads(D.T)
   for (Index i = 0; i < n; ++i) {
-    std::int32_t* row = out.data() + static_cast<std::size_t>(D.order[i]) * P;
+    std::int32_t* row = out.data() + static_cast<std::size_t>(D.order[i]) * stride;
     for (Index blk = 0; blk < pol.n_blocks; ++blk) {
       const std::int32_t* ch = chosen.data() + (static_cast<std::size_t>(blk) * n + i) * kBlock;
-      for (Index kk = 0; kk < kBlock && blk * kBlock + kk < P; ++kk) row[blk * kBlock + kk] = ch[kk];
+      for (Index kk = 0; kk < kBlock && blk * kBlock + kk < P; ++kk) row[col[blk * kBlock + kk]] = ch[kk];
     }
   }
+}
+
+ChoiceMatrix recommend_linear_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& W_stacked,
+                                   const Eigen::Ref<const RowMatrix>& biases) {
+  const Index P = biases.rows();
+  ChoiceMatrix out(plan.n_visits(), std::max<Index>(P, 0));
+  IndexVector columns(std::max<Index>(P, 0));
+  for (Index k = 0; k < columns.size(); ++k) columns(k) = k;
+  recommend_linear_many_into(plan, W_stacked, biases, out, columns);
   return out;
 }
 

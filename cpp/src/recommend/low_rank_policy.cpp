@@ -112,9 +112,10 @@ inline Index first_argmax(const double* b, const double* s, Index L) {
 
 }  // namespace
 
-ChoiceMatrix recommend_low_rank_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& U,
-                                     const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>& biases,
-                                     const Eigen::Ref<const IndexVector>& ranks) {
+void recommend_low_rank_many_into(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& U,
+                                  const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>& biases,
+                                  const Eigen::Ref<const IndexVector>& ranks, Eigen::Ref<ChoiceMatrix> out,
+                                  const Eigen::Ref<const IndexVector>& columns) {
   const detail::PlanData& D = plan.data();
   const Index n = D.n, p = D.p, m = D.m, R = U.cols(), J = biases.rows();
   require(J >= 1, "biases must have one row per policy (at least one), got shape (", J, ", ", biases.cols(), ")");
@@ -132,10 +133,12 @@ ChoiceMatrix recommend_low_rank_many(const VisitPlan& plan, const Eigen::Ref<con
   require_finite(U, "U");
   require_finite(V, "V");
   require_finite(biases, "biases");
-  ChoiceMatrix out(n, J);
-  if (n == 0) return out;
+  detail::check_choice_columns(n, J, out, columns);
+  if (n == 0) return;
 
   const PrefixProgram& prog = D.prog;
+  const std::vector<Index> col(columns.data(), columns.data() + J);
+  const Index stride = out.outerStride();
   const PoolBlocks blocks(D.pools, D.pool_sorted, V, biases, r_used);
   const int n_shards = static_cast<int>(prog.shard.size()) - 1;
   // U restricted to the components used, contiguous (one row per feature: the prefix additions)
@@ -149,10 +152,10 @@ ChoiceMatrix recommend_low_rank_many(const VisitPlan& plan, const Eigen::Ref<con
 #pragma omp for schedule(dynamic, 1)
     for (int sh = 0; sh < n_shards; ++sh) {
       for (Index i = prog.shard[sh]; i < prog.shard[sh + 1]; ++i) {
-        std::int32_t* row = out.data() + static_cast<std::size_t>(D.order[i]) * J;
+        std::int32_t* row = out.data() + static_cast<std::size_t>(D.order[i]) * stride;
         if (prog.repeat[i]) {  // the context and pool of position i − 1 (same shard): its choices
-          const std::int32_t* prev = out.data() + static_cast<std::size_t>(D.order[i - 1]) * J;
-          std::copy(prev, prev + J, row);
+          const std::int32_t* prev = out.data() + static_cast<std::size_t>(D.order[i - 1]) * stride;
+          for (Index j = 0; j < J; ++j) row[col[j]] = prev[col[j]];
           continue;
         }
         // u(j1..jd) = u(j1..jd−1) + x_d U[jd, :], in the row's stored order
@@ -171,10 +174,20 @@ ChoiceMatrix recommend_low_rank_many(const VisitPlan& plan, const Eigen::Ref<con
         running_sums(S.row(prog.len[i]).data(), blocks.v.data() + blocks.v_off[c], r_used, L, sums.data());
         const std::int32_t* art = blocks.article.data() + blocks.ptr[c];
         const double* b = blocks.b.data() + blocks.b_off[c];
-        for (Index j = 0; j < J; ++j) row[j] = art[first_argmax(b + j * L, sums.data() + rk[j] * L, L)];
+        for (Index j = 0; j < J; ++j) row[col[j]] = art[first_argmax(b + j * L, sums.data() + rk[j] * L, L)];
       }
     }
   }
+}
+
+ChoiceMatrix recommend_low_rank_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& U,
+                                     const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>& biases,
+                                     const Eigen::Ref<const IndexVector>& ranks) {
+  const Index J = std::max<Index>(biases.rows(), 0);
+  ChoiceMatrix out(plan.n_visits(), J);
+  IndexVector columns(J);
+  for (Index j = 0; j < J; ++j) columns(j) = j;
+  recommend_low_rank_many_into(plan, U, V, biases, ranks, out, columns);
   return out;
 }
 

@@ -278,8 +278,9 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
             # its own: no reference to it may outlive the fit (two of them at once were the peak memory)
             model.statistics_ = model.models_ = statistics = None
             items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
-            # every policy in one shared C++ pass per chunk of visits (the choices of model_recommend
-            # per policy), reduced to nCTR sums at once: no policies x visits matrix of choices
+            # every policy on one shared C++ visit plan per chunk of visits (the nested families scored
+            # from their low-rank factors, the others exactly as model_recommend), reduced to nCTR sums
+            # at once: no policies x visits matrix of choices
             scored = log_nctr_many([pol for _, pol in items] + [model.popularity_], eval_log)
             for (key, _pol), r in zip(items, scored):
                 _append_row(result, protocol, key, r)
@@ -316,7 +317,8 @@ def _model(config: RecommendConfig):
 
 def _choices(model, eval_log) -> tuple[dict, np.ndarray]:
     """({(method, gauge, solver, n): chosen articles}, popularity's choices) on eval_log, every policy
-    in one shared C++ pass (the same choices as model_recommend per policy)."""
+    on one shared C++ visit plan (model_recommend_many: the nested families from their low-rank
+    factors, equal to model_recommend up to rounding ties; the others exactly as model_recommend)."""
     from ..recommend import model_recommend_many
 
     items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))

@@ -230,10 +230,14 @@ def model_recommend_many(
         (families.setdefault(id(f), []) if f is not None else linear).append(k)
     if not families:  # one pass: its (N, P) result as it is
         return plan.recommend_linear(np.concatenate(Ws, axis=0), np.stack(bs)).T
+    # every pass writes its policies' columns of one (N, P) array: no copies of the choices
     out = np.empty((c.shape[0], len(models)), dtype=np.int32)
     if linear:
-        out[:, linear] = plan.recommend_linear(
-            np.concatenate([Ws[k] for k in linear], axis=0), np.stack([bs[k] for k in linear])
+        plan.recommend_linear_into(
+            np.concatenate([Ws[k] for k in linear], axis=0),
+            np.stack([bs[k] for k in linear]),
+            out,
+            np.array(linear, dtype=np.int64),
         )
     for ks in families.values():
         f = models[ks[0]].factors
@@ -242,8 +246,13 @@ def model_recommend_many(
                 f"models[{ks[0]}].factors must have U with {shape[0]} rows and V with {shape[1]} columns "
                 f"(the shape of W_), got U {f.U.shape} and V {f.V.shape}"
             )
-        out[:, ks] = plan.recommend_low_rank(
-            f.U, f.V, np.stack([bs[k] for k in ks]), np.array([int(models[k].rank) for k in ks], dtype=np.int64)
+        plan.recommend_low_rank_into(
+            f.U,
+            f.V,
+            np.stack([bs[k] for k in ks]),
+            np.array([int(models[k].rank) for k in ks], dtype=np.int64),
+            out,
+            np.array(ks, dtype=np.int64),
         )
     return out.T
 

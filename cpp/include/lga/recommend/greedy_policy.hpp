@@ -94,4 +94,17 @@ ChoiceMatrix recommend_linear_many(
 ChoiceMatrix recommend_linear_many(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& W_stacked,
                                    const Eigen::Ref<const RowMatrix>& biases);
 
+// The same, written into columns of a choice matrix shared with other passes: out(t, columns[k]) =
+// π_k(c_t) (out: plan.n_visits() rows; columns: P distinct column indices of out). Other columns are
+// not touched. std::invalid_argument for a wrong shape, std::out_of_range for a column outside out.
+void recommend_linear_many_into(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& W_stacked,
+                                const Eigen::Ref<const RowMatrix>& biases, Eigen::Ref<ChoiceMatrix> out,
+                                const Eigen::Ref<const IndexVector>& columns);
+
+namespace detail {
+// Validation of `columns` (P entries, distinct, in [0, out.cols())) and of out's rows (n).
+void check_choice_columns(Index n, Index P, const Eigen::Ref<ChoiceMatrix>& out,
+                          const Eigen::Ref<const IndexVector>& columns);
+}  // namespace detail
+
 }  // namespace lga

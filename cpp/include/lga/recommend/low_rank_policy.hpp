@@ -41,4 +41,11 @@ ChoiceMatrix recommend_low_rank_many(const VisitPlan& plan, const Eigen::Ref<con
                                      const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>& biases,
                                      const Eigen::Ref<const IndexVector>& ranks);
 
+// The same, written into columns of a choice matrix shared with other passes (as
+// recommend_linear_many_into): out(t, columns[j]) = π_j(c_t); other columns are not touched.
+void recommend_low_rank_many_into(const VisitPlan& plan, const Eigen::Ref<const RowMatrix>& U,
+                                  const Eigen::Ref<const RowMatrix>& V, const Eigen::Ref<const RowMatrix>& biases,
+                                  const Eigen::Ref<const IndexVector>& ranks, Eigen::Ref<ChoiceMatrix> out,
+                                  const Eigen::Ref<const IndexVector>& columns);
+
 }  // namespace lga
