@@ -151,6 +151,9 @@ the same inputs). ValueError / IndexError as recommend_linear.)doc")
       .def_property_readonly("n_visits", &lga::VisitPlan::n_visits)
       .def_property_readonly("n_features", &lga::VisitPlan::n_features)
       .def_property_readonly("n_articles", &lga::VisitPlan::n_articles)
+      .def_property_readonly("n_pools", &lga::VisitPlan::n_pools, "the distinct pools (rows equal entry by entry)")
+      .def_property_readonly("n_pool_entries", &lga::VisitPlan::n_pool_entries,
+                             "the total length of the distinct pools")
       .def(
           "recommend_linear",
           [](const lga::VisitPlan& plan, const DoubleArray& W_stacked, const DoubleArray& biases) {

@@ -403,3 +403,20 @@ def test_low_rank_factors_are_checked():
         model_recommend_many(pols, log.pool_indptr, log.pool_indices, C),
         model_recommend_many(pols, log.pool_indptr, log.pool_indices, C, low_rank=False),
     )
+
+
+def test_low_rank_families_fall_back_to_the_affine_pass_for_too_many_pools(monkeypatch):
+    from lga_cpp.recommend import evaluation
+    from lga_cpp.recommend.methods import LowRankFactors
+
+    log = _anonymous_log(n=3000, p=8, m=6, pool=4, seed=5)
+    rng = np.random.default_rng(3)
+    p, m = log.n_features, log.n_articles
+    # factors deliberately unlike W_: the two passes choose differently, so the test sees which one ran
+    fam = LowRankFactors(rng.normal(size=(p, 2)), rng.normal(size=(2, m)))
+    pols = [AffinePolicy("x", r, rng.normal(size=(p, m)), np.zeros(m), factors=fam, rank=r) for r in (1, 2)]
+    args = (log.pool_indptr, log.pool_indices, log.contexts)
+    exact = model_recommend_many(pols, *args, low_rank=False)
+    assert np.any(model_recommend_many(pols, *args) != exact)
+    monkeypatch.setattr(evaluation, "LOW_RANK_POOL_BYTES", 0)
+    np.testing.assert_array_equal(model_recommend_many(pols, *args), exact)

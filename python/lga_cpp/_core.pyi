@@ -1509,6 +1509,16 @@ class VisitPlan:
     def n_features(self) -> int:
         ...
     @property
+    def n_pool_entries(self) -> int:
+        """
+        the total length of the distinct pools
+        """
+    @property
+    def n_pools(self) -> int:
+        """
+        the distinct pools (rows equal entry by entry)
+        """
+    @property
     def n_visits(self) -> int:
         ...
 def ridge_penalty(statistics: RewardStatistics, constant_feature: typing.SupportsInt | typing.SupportsIndex = -1) -> numpy.typing.NDArray[numpy.float64]:

@@ -256,6 +256,8 @@ VisitPlan::VisitPlan(const Eigen::Ref<const IndexVector>& context_indptr,
 Index VisitPlan::n_visits() const { return data_->n; }
 Index VisitPlan::n_features() const { return data_->p; }
 Index VisitPlan::n_articles() const { return data_->m; }
+Index VisitPlan::n_pools() const { return static_cast<Index>(data_->pools.ptr.size()) - 1; }
+Index VisitPlan::n_pool_entries() const { return static_cast<Index>(data_->pools.idx.size()); }
 
 void detail::check_choice_columns(Index n, Index P, const Eigen::Ref<ChoiceMatrix>& out,
                                   const Eigen::Ref<const IndexVector>& columns) {

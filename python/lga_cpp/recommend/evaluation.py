@@ -30,6 +30,7 @@ from .log import ClickLog
 
 PROTOCOLS = ("in-sample", "held-out")
 SMALL_COUNT_CLICKS = 10  # matched clicks below which the interval is the exact Poisson one
+LOW_RANK_POOL_BYTES = 1 << 30  # the largest gathered pools of a low-rank pass (else the family is scored from W_)
 
 
 def _interval(R: float, half: float, matched: float, sy: float, z: float) -> tuple[float, float]:
@@ -228,6 +229,13 @@ def model_recommend_many(
     for k, mdl in enumerate(models):
         f = getattr(mdl, "factors", None) if low_rank else None
         (families.setdefault(id(f), []) if f is not None else linear).append(k)
+    for key, ks in list(families.items()):
+        # the low-rank pass gathers each distinct pool's V columns and biases: with very many distinct
+        # pools (e.g. the same articles in ever new orders) that is too large, and the family is affine
+        f = models[ks[0]].factors
+        if 8.0 * (f.V.shape[0] + len(ks)) * (plan.n_pool_entries + 3 * plan.n_pools) > LOW_RANK_POOL_BYTES:
+            linear += families.pop(key)
+    linear.sort()
     if not families:  # one pass: its (N, P) result as it is
         return plan.recommend_linear(np.concatenate(Ws, axis=0), np.stack(bs)).T
     # every pass writes its policies' columns of one (N, P) array: no copies of the choices

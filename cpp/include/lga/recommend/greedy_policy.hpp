@@ -63,6 +63,9 @@ class VisitPlan {
   Index n_visits() const;
   Index n_features() const;
   Index n_articles() const;
+  // The distinct pools (rows of pool_indices equal entry by entry) and their total length.
+  Index n_pools() const;
+  Index n_pool_entries() const;
   const detail::PlanData& data() const { return *data_; }
 
  private:

@@ -25,6 +25,8 @@ namespace lga {
 // pool of the previous one (sorted by (context, pool)) reuses its choices, and consecutive contexts
 // share the partial sums of u over their common prefix of features (deduplicate = false: every visit
 // on its own; the same results). n_threads ≤ 0: OpenMP default; the results do not depend on it.
+// Each distinct pool's V columns and biases are gathered once, padded to a multiple of 4 articles:
+// (R + J)·(n_pool_entries + 3·n_pools) doubles (VisitPlan), small when few distinct pools repeat.
 // Throws std::invalid_argument for inconsistent shapes, non-finite U, V, biases or context_data, a
 // rank outside [0, R] or an empty pool; std::out_of_range for a feature or article index out of range.
 ChoiceMatrix recommend_low_rank_many(const Eigen::Ref<const IndexVector>& context_indptr,
