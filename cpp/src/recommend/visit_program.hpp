@@ -23,7 +23,6 @@
 namespace lga::detail {
 
 // The pools as CSR rows of N visits over m articles: offsets, non-empty rows, indices in [0, m).
-
 inline void check_pool_rows(Index n, Index m, const Eigen::Ref<const IndexVector>& indptr,
                             const Eigen::Ref<const IndexVector>& indices) {
   require(indptr.size() == n + 1, "pool_indptr must have length scores.shape[0] + 1 = ", n + 1, ", got ",
