@@ -149,8 +149,8 @@ def main(argv=None) -> int:
     ap.add_argument(
         "--agreement",
         action="store_true",
-        help="then score the policies both ways and print how many choices agree, the largest exact-score gap "
-        "of a disagreement and the largest nCTR difference",
+        help="then score the nested policies both ways, in-sample and held-out (a second fit), and print how many "
+        "choices agree, the largest exact-score gap of a disagreement and the largest nCTR difference",
     )
     args = ap.parse_args(argv)
     path = args.data
@@ -165,7 +165,13 @@ def main(argv=None) -> int:
     print(f"evaluation: {'every policy from W_' if args.exact_evaluation else 'nested families from their factors'}")
     print(step_table(times, work, peaks))
     if args.agreement:
-        print(agreement(log, model))
+        print("in-sample (the fit above):", agreement(log, model))
+        from lga_cpp.recommend import RecommenderMethods, split_log
+
+        fit_log, eval_log = split_log(log, "held-out")
+        model = None
+        held = RecommenderMethods(n_components=args.components, solvers=("exact",), gauges=("ranking",)).fit(fit_log)
+        print("held-out (fit on the first 2/3, scored on the rest):", agreement(eval_log, held))
     return 0
 
 

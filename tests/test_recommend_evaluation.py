@@ -420,3 +420,39 @@ def test_low_rank_families_fall_back_to_the_affine_pass_for_too_many_pools(monke
     assert np.any(model_recommend_many(pols, *args) != exact)
     monkeypatch.setattr(evaluation, "LOW_RANK_POOL_BYTES", 0)
     np.testing.assert_array_equal(model_recommend_many(pols, *args), exact)
+
+
+def test_low_rank_disagreements_on_articles_unseen_in_the_fit_are_exact_ties():
+    # articles never displayed in the fit part have equal (zero) statistics: their scores tie exactly
+    # up to rounding, and which of them wins is decided by rounding in either path
+    from lga_cpp.recommend.evaluation import relative_score_gaps
+
+    log = _anonymous_log(n=9000, p=16, m=12, pool=6, seed=9)
+    k_fit = 6000
+    shown = log.displayed.copy()
+    unseen = (10, 11)
+    for t in range(k_fit):
+        if shown[t] in unseen:
+            pool = log.pool_indices[log.pool_indptr[t] : log.pool_indptr[t + 1]]
+            shown[t] = next(a for a in pool if a not in unseen)
+    log = ClickLog(
+        log.timestamps,
+        shown,
+        log.clicks,
+        log.contexts,
+        log.pool_indptr,
+        log.pool_indices,
+        log.n_articles,
+        log.article_names,
+    )
+    fit, ev = log.slice(0, k_fit), log.slice(k_fit, len(log))
+    assert not np.isin(fit.displayed, unseen).any() and np.isin(ev.displayed, unseen).any()
+    model = RecommenderMethods(n_components=6, methods=("lga", "lga-no-cost", "blr-svd")).fit(fit)
+    pols = list(model.policies_.values())
+    args = (ev.pool_indptr, ev.pool_indices, ev.contexts)
+    got = model_recommend_many(pols, *args)
+    exact = model_recommend_many(pols, *args, low_rank=False)
+    for k in np.flatnonzero((got != exact).any(axis=1)):
+        t = np.flatnonzero(got[k] != exact[k])
+        gaps = relative_score_gaps(pols[k], ev.contexts, *args[:2], t, exact[k, t], got[k, t])
+        assert np.all(np.abs(gaps) <= 1e-12), (pols[k].method, pols[k].n, np.abs(gaps).max())
