@@ -422,10 +422,11 @@ def test_low_rank_families_fall_back_to_the_affine_pass_for_too_many_pools(monke
     np.testing.assert_array_equal(model_recommend_many(pols, *args), exact)
 
 
-def test_low_rank_disagreements_on_articles_unseen_in_the_fit_are_exact_ties():
-    # articles never displayed in the fit part have equal (zero) statistics: their scores tie exactly
-    # up to rounding, and which of them wins is decided by rounding in either path
-    from lga_cpp.recommend.evaluation import relative_score_gaps
+def test_articles_unseen_in_the_fit_tie_exactly_and_both_paths_agree():
+    # articles never displayed in the fit part have identical parameters (0, plus the ranking gauge's
+    # common context term); their columns of W, their biases and their entries of the factors are made
+    # bit-identical, so their scores tie exactly and both paths give the tie to the lowest index
+    from lga_cpp.recommend.methods import identical_articles
 
     log = _anonymous_log(n=9000, p=16, m=12, pool=6, seed=9)
     k_fit = 6000
@@ -448,11 +449,24 @@ def test_low_rank_disagreements_on_articles_unseen_in_the_fit_are_exact_ties():
     fit, ev = log.slice(0, k_fit), log.slice(k_fit, len(log))
     assert not np.isin(fit.displayed, unseen).any() and np.isin(ev.displayed, unseen).any()
     model = RecommenderMethods(n_components=6, methods=("lga", "lga-no-cost", "blr-svd")).fit(fit)
+    K = np.asarray(model.models_[("quadratic", "ranking", "exact")].K_)
+    pa = model.active_columns_.shape[0]
+    rep = identical_articles(np.vstack([K[:pa, pa:], np.diag(K)[pa:]]))
+    np.testing.assert_array_equal(rep, [a if a not in unseen else min(unseen) for a in range(log.n_articles)])
     pols = list(model.policies_.values())
+    a, b = unseen
+    for pol in pols:
+        np.testing.assert_array_equal(pol.W_[:, a], pol.W_[:, b])
+        assert pol.bias_[a] == pol.bias_[b] and pol.factors is not None, (pol.method, pol.n)
+        np.testing.assert_array_equal(pol.factors.V[:, a], pol.factors.V[:, b])
     args = (ev.pool_indptr, ev.pool_indices, ev.contexts)
     got = model_recommend_many(pols, *args)
     exact = model_recommend_many(pols, *args, low_rank=False)
-    for k in np.flatnonzero((got != exact).any(axis=1)):
-        t = np.flatnonzero(got[k] != exact[k])
-        gaps = relative_score_gaps(pols[k], ev.contexts, *args[:2], t, exact[k, t], got[k, t])
-        assert np.all(np.abs(gaps) <= 1e-12), (pols[k].method, pols[k].n, np.abs(gaps).max())
+    chose_unseen = np.isin(exact, unseen)
+    assert chose_unseen.any()  # the ties are exercised
+    np.testing.assert_array_equal(got, exact)
+    # of two tied unseen articles in one pool, the lower index is chosen
+    both = np.array(
+        [set(unseen) <= set(ev.pool_indices[ev.pool_indptr[t] : ev.pool_indptr[t + 1]]) for t in range(len(ev))]
+    )
+    assert not np.any(exact[:, both] == max(unseen))

@@ -195,6 +195,25 @@ def lga_factors(model, n_max: int) -> tuple[np.ndarray, np.ndarray]:
     return U, 2.0 * sv[:, None] * np.asarray(model.V_)[:, :k].T
 
 
+def identical_articles(action_parameters: np.ndarray) -> np.ndarray:
+    """rep[a]: the lowest article index whose parameters (column of `action_parameters`: Kca over
+    Kaa's diagonal, or B) equal those of article a exactly. Articles never displayed in the fitted
+    events have identical parameters: the exact solver leaves what no event moves at 0, and the
+    ranking gauge adds the same context term to every article. In exact arithmetic their columns
+    of W, their biases and their entries of the singular vectors are then identical too, and their
+    scores tie; the SVD spreads different rounding (≈ 1e-17) into each, so which one wins would
+    depend on the order of the additions. :func:`tie_identical` makes them bit-identical, so that
+    every scorer (the affine W path and the low-rank one) gives the tie to the lowest index."""
+    A = np.ascontiguousarray(np.asarray(action_parameters, dtype=np.float64).T)
+    _, first, inverse = np.unique(A, axis=0, return_index=True, return_inverse=True)
+    return first[inverse.reshape(-1)]
+
+
+def tie_identical(rep: np.ndarray, W: np.ndarray, bias: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(W, bias) with every article's column and bias those of rep[article] (:func:`identical_articles`)."""
+    return np.ascontiguousarray(W[:, rep]), np.ascontiguousarray(bias[rep])
+
+
 def popularity_affine(log: ClickLog) -> tuple[np.ndarray, np.ndarray]:
     """Per-article CTR on `log` (unseen articles: the overall CTR), as a context-free policy."""
     m = log.n_articles
@@ -504,14 +523,16 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                 self.ranks_[(gauge, solver)] = rank
                 t0 = time.perf_counter()
                 largest = None  # the LGA of the largest n: its U', V' hold every n's leading columns
+                rep = identical_articles(np.vstack([K[:pa, pa:], np.diag(K)[pa:]]))
                 for n in ns:
                     if n > rank:
                         self.skipped_.append(("lga", gauge, solver, n, f"n > rank(Kca) = {rank}"))
                     else:
-                        largest = self._fit_lga_n(K, pa, n, gauge, solver, methods), n
+                        largest = self._fit_lga_n(K, pa, n, gauge, solver, methods, rep), n
                     bar.update(1)
                 if largest is not None:  # the SVD of Kca is the same for every n: one family
                     U, V = lga_factors(*largest)
+                    V = V[:, rep]
                     factors = LowRankFactors(self._expand(U), V)
                     for mm in LGA_METHODS:
                         for n in ns:
@@ -520,7 +541,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                                 pol.factors, pol.rank = factors, n
                 self.timings_[f"lga[{solver},{gauge}]"] = time.perf_counter() - t0
 
-    def _fit_lga_n(self, K, pa, n, gauge, solver, methods):
+    def _fit_lga_n(self, K, pa, n, gauge, solver, methods, rep):
         """LGA with n components of K: the policies of lga and lga-no-cost; returns the fitted LGA."""
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
@@ -530,7 +551,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         Kaa_diag = np.diag(K)[pa:]
         for mm in LGA_METHODS:
             if mm in methods:
-                W, b = lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga"))
+                W, b = tie_identical(rep, *lga_affine(lga, Kaa_diag, with_action_cost=(mm == "lga")))
                 self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, self._expand(W), b, gauge, solver)
         return lga
 
@@ -541,10 +562,12 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
             bl = reg.fit_bilinear(bilinear_statistics(self.statistics_, X), solver=solver, ridge=self._ridge_value())
             self.models_[("bilinear", None, solver)] = bl
             B = np.asarray(bl.B_)
+            rep = identical_articles(B)
             U, V = blr_svd_factors(B, max(ns), c0)
+            V = V[:, rep]
             factors = LowRankFactors(self._expand(U), V)
             for n in ns:
-                W, b = blr_svd_affine(B, n, c0)
+                W, b = tie_identical(rep, *blr_svd_affine(B, n, c0))
                 self.policies_[("blr-svd", None, solver, n)] = AffinePolicy(
                     "blr-svd", n, self._expand(W), b, None, solver, factors=factors, rank=min(n, V.shape[0])
                 )
