@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -352,22 +353,68 @@ void RewardStatistics::accumulate_dense_one_hot(const ContextBatch& C, const Act
 
 // ---- binary contexts, one-hot actions: G from subset counts ----------------------------------------------
 // Binary contexts (x_i ∈ {0,1}, so x_i² = x_i) and one-hot actions: every entry of G is w·w'·(number of
-// events, possibly of one action, in which a set of ≤ 4 features is active together). The steps:
-// SubsetCounter (per thread) → merge_thread_tables → SubsetCounts (lookups, action sums) → the blocks of G
-// and b (add_kcc_columns, add_context_action_rows, add_action_diagonal) and the context moments.
+// events, possibly of one action, in which a set of ≤ 4 features is active together), every entry of b
+// w·(Σ r over the events of an action with a set of ≤ 2 features active). The steps: FeatureNumbering (the
+// features counted) → SubsetCounter (integer counts, per thread) → merge_thread_tables → RewardSums (one
+// pass in event order) → SubsetCounts (lookups, action sums) → the blocks of G and b (add_kcc_columns,
+// add_context_action_rows, add_action_diagonal) and the context moments. The counts are integers and the
+// reward sums run in event order, so the statistics do not depend on the number of threads.
 namespace {
 
-// Layout of the count tables, per action a: t0 | t1 | t2 | t3 | r0 | r1 | r2, then the action-independent
-// t4. t_k[a][S] = #_a(S) = the number of events of action a in which every feature of the k-set S is active
-// (t0[a] = N_a), r_k[a][S] = Σ r over those events, t4[S] = #(S) over all events (sets of size 4). The set
-// {s0 < s1 < ...} has the index Σ_t C(s_t, t+1) in its table. The bilinear design needs no t3, r2, t4.
+// Counts of the events of one batch; a batch of more events takes the generic path.
+using Count = std::uint32_t;
+constexpr Index kMaxCountedEvents = static_cast<Index>(std::numeric_limits<Count>::max());
+
+// The numbering of the features in the tables. A feature active in every event of the batch (the constant
+// feature ψc_0 = 1) is left out: S ∪ {f} is active exactly where S is, so #(S ∪ {f}) = #(S) (this skips a
+// quarter of the 4-sets of 16 active features). The others are numbered in reverse, g(f) = n − 1 − (rank of
+// f among them): a set whose smallest feature is f then has the largest number g(f), so the sets with
+// smallest feature f form one contiguous block of each table. The lower triangle of the Kcc columns
+// u = (f, j) (rows v ≥ u) holds only such sets: their assembly reads one block, not the whole table.
+struct FeatureNumbering {
+  std::vector<std::int64_t> g;  // g[f], −1 for a feature active in every event
+  Index n = 0;                  // the features counted
+
+  FeatureNumbering(const ContextBatch& C, int n_threads) : g(C.cols(), -1) {
+    const Index N = C.rows(), p = C.cols();
+    std::vector<Index> freq(p, 0);
+#pragma omp parallel num_threads(n_threads)
+    {
+      std::vector<Index> f(p, 0);
+      std::vector<std::int64_t> idx(p);
+      std::vector<double> val(p);
+#pragma omp for schedule(static) nowait
+      for (Index e = 0; e < N; ++e) {
+        const Index s = C.nonzeros(e, idx.data(), val.data());
+        for (Index l = 0; l < s; ++l) ++f[idx[l]];
+      }
+#pragma omp critical
+      for (Index i = 0; i < p; ++i) freq[i] += f[i];
+    }
+    for (Index i = 0; i < p; ++i) n += freq[i] < N;
+    for (Index i = 0, r = 0; i < p; ++i)
+      if (freq[i] < N) g[i] = n - 1 - r++;
+  }
+  // The sorted distinct features s[0..k) as the sorted numbers of the counted ones (out, returns their
+  // number; g decreases with f, so s is read backwards).
+  int reduce(const std::int64_t* s, int k, std::int64_t* out) const {
+    int r = 0;
+    for (int t = k - 1; t >= 0; --t)
+      if (g[s[t]] >= 0) out[r++] = g[s[t]];
+    return r;
+  }
+};
+
+// Layout of the count tables (Count), per action a: c0 | c1 | c2 | c3, then the action-independent c4.
+// c_k[a][S] = #_a(S) = the number of events of action a in which every feature of the k-set S is active
+// (c0[a] = N_a), c4[S] = #(S) over all events (sets of size 4). The set {s0 < s1 < ...} of counted features
+// has the index Σ_t C(s_t, t+1) in its table. The bilinear design needs no c3, c4.
 struct SubsetTables {
   std::int64_t n1, n2, n3, n4;  // number of sets of size 1..4
-  std::int64_t o_t0, o_t1, o_t2, o_t3, o_r0, o_r1, o_r2, o_t4, total;
-  SubsetTables(Index p, Index m, bool quad, const Binomials& bin)
-      : n1(p), n2(bin.c2[p]), n3(quad ? bin.c3[p] : 0), n4(quad ? bin.c4[p] : 0) {
-    o_t0 = 0, o_t1 = m, o_t2 = o_t1 + m * n1, o_t3 = o_t2 + m * n2, o_r0 = o_t3 + m * n3;
-    o_r1 = o_r0 + m, o_r2 = o_r1 + m * n1, o_t4 = o_r2 + (quad ? m * n2 : 0), total = o_t4 + n4;
+  std::int64_t o_c0, o_c1, o_c2, o_c3, o_c4, total;
+  SubsetTables(Index n, Index m, bool quad, const Binomials& bin)
+      : n1(n), n2(bin.c2[n]), n3(quad ? bin.c3[n] : 0), n4(quad ? bin.c4[n] : 0) {
+    o_c0 = 0, o_c1 = m, o_c2 = o_c1 + m * n1, o_c3 = o_c2 + m * n2, o_c4 = o_c3 + m * n3, total = o_c4 + n4;
   }
 };
 
@@ -383,47 +430,59 @@ void thread_range(Index N, int t, Index& lo, Index& hi) {
   hi = std::min<Index>(N, lo + per);
 }
 
+// The counted features of event e, sorted (ac, returns their number; idx, val: scratch of size p').
+inline Index counted_features(const ContextBatch& C, const FeatureNumbering& F, Index e, std::int64_t* idx,
+                              double* val, std::int64_t* ac) {
+  const Index s = C.nonzeros(e, idx, val);
+  Index n = 0;
+  for (Index l = s - 1; l >= 0; --l)
+    if (F.g[idx[l]] >= 0) ac[n++] = F.g[idx[l]];
+  return n;
+}
+
 // Adds chunks of events to one thread's count tables tb. Within a chunk the (event, l) pairs are bucketed
-// by the largest feature index il = act[l] of the enumerated subsets, so that all updates of one bucket fall
-// into the small table regions that belong to il (cache-resident instead of scattered over ~100 MB). The
+// by the largest feature number il = act[l] of the enumerated subsets, so that all updates of one bucket fall
+// into the small table regions that belong to il (cache-resident instead of scattered over the tables). The
 // scratch lives as long as the counter: no allocation per event once the first chunk has grown it.
 class SubsetCounter {
  public:
-  SubsetCounter(const ContextBatch& C, const ActionBatch& A, const double* r, const SubsetTables& L,
-                const Binomials& bin, bool quad, double* tb)
-      : C_(C), A_(A), r_(r), L_(L), quad_(quad), p_(C.cols()), tb_(tb), act_(p_), val_(p_), b_cnt_(p_ + 1) {
+  SubsetCounter(const ContextBatch& C, const ActionBatch& A, const FeatureNumbering& F, const SubsetTables& L,
+                const Binomials& bin, bool quad, Count* tb)
+      : C_(C),
+        A_(A),
+        F_(F),
+        L_(L),
+        quad_(quad),
+        n_(F.n),
+        tb_(tb),
+        idx_(C.cols()),
+        act_(C.cols()),
+        val_(C.cols()),
+        b_cnt_(n_ + 1) {
     c2_ = bin.c2.data(), c3_ = bin.c3.data(), c4_ = bin.c4.data();
   }
 
-  // The events [c0, c1): t0, r0 and the reward sums Σr², Σr (r2, r1) directly, then the subsets.
-  void add_chunk(Index c0, Index c1, double& r2, double& r1) {
-    collect_events(c0, c1, r2, r1);
+  // The events [c0, c1): c0 directly, then the subsets.
+  void add_chunk(Index c0, Index c1) {
+    collect_events(c0, c1);
     bucket_by_feature();
     count_bucketed_subsets();
   }
 
  private:
-  // Active features of every event of the chunk (ev_act, from ev_off), its action and reward; the bucket
-  // sizes (b_cnt_[i + 1] = number of active features equal to i).
-  void collect_events(Index c0, Index c1, double& r2, double& r1) {
+  // Counted features of every event of the chunk (ev_act, from ev_off) and its action; the bucket sizes
+  // (b_cnt_[i + 1] = number of counted features equal to i).
+  void collect_events(Index c0, Index c1) {
     nc_ = c1 - c0;
     ev_off_.assign(nc_ + 1, 0);
     ev_act_.clear();
     ev_a_.resize(nc_);
-    ev_r_.resize(nc_);
     std::fill(b_cnt_.begin(), b_cnt_.end(), 0);
-    const std::int64_t o_t0 = L_.o_t0, o_r0 = L_.o_r0;
-    double* tb = tb_;
     for (Index e = 0; e < nc_; ++e) {
-      const Index s = C_.nonzeros(c0 + e, act_.data(), val_.data());
+      const Index s = counted_features(C_, F_, c0 + e, idx_.data(), val_.data(), act_.data());
       const std::int64_t a = A_.index(c0 + e);
-      const double re = r_[c0 + e];
       ev_a_[e] = a;
-      ev_r_[e] = re;
-      tb[o_t0 + a] += 1.0;
-      tb[o_r0 + a] += re;
-      r2 += re * re;
-      r1 += re;
+      ++tb_[L_.o_c0 + a];
       for (Index l = 0; l < s; ++l) {
         ev_act_.push_back(act_[l]);
         ++b_cnt_[act_[l] + 1];
@@ -435,7 +494,7 @@ class SubsetCounter {
   // Counting sort of the (event e, position l) pairs by the feature ev_act[ev_off[e] + l]: bucket il holds
   // slots [b_cnt_[il], b_cnt_[il + 1]).
   void bucket_by_feature() {
-    for (Index i = 0; i < p_; ++i) b_cnt_[i + 1] += b_cnt_[i];
+    for (Index i = 0; i < n_; ++i) b_cnt_[i + 1] += b_cnt_[i];
     b_ev_.resize(ev_act_.size());
     b_pos_.resize(ev_act_.size());
     fill_.assign(b_cnt_.begin(), b_cnt_.end() - 1);
@@ -447,37 +506,36 @@ class SubsetCounter {
       }
   }
 
-  // For every pair (e, l) of bucket il: the sets with largest element il = ac[l] and the smaller active
-  // features ac[i] < ac[j] < ac[k] of e: #_a{il}, #_a{ac[k], il} (and its Σr), #_a{ac[j], ac[k], il} and
+  // For every pair (e, l) of bucket il: the sets with largest element il = ac[l] and the smaller counted
+  // features ac[i] < ac[j] < ac[k] of e: #_a{il}, #_a{ac[k], il}, #_a{ac[j], ac[k], il} and
   // #{ac[i], ac[j], ac[k], il}.
   void count_bucketed_subsets() {
     const std::int64_t *c2 = c2_, *c3 = c3_, *c4 = c4_;
     const std::int64_t n1 = L_.n1, n2 = L_.n2, n3 = L_.n3;
-    const std::int64_t o_t1 = L_.o_t1, o_t2 = L_.o_t2, o_t3 = L_.o_t3, o_r1 = L_.o_r1, o_r2 = L_.o_r2, o_t4 = L_.o_t4;
-    double* tb = tb_;
-    for (Index il = 0; il < p_; ++il) {
+    Count* tb = tb_;
+    Count* t4 = tb + L_.o_c4;
+    for (Index il = 0; il < n_; ++il) {
+      const std::int64_t b2 = c2[il], b3il = c3[il], b4il = c4[il];
       for (std::int64_t slot = b_cnt_[il]; slot < b_cnt_[il + 1]; ++slot) {
         const Index e = b_ev_[slot], l = b_pos_[slot];
         const std::int64_t* ac = ev_act_.data() + ev_off_[e];
         const std::int64_t a = ev_a_[e];
-        const double re = ev_r_[e];
-        double* t2 = tb + o_t2 + a * n2;
-        double* t3 = tb + o_t3 + a * n3;
-        double* q2 = tb + o_r2 + a * n2;
-        double* t4 = tb + o_t4;
-        tb[o_t1 + a * n1 + il] += 1.0;
-        tb[o_r1 + a * n1 + il] += re;
+        Count* t2 = tb + L_.o_c2 + a * n2 + b2;
+        ++tb[L_.o_c1 + a * n1 + il];
+        if (!quad_) {
+          for (Index k = 0; k < l; ++k) ++t2[ac[k]];
+          continue;
+        }
+        Count* t3 = tb + L_.o_c3 + a * n3 + b3il;
         for (Index k = 0; k < l; ++k) {
-          const std::int64_t i2 = c2[il] + ac[k];
-          t2[i2] += 1.0;
-          if (!quad_) continue;
-          q2[i2] += re;
-          const std::int64_t b3 = c3[il] + c2[ac[k]];
-          const std::int64_t b4 = c4[il] + c3[ac[k]];
+          const std::int64_t ak = ac[k];
+          ++t2[ak];
+          Count* t3k = t3 + c2[ak];
+          Count* t4k = t4 + b4il + c3[ak];
           for (Index j = 0; j < k; ++j) {
-            t3[b3 + ac[j]] += 1.0;
-            const std::int64_t b4j = b4 + c2[ac[j]];
-            for (Index i = 0; i < j; ++i) t4[b4j + ac[i]] += 1.0;
+            ++t3k[ac[j]];
+            Count* t4j = t4k + c2[ac[j]];
+            for (Index i = 0; i < j; ++i) ++t4j[ac[i]];
           }
         }
       }
@@ -486,43 +544,79 @@ class SubsetCounter {
 
   const ContextBatch& C_;
   const ActionBatch& A_;
-  const double* r_;
+  const FeatureNumbering& F_;
   const SubsetTables& L_;
   const bool quad_;
-  const Index p_;
-  double* tb_;
+  const Index n_;  // features counted
+  Count* tb_;
   const std::int64_t *c2_, *c3_, *c4_;
   Index nc_ = 0;  // events in the current chunk
-  std::vector<std::int64_t> act_;
+  std::vector<std::int64_t> idx_, act_;
   std::vector<double> val_;
   std::vector<std::int64_t> ev_off_, ev_act_, ev_a_, b_cnt_, b_ev_, b_pos_, fill_;
-  std::vector<double> ev_r_;
 };
 
-// tab[0] += tab[t] for t ≥ 1, freeing each merged table.
-void merge_thread_tables(std::vector<std::vector<double>>& tab, std::int64_t total) {
+// tab[0] += tab[t] for t ≥ 1, freeing each merged table (integer counts: exact in any order).
+void merge_thread_tables(std::vector<std::vector<Count>>& tab, std::int64_t total) {
   const int T = static_cast<int>(tab.size());
-  double* tb = tab[0].data();
+  Count* tb = tab[0].data();
   for (int t = 1; t < T; ++t) {
-    const double* src = tab[t].data();
+    const Count* src = tab[t].data();
 #pragma omp parallel for schedule(static) num_threads(T)
     for (std::int64_t k = 0; k < total; ++k) tb[k] += src[k];
-    std::vector<double>().swap(tab[t]);
+    std::vector<Count>().swap(tab[t]);
   }
 }
 
-// Lookups in the merged tables: #(S) over all events (g1, g2, g3 summed over the actions, t4), #_a(S) and
-// Σ_{events of a with S active} r.
+// The reward sums, per action a: r0[a] = Σ_a r, r1[a][S] and (quadratic) r2[a][S] = Σ r over the events of a
+// with the set S of counted features active; and Σr², Σr. One pass in event order (the sums do not depend
+// on the number of threads), over the events with r ≠ 0 for the tables (adding +0 changes no sum).
+struct RewardSums {
+  std::int64_t n1, n2;
+  std::vector<double> r0, r1, r2;
+  double sum_r2 = 0.0, sum_r = 0.0;
+
+  RewardSums(const ContextBatch& C, const ActionBatch& A, const double* r, const FeatureNumbering& F,
+             const SubsetTables& L, const Binomials& bin, bool quad, Index m)
+      : n1(L.n1), n2(L.n2), r0(m, 0.0), r1(m * L.n1, 0.0), r2(quad ? m * L.n2 : 0, 0.0) {
+    const Index N = C.rows(), p = C.cols();
+    std::vector<std::int64_t> idx(p), ac(p);
+    std::vector<double> val(p);
+    for (Index e = 0; e < N; ++e) {
+      const double re = r[e];
+      sum_r2 += re * re;
+      sum_r += re;
+      if (re == 0.0) continue;
+      const std::int64_t a = A.index(e);
+      const Index n = counted_features(C, F, e, idx.data(), val.data(), ac.data());
+      r0[a] += re;
+      double* q1 = r1.data() + a * n1;
+      for (Index l = 0; l < n; ++l) q1[ac[l]] += re;
+      if (!quad) continue;
+      double* q2 = r2.data() + a * n2;
+      for (Index l = 1; l < n; ++l)
+        for (Index k = 0; k < l; ++k) q2[bin.c2[ac[l]] + ac[k]] += re;
+    }
+  }
+};
+
+// Lookups in the merged tables by sets of original feature indices (sorted, distinct): #(S) over all events
+// (g1, g2, g3 summed over the actions, c4), #_a(S) and Σ_{events of a with S active} r.
 struct SubsetCounts {
+  const FeatureNumbering& F;
   const SubsetTables& L;
-  const double* tb;
+  const Count* tb;
+  const RewardSums& R;
   const std::int64_t *c2, *c3, *c4;
   double n_all;
   std::vector<double> g1, g2, g3;  // #(S) for |S| = 1, 2, 3
 
-  SubsetCounts(const SubsetTables& layout, const double* tables, const Binomials& bin, Index N, Index m)
-      : L(layout),
+  SubsetCounts(const FeatureNumbering& numbering, const SubsetTables& layout, const Count* tables,
+               const RewardSums& rewards, const Binomials& bin, Index N, Index m)
+      : F(numbering),
+        L(layout),
         tb(tables),
+        R(rewards),
         c2(bin.c2.data()),
         c3(bin.c3.data()),
         c4(bin.c4.data()),
@@ -531,81 +625,105 @@ struct SubsetCounts {
         g2(L.n2, 0.0),
         g3(L.n3, 0.0) {
     for (Index a = 0; a < m; ++a) {
-      for (std::int64_t k = 0; k < L.n1; ++k) g1[k] += tb[L.o_t1 + a * L.n1 + k];
-      for (std::int64_t k = 0; k < L.n2; ++k) g2[k] += tb[L.o_t2 + a * L.n2 + k];
-      for (std::int64_t k = 0; k < L.n3; ++k) g3[k] += tb[L.o_t3 + a * L.n3 + k];
+      for (std::int64_t k = 0; k < L.n1; ++k) g1[k] += tb[L.o_c1 + a * L.n1 + k];
+      for (std::int64_t k = 0; k < L.n2; ++k) g2[k] += tb[L.o_c2 + a * L.n2 + k];
+      for (std::int64_t k = 0; k < L.n3; ++k) g3[k] += tb[L.o_c3 + a * L.n3 + k];
     }
   }
-  // #(S) for the set s (sorted, distinct, size n ≤ 4).
-  double all(const std::int64_t* s, int n) const {
+  // Index of the set t (sorted counted features, size n = 1..4) in its table.
+  std::int64_t index(const std::int64_t* t, int n) const {
     switch (n) {
+      case 1:
+        return t[0];
+      case 2:
+        return c2[t[1]] + t[0];
+      case 3:
+        return c3[t[2]] + c2[t[1]] + t[0];
+      default:
+        return c4[t[3]] + c3[t[2]] + c2[t[1]] + t[0];
+    }
+  }
+  // #(S) for the set s (size n ≤ 4).
+  double all(const std::int64_t* s, int n) const {
+    std::int64_t t[4];
+    const int k = F.reduce(s, n, t);
+    switch (k) {
       case 0:
         return n_all;
       case 1:
-        return g1[s[0]];
+        return g1[t[0]];
       case 2:
-        return g2[c2[s[1]] + s[0]];
+        return g2[index(t, 2)];
       case 3:
-        return g3[c3[s[2]] + c2[s[1]] + s[0]];
+        return g3[index(t, 3)];
       default:
-        return tb[L.o_t4 + c4[s[3]] + c3[s[2]] + c2[s[1]] + s[0]];
+        return tb[L.o_c4 + index(t, 4)];
     }
   }
   // #_a(S) (size n ≤ 3).
   double of_action(Index a, const std::int64_t* s, int n) const {
-    switch (n) {
+    std::int64_t t[4];
+    const int k = F.reduce(s, n, t);
+    switch (k) {
       case 0:
-        return tb[L.o_t0 + a];
+        return tb[L.o_c0 + a];
       case 1:
-        return tb[L.o_t1 + a * L.n1 + s[0]];
+        return tb[L.o_c1 + a * L.n1 + t[0]];
       case 2:
-        return tb[L.o_t2 + a * L.n2 + c2[s[1]] + s[0]];
+        return tb[L.o_c2 + a * L.n2 + index(t, 2)];
       default:
-        return tb[L.o_t3 + a * L.n3 + c3[s[2]] + c2[s[1]] + s[0]];
+        return tb[L.o_c3 + a * L.n3 + index(t, 3)];
     }
   }
-  // Σ r over the events of action a with the set s active (size 1 or 2).
+  // Σ r over the events of action a with the set s active (size 0, 1 or 2).
   double reward_sum(Index a, const std::int64_t* s, int n) const {
-    return n == 1 ? tb[L.o_r1 + a * L.n1 + s[0]] : tb[L.o_r2 + a * L.n2 + c2[s[1]] + s[0]];
+    std::int64_t t[4];
+    const int k = F.reduce(s, n, t);
+    switch (k) {
+      case 0:
+        return R.r0[a];
+      case 1:
+        return R.r1[a * R.n1 + t[0]];
+      default:
+        return R.r2[a * R.n2 + index(t, 2)];
+    }
   }
 };
 
-// The per-action counts of the sets of size 1..3 once more with the action innermost, so that the Kcc-Kca
+// The per-action counts of the sets of size 0..3 once more with the action innermost, so that the Kcc-Kca
 // assembly reads the m counts of one set contiguously (the per-action tables lie n3 apart).
 struct ActionInnermostCounts {
-  const std::int64_t *c2, *c3;
+  const SubsetCounts& K;
   Index m;
-  std::int64_t off2, off3;
-  std::vector<double> tam;
+  std::int64_t off1, off2, off3;
+  std::vector<Count> tam;
 
-  ActionInnermostCounts(const SubsetCounts& K, Index actions, int n_threads)
-      : c2(K.c2),
-        c3(K.c3),
+  ActionInnermostCounts(const SubsetCounts& counts, Index actions, int n_threads)
+      : K(counts),
         m(actions),
-        off2(K.L.n1 * m),
+        off1(m),
+        off2(off1 + K.L.n1 * m),
         off3(off2 + K.L.n2 * m),
         tam(static_cast<std::size_t>(off3 + K.L.n3 * m)) {
     const SubsetTables& L = K.L;
-    const double* tb = K.tb;
+    const Count* tb = K.tb;
+    for (Index a = 0; a < m; ++a) tam[a] = tb[L.o_c0 + a];
 #pragma omp parallel for schedule(static) num_threads(n_threads)
     for (std::int64_t k = 0; k < L.n1 + L.n2 + L.n3; ++k) {
-      const std::int64_t src = k < L.n1          ? L.o_t1 + k
-                               : k < L.n1 + L.n2 ? L.o_t2 + (k - L.n1)
-                                                 : L.o_t3 + (k - L.n1 - L.n2);
+      const std::int64_t src = k < L.n1          ? L.o_c1 + k
+                               : k < L.n1 + L.n2 ? L.o_c2 + (k - L.n1)
+                                                 : L.o_c3 + (k - L.n1 - L.n2);
       const std::int64_t stride = k < L.n1 ? L.n1 : k < L.n1 + L.n2 ? L.n2 : L.n3;
-      for (Index a = 0; a < m; ++a) tam[k * m + a] = tb[src + a * stride];
+      Count* dst = tam.data() + off1 + k * m;
+      for (Index a = 0; a < m; ++a) dst[a] = tb[src + a * stride];
     }
   }
-  // #_a(S) for a = 0..m-1 (size 1..3).
-  const double* by_action(const std::int64_t* st, int n) const {
-    switch (n) {
-      case 1:
-        return tam.data() + st[0] * m;
-      case 2:
-        return tam.data() + off2 + (c2[st[1]] + st[0]) * m;
-      default:
-        return tam.data() + off3 + (c3[st[2]] + c2[st[1]] + st[0]) * m;
-    }
+  // #_a(S) for a = 0..m-1 (original features, sorted, distinct, size 1..3).
+  const Count* by_action(const std::int64_t* s, int n) const {
+    std::int64_t t[4];
+    const int k = K.F.reduce(s, n, t);
+    const std::int64_t off = k == 0 ? 0 : k == 1 ? off1 : k == 2 ? off2 : off3;
+    return tam.data() + off + (k == 0 ? 0 : K.index(t, k) * m);
   }
 };
 
@@ -626,7 +744,8 @@ void add_kcc_columns(const RewardStatistics& layout, const SubsetCounts& K, Matr
     const std::int64_t i = pi[u], j = pj[u];
     const double wu = i == j ? 1.0 : 2.0;
     std::int64_t s[4];
-    for (Index v = u; v < ncc; ++v) {  // Kcc-Kcc: w_ij w_kl #(x_i x_j x_k x_l = 1)
+    // Kcc-Kcc: w_ij w_kl #(x_i x_j x_k x_l = 1); every set of these rows has the smallest feature i
+    for (Index v = u; v < ncc; ++v) {
       const int n = merge_pairs(i, j, pi[v], pj[v], s);
       const double val = wu * (pi[v] == pj[v] ? 1.0 : 2.0) * K.all(s, n);
       G(v, u) += val;  // lower triangle only (column u: contiguous); mirrored below
@@ -634,15 +753,16 @@ void add_kcc_columns(const RewardStatistics& layout, const SubsetCounts& K, Matr
     for (Index k = 0; k < p; ++k) {  // Kcc-Kca: 2 w_ij #_a(x_i x_j x_k = 1)
       s[0] = i, s[1] = j, s[2] = k;
       const int n = sort_unique(s, 3);
-      const double* cnt = tam.by_action(s, n);   // #_a(x_i x_j x_k = 1) for a = 0..m-1
+      const Count* cnt = tam.by_action(s, n);    // #_a(x_i x_j x_k = 1) for a = 0..m-1
       double* g = &G(layout.ca_index(k, 0), u);  // rows ca_index(k, a) = ca_index(k, 0) + a
       for (Index a = 0; a < m; ++a) g[a] += 2.0 * wu * cnt[a];
     }
     s[0] = i, s[1] = j;
     const int n = sort_unique(s, 2);
+    const Count* cnt = tam.by_action(s, n);
     double bu = 0.0;
     for (Index a = 0; a < m; ++a) {  // Kcc-Kaa: w_ij #_a(x_i x_j = 1)
-      const double val = wu * K.of_action(a, s, n);
+      const double val = wu * cnt[a];
       const Index col = layout.aa_index(a, a);
       G(col, u) += val;
       bu += K.reward_sum(a, s, n);
@@ -657,7 +777,6 @@ void add_kcc_columns(const RewardStatistics& layout, const SubsetCounts& K, Matr
 void add_context_action_rows(const RewardStatistics& layout, const SubsetCounts& K, bool quad, Matrix& G, Vector& b,
                              int n_threads) {
   const Index p = layout.n_context_features(), m = layout.n_action_features();
-  const SubsetTables& L = K.L;
   const double w = quad ? 2.0 : 1.0;
 #pragma omp parallel for schedule(static) num_threads(n_threads)
   for (Index i = 0; i < p; ++i) {
@@ -669,13 +788,13 @@ void add_context_action_rows(const RewardStatistics& layout, const SubsetCounts&
         const int n = sort_unique(s, 2);
         G(row, layout.ca_index(k, a)) += w * w * K.of_action(a, s, n);
       }
+      s[0] = i;
       if (quad) {
-        s[0] = i;
         const double val = 2.0 * K.of_action(a, s, 1);  // Kca-Kaa: 2 #_a(x_i = 1)
         G(row, layout.aa_index(a, a)) += val;
         G(layout.aa_index(a, a), row) += val;
       }
-      b[row] += w * K.tb[L.o_r1 + a * L.n1 + i];
+      b[row] += w * K.reward_sum(a, s, 1);
     }
   }
 }
@@ -683,19 +802,24 @@ void add_context_action_rows(const RewardStatistics& layout, const SubsetCounts&
 // Quadratic design, Kaa-Kaa: N_a on the diagonal; b_aa = Σ_a r.
 void add_action_diagonal(const RewardStatistics& layout, const SubsetCounts& K, Matrix& G, Vector& b) {
   for (Index a = 0; a < layout.n_action_features(); ++a) {
-    G(layout.aa_index(a, a), layout.aa_index(a, a)) += K.tb[K.L.o_t0 + a];
-    b[layout.aa_index(a, a)] += K.tb[K.L.o_r0 + a];
+    G(layout.aa_index(a, a), layout.aa_index(a, a)) += K.of_action(a, nullptr, 0);
+    b[layout.aa_index(a, a)] += K.reward_sum(a, nullptr, 0);
   }
 }
 
 // Σψc += #(x_i = 1), Σψcψcᵀ += #(x_i x_j = 1) (x_i² = x_i).
 void add_context_moments(const SubsetCounts& K, Index p, Vector& c_sum, Matrix& c_gram) {
+  std::int64_t s[2];
   for (Index i = 0; i < p; ++i) {
-    c_sum[i] += K.g1[i];
-    c_gram(i, i) += K.g1[i];
+    s[0] = i;
+    const double ni = K.all(s, 1);
+    c_sum[i] += ni;
+    c_gram(i, i) += ni;
     for (Index j = i + 1; j < p; ++j) {
-      c_gram(i, j) += K.g2[K.c2[j] + i];
-      c_gram(j, i) += K.g2[K.c2[j] + i];
+      s[1] = j;
+      const double nij = K.all(s, 2);
+      c_gram(i, j) += nij;
+      c_gram(j, i) += nij;
     }
   }
 }
@@ -705,26 +829,30 @@ void add_context_moments(const SubsetCounts& K, Index p, Vector& c_sum, Matrix& 
 void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const ActionBatch& A, const double* r,
                                                  int n_threads) {
   const Index N = C.rows(), p = p_, m = m_;
+  if (N > kMaxCountedEvents) {  // beyond the range of the counts (more than 4·10⁹ events in one batch)
+    accumulate_generic(C, A, r, n_threads);
+    return;
+  }
   const bool quad = design_ == RewardDesign::Quadratic;
+  const int TA = thread_count(n_threads);
   const Binomials bin(p);
-  const SubsetTables L(p, m, quad, bin);
-  int T = thread_count(n_threads);
-  T = static_cast<int>(std::min<Index>(T, std::max<Index>(1, N / 256)));
+  const FeatureNumbering F(C, TA);
+  const SubsetTables L(F.n, m, quad, bin);
+  int T = static_cast<int>(std::min<Index>(TA, std::max<Index>(1, N / 256)));
   // Allocated here, outside the parallel region, so that std::bad_alloc reaches the caller.
-  std::vector<std::vector<double>> tab(T, std::vector<double>(L.total, 0.0));
-  std::vector<double> r2t(T, 0.0), r1t(T, 0.0);
+  std::vector<std::vector<Count>> tab(T, std::vector<Count>(L.total, 0));
 #pragma omp parallel num_threads(T)
   {
     const int t = this_thread();
-    SubsetCounter counter(C, A, r, L, bin, quad, tab[t].data());
+    SubsetCounter counter(C, A, F, L, bin, quad, tab[t].data());
     constexpr Index kChunk = 16384;
     Index lo_t, hi_t;
     thread_range(N, t, lo_t, hi_t);
-    for (Index c0 = lo_t; c0 < hi_t; c0 += kChunk) counter.add_chunk(c0, std::min(hi_t, c0 + kChunk), r2t[t], r1t[t]);
+    for (Index c0 = lo_t; c0 < hi_t; c0 += kChunk) counter.add_chunk(c0, std::min(hi_t, c0 + kChunk));
   }
   merge_thread_tables(tab, L.total);
-  const SubsetCounts K(L, tab[0].data(), bin, N, m);
-  const int TA = thread_count(n_threads);
+  const RewardSums R(C, A, r, F, L, bin, quad, m);
+  const SubsetCounts K(F, L, tab[0].data(), R, bin, N, m);
   if (quad) {
     add_kcc_columns(*this, K, G_, b_, TA);
     // G_ was symmetric before this batch, so mirroring the updated lower part of the Kcc columns gives
@@ -734,10 +862,8 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
   add_context_action_rows(*this, K, quad, G_, b_, TA);
   if (quad) add_action_diagonal(*this, K, G_, b_);
   add_context_moments(K, p, c_sum_, c_gram_);
-  for (int t = 0; t < T; ++t) {
-    sum_r2_ += r2t[t];
-    sum_r_ += r1t[t];
-  }
+  sum_r2_ += R.sum_r2;
+  sum_r_ += R.sum_r;
   n_ += N;
 }
 
