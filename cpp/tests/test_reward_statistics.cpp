@@ -1,6 +1,8 @@
-// RewardStatistics: fast subset-count path and generic path against an explicit z, merge, bytes, errors.
+// RewardStatistics: fast subset-count path (bit for bit, every thread count) and generic path against an
+// explicit z, merge, bytes, errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -66,6 +68,89 @@ void expect_matches_explicit(lga::RewardDesign d, bool binary) {
   EXPECT_EQ(s.constant_feature(), 0);
 }
 
+// A binary log as CSR rows drawn from `n_contexts` distinct contexts (repeated contexts), with the
+// features in `always` active in every row unless `empty_rows` (then every 7th row has no feature at all),
+// the last feature never active, actions in [0, m − 1) (action m − 1 unused), rewards 0 for half the
+// events and otherwise integers or, when !integer_rewards, non-integers.
+struct CsrLog {
+  std::vector<std::int64_t> indptr{0}, indices, a;
+  std::vector<double> r;
+};
+
+CsrLog make_repeated_log(Index N, Index p, Index m, const std::vector<Index>& always, bool empty_rows,
+                         bool integer_rewards, Index n_contexts, unsigned seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<std::vector<std::int64_t>> pool(n_contexts);
+  for (auto& c : pool)
+    for (Index i = 0; i < p - 1; ++i)
+      if (std::find(always.begin(), always.end(), i) != always.end() || u(gen) < 0.5) c.push_back(i);
+  CsrLog L;
+  for (Index e = 0; e < N; ++e) {
+    if (!(empty_rows && e % 7 == 3)) {
+      const auto& c = pool[gen() % n_contexts];
+      L.indices.insert(L.indices.end(), c.begin(), c.end());
+    }
+    L.indptr.push_back(static_cast<std::int64_t>(L.indices.size()));
+    L.a.push_back(static_cast<std::int64_t>(gen() % (m - 1)));
+    const double v = u(gen) < 0.5 ? 0.0 : integer_rewards ? static_cast<double>(gen() % 5) : u(gen) - 0.3;
+    L.r.push_back(v);
+  }
+  return L;
+}
+
+// The statistics of L written out from the definitions: G = Σ z zᵀ (integer sums, exact in any order),
+// b = w · Σ_a (Σ r over the events of a with the set active, in event order) as the fast path documents
+// its sums, Σr², Σr in event order, and the context moments.
+struct Expected {
+  lga::Matrix G, cg;
+  lga::Vector b, cs;
+  double r2 = 0.0, r1 = 0.0;
+};
+
+Expected explicit_statistics(lga::RewardDesign d, const CsrLog& L, Index p, Index m) {
+  const Index N = static_cast<Index>(L.a.size());
+  lga::RewardStatistics s(d, p, m, true);
+  const Index q = s.n_parameters();
+  Expected x0;
+  lga::Matrix& G = x0.G;
+  G = lga::Matrix::Zero(q, q);
+  lga::Matrix per_action = lga::Matrix::Zero(q, m);  // Σ r over the events of a with z_u ≠ 0, per a
+  lga::Vector& cs = x0.cs;
+  lga::Matrix& cg = x0.cg;
+  cs = lga::Vector::Zero(p);
+  cg = lga::Matrix::Zero(p, p);
+  double &r2 = x0.r2, &r1 = x0.r1;
+  for (Index e = 0; e < N; ++e) {
+    lga::Vector x = lga::Vector::Zero(p);
+    for (auto k = L.indptr[e]; k < L.indptr[e + 1]; ++k) x[L.indices[k]] = 1.0;
+    const lga::Vector z = explicit_z(s, x, L.a[e]);
+    G += z * z.transpose();
+    for (Index u = 0; u < q; ++u)
+      if (z[u] != 0.0) per_action(u, L.a[e]) += L.r[e];
+    cs += x;
+    cg += x * x.transpose();
+    r2 += L.r[e] * L.r[e];
+    r1 += L.r[e];
+  }
+  lga::Vector& b = x0.b;
+  b = lga::Vector::Zero(q);
+  lga::Vector w = lga::Vector::Zero(q);  // the weight of z_u: 1 or 2 (quadratic), 1 (bilinear)
+  for (Index i = 0; i < p; ++i)
+    for (Index a = 0; a < m; ++a) w[s.ca_index(i, a)] = d == lga::RewardDesign::Quadratic ? 2.0 : 1.0;
+  if (d == lga::RewardDesign::Quadratic) {
+    for (Index i = 0; i < p; ++i)
+      for (Index j = i; j < p; ++j) w[s.cc_index(i, j)] = i == j ? 1.0 : 2.0;
+    for (Index a = 0; a < m; ++a) w[s.aa_index(a, a)] = 1.0;
+  }
+  for (Index u = 0; u < q; ++u) {
+    double sum = 0.0;
+    for (Index a = 0; a < m; ++a) sum += per_action(u, a);
+    b[u] = w[u] * sum;
+  }
+  return x0;
+}
+
 }  // namespace
 
 TEST(RewardStatistics, QuadraticBinaryFastPathMatchesExplicitDesign) {
@@ -108,6 +193,52 @@ TEST(RewardStatistics, SparseEqualsDenseAndShardsMergeToTheWhole) {
   EXPECT_NEAR(a.sum_squared_rewards(), whole.sum_squared_rewards(), 1e-12);
   lga::RewardStatistics other(lga::RewardDesign::Quadratic, p, m + 1, true);
   EXPECT_THROW(a.merge(other), std::invalid_argument);
+}
+
+// The binary fast path gives exactly the explicit statistics (bit for bit, also for non-integer rewards,
+// whose sums the fast path forms per action in event order) on every number of threads: repeated contexts,
+// features active in every event (left out of the counted subsets) or none, rows without any feature, a
+// feature never active, an action without events, many events without reward.
+void expect_exact_on_every_thread_count(lga::RewardDesign d, const CsrLog& L, Index p, Index m) {
+  const Index N = static_cast<Index>(L.a.size());
+  const Expected x = explicit_statistics(d, L, p, m);
+  for (int threads : {1, 2, 3}) {
+    SCOPED_TRACE(testing::Message() << "threads = " << threads);
+    lga::RewardStatistics s(d, p, m, true);
+    s.accumulate(lga::ContextBatch::csr(L.indptr.data(), N, L.indices.data(), nullptr, L.indices.size(), p),
+                 lga::ActionBatch::one_hot(L.a.data(), N, m), L.r.data(), N, threads);
+    EXPECT_TRUE((s.gram().array() == x.G.array()).all()) << "max |ΔG| " << (s.gram() - x.G).cwiseAbs().maxCoeff();
+    EXPECT_TRUE((s.moment().array() == x.b.array()).all()) << "max |Δb| " << (s.moment() - x.b).cwiseAbs().maxCoeff();
+    EXPECT_TRUE((s.context_sum().array() == x.cs.array()).all());
+    EXPECT_TRUE((s.context_gram().array() == x.cg.array()).all());
+    EXPECT_EQ(s.sum_squared_rewards(), x.r2);
+    EXPECT_EQ(s.sum_rewards(), x.r1);
+    EXPECT_EQ(s.n_events(), N);
+  }
+}
+
+TEST(RewardStatistics, BinaryFastPathIsExactOnRepeatedContextsAndEveryThreadCount) {
+  const Index p = 9, m = 5;
+  for (auto d : {lga::RewardDesign::Quadratic, lga::RewardDesign::Bilinear}) {
+    SCOPED_TRACE(lga::to_string(d));
+    {
+      SCOPED_TRACE("features 0 and 5 in every event, non-integer rewards");
+      expect_exact_on_every_thread_count(d, make_repeated_log(2000, p, m, {0, 5}, false, false, 40, 3), p, m);
+    }
+    {
+      SCOPED_TRACE("rows without features, integer rewards");
+      expect_exact_on_every_thread_count(d, make_repeated_log(2000, p, m, {0, 5}, true, true, 40, 4), p, m);
+    }
+    {
+      SCOPED_TRACE("every context distinct");
+      expect_exact_on_every_thread_count(d, make_repeated_log(1500, p, m, {0}, false, false, 1500, 5), p, m);
+    }
+  }
+  {
+    SCOPED_TRACE("no feature counted: every active feature is in every event");
+    expect_exact_on_every_thread_count(lga::RewardDesign::Quadratic,
+                                       make_repeated_log(900, 3, 2, {0, 1}, false, false, 1, 6), 3, 2);
+  }
 }
 
 TEST(RewardStatistics, BytesRoundTripAndCorruptBuffers) {

@@ -431,8 +431,8 @@ void thread_range(Index N, int t, Index& lo, Index& hi) {
 }
 
 // The counted features of event e, sorted (ac, returns their number; idx, val: scratch of size p').
-inline Index counted_features(const ContextBatch& C, const FeatureNumbering& F, Index e, std::int64_t* idx,
-                              double* val, std::int64_t* ac) {
+inline Index counted_features(const ContextBatch& C, const FeatureNumbering& F, Index e, std::int64_t* idx, double* val,
+                              std::int64_t* ac) {
   const Index s = C.nonzeros(e, idx, val);
   Index n = 0;
   for (Index l = s - 1; l >= 0; --l)
