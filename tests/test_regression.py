@@ -106,6 +106,37 @@ def test_statistics_equal_numpy_design(rng, design_name, kind):
     assert s.constant_feature == 0
 
 
+@pytest.mark.parametrize("empty_rows", [False, True])
+@pytest.mark.parametrize("design_name", ["quadratic", "bilinear"])
+def test_binary_statistics_are_exact_on_repeated_contexts_and_any_thread_count(rng, design_name, empty_rows):
+    """Click logs: contexts repeated (drawn from 30 distinct ones), a second feature on every visit
+    (unless some visits have no feature at all), an article never shown, 0/1 clicks. Every statistic is a sum of
+    integers, so it must equal the NumPy design exactly; with real rewards the threads must not change
+    a bit."""
+    N, p, m = 1500, 7, 5
+    pool = (rng.random((30, p)) < 0.5).astype(float)
+    pool[:, [0, 3]] = 1.0
+    pool[:, p - 1] = 0.0
+    X = pool[rng.integers(0, 30, N)]
+    if empty_rows:
+        X[::9] = 0.0
+    A = rng.integers(0, m - 1, N)
+    clicks = (rng.random(N) < 0.1).astype(float)
+    Xs = sp.csr_matrix(X)
+    Z = design(X, A, m, design_name == "quadratic")
+    for n_threads in (1, 2):
+        s = stats_of(Xs, A, clicks, m, design_name, n_threads=n_threads)
+        np.testing.assert_array_equal(s.gram, Z.T @ Z)
+        np.testing.assert_array_equal(s.moment, Z.T @ clicks)
+        np.testing.assert_array_equal(s.context_gram, X.T @ X)
+        np.testing.assert_array_equal(s.context_sum, X.sum(0))
+        assert s.sum_rewards == clicks.sum() and s.n_events == N
+    r = rng.normal(size=N)
+    one, two = (stats_of(Xs, A, r, m, design_name, n_threads=t) for t in (1, 2))
+    assert one.to_bytes() == two.to_bytes()
+    np.testing.assert_allclose(one.moment, Z.T @ r, rtol=1e-12, atol=1e-12)
+
+
 @pytest.mark.parametrize("values", ["binary", "real"])
 def test_sparse_and_dense_contexts_give_the_same_statistics(rng, values):
     X, A, r = click_log(rng, N=400, p=8)

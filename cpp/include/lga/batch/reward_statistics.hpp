@@ -13,7 +13,10 @@
 // Accumulation of one-hot actions with binary contexts (dense 0/1 or CSR without values) takes a fast
 // path: per event, counts of the subsets of its active features of size ≤ 4 (action independent) and
 // ≤ 3 (per action) are accumulated (x_i² = x_i makes every entry of G such a count), then G is
-// assembled from them once per batch. OpenMP over chunks of events, merged per thread.
+// assembled from them once per batch. The counts are 32-bit integers (OpenMP over the events, one table
+// per thread, summed exactly); features active in every event of the batch (the constant feature) are
+// left out of the subsets, whose counts they do not change. The reward sums (b, Σr², Σr) run over the
+// events in their order, per action: the statistics are the same on any number of threads.
 // One-hot actions with dense (non-binary, mostly non-zero) contexts — e.g. the PCA-reduced contexts of
 // the PCA&QR baseline — take a second fast path: the events are grouped by action, and for each action
 // the non-zero part of z, w = [upper-tri(ψcψcᵀ)·w_ij; 2ψc; 1] (quadratic) or w = ψc (bilinear), is
