@@ -7,6 +7,21 @@ namespace lga_py {
 
 namespace {
 
+// The contexts (CSR) and pools (CSR of article indices) of an evaluation, viewed without copies; a
+// bad array raises an error that names its argument.
+struct VisitViews {
+  Eigen::Map<const lga::IndexVector> ci, cj;
+  Eigen::Map<const lga::Vector> cd;
+  Eigen::Map<const lga::IndexVector> p, i;
+  VisitViews(const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,
+             const Int64Array& pool_indptr, const Int64Array& pool_indices)
+      : ci(as_index_vector(context_indptr, "context_indptr")),
+        cj(as_index_vector(context_indices, "context_indices")),
+        cd(as_vector(context_data, "context_data")),
+        p(as_index_vector(pool_indptr, "pool_indptr")),
+        i(as_index_vector(pool_indices, "pool_indices")) {}
+};
+
 // Hand a choice matrix to NumPy without a copy (N·P entries: ~0.7 GB for a day of visits and 105 policies).
 py::array_t<std::int32_t> choice_array(lga::ChoiceMatrix&& out) {
   auto* held = new lga::ChoiceMatrix(std::move(out));
@@ -72,17 +87,13 @@ Validates as recommend_from_scores and that each displayed article is in its vis
       "recommend_linear",
       [](const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,
          const DoubleArray& W, const DoubleArray& bias, const Int64Array& pool_indptr, const Int64Array& pool_indices) {
-        auto ci = as_index_vector(context_indptr, "context_indptr");
-        auto cj = as_index_vector(context_indices, "context_indices");
-        auto cd = as_vector(context_data, "context_data");
+        const VisitViews x(context_indptr, context_indices, context_data, pool_indptr, pool_indices);
         auto w = as_matrix(W, "W");
         auto b = as_vector(bias, "bias");
-        auto p = as_index_vector(pool_indptr, "pool_indptr");
-        auto i = as_index_vector(pool_indices, "pool_indices");
         lga::IndexVector out;
         {
           py::gil_scoped_release release;
-          out = lga::recommend_linear(ci, cj, cd, w, b, p, i);
+          out = lga::recommend_linear(x.ci, x.cj, x.cd, w, b, x.p, x.i);
         }
         return py::array_t<std::int64_t>(out.size(), out.data());
       },
@@ -100,17 +111,13 @@ or non-finite inputs; IndexError for a feature or article index out of range.)do
       [](const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,
          const DoubleArray& W_stacked, const DoubleArray& biases, const Int64Array& pool_indptr,
          const Int64Array& pool_indices, int n_threads, bool deduplicate) {
-        auto ci = as_index_vector(context_indptr, "context_indptr");
-        auto cj = as_index_vector(context_indices, "context_indices");
-        auto cd = as_vector(context_data, "context_data");
+        const VisitViews x(context_indptr, context_indices, context_data, pool_indptr, pool_indices);
         auto w = as_matrix(W_stacked, "W_stacked");
         auto b = as_matrix(biases, "biases");
-        auto p = as_index_vector(pool_indptr, "pool_indptr");
-        auto i = as_index_vector(pool_indices, "pool_indices");
         lga::ChoiceMatrix out;
         {
           py::gil_scoped_release release;
-          out = lga::recommend_linear_many(ci, cj, cd, w, b, p, i, n_threads, deduplicate);
+          out = lga::recommend_linear_many(x.ci, x.cj, x.cd, w, b, x.p, x.i, n_threads, deduplicate);
         }
         return choice_array(std::move(out));
       },
@@ -137,13 +144,9 @@ the same inputs). ValueError / IndexError as recommend_linear.)doc")
       .def(py::init([](const Int64Array& context_indptr, const Int64Array& context_indices,
                        const DoubleArray& context_data, const Int64Array& pool_indptr, const Int64Array& pool_indices,
                        lga::Index n_features, lga::Index n_articles, int n_threads, bool deduplicate) {
-             auto ci = as_index_vector(context_indptr, "context_indptr");
-             auto cj = as_index_vector(context_indices, "context_indices");
-             auto cd = as_vector(context_data, "context_data");
-             auto p = as_index_vector(pool_indptr, "pool_indptr");
-             auto i = as_index_vector(pool_indices, "pool_indices");
+             const VisitViews x(context_indptr, context_indices, context_data, pool_indptr, pool_indices);
              py::gil_scoped_release release;
-             return new lga::VisitPlan(ci, cj, cd, p, i, n_features, n_articles, n_threads, deduplicate);
+             return new lga::VisitPlan(x.ci, x.cj, x.cd, x.p, x.i, n_features, n_articles, n_threads, deduplicate);
            }),
            py::arg("context_indptr"), py::arg("context_indices"), py::arg("context_data"), py::arg("pool_indptr"),
            py::arg("pool_indices"), py::arg("n_features"), py::arg("n_articles"), py::arg("n_threads") = 0,
@@ -221,19 +224,15 @@ the same inputs). ValueError / IndexError as recommend_linear.)doc")
       [](const Int64Array& context_indptr, const Int64Array& context_indices, const DoubleArray& context_data,
          const DoubleArray& U, const DoubleArray& V, const DoubleArray& biases, const Int64Array& ranks,
          const Int64Array& pool_indptr, const Int64Array& pool_indices, int n_threads, bool deduplicate) {
-        auto ci = as_index_vector(context_indptr, "context_indptr");
-        auto cj = as_index_vector(context_indices, "context_indices");
-        auto cd = as_vector(context_data, "context_data");
+        const VisitViews x(context_indptr, context_indices, context_data, pool_indptr, pool_indices);
         auto u = as_matrix(U, "U");
         auto v = as_matrix(V, "V");
         auto b = as_matrix(biases, "biases");
         auto r = as_index_vector(ranks, "ranks");
-        auto p = as_index_vector(pool_indptr, "pool_indptr");
-        auto i = as_index_vector(pool_indices, "pool_indices");
         lga::ChoiceMatrix out;
         {
           py::gil_scoped_release release;
-          out = lga::recommend_low_rank_many(ci, cj, cd, u, v, b, r, p, i, n_threads, deduplicate);
+          out = lga::recommend_low_rank_many(x.ci, x.cj, x.cd, u, v, b, r, x.p, x.i, n_threads, deduplicate);
         }
         return choice_array(std::move(out));
       },
