@@ -201,20 +201,7 @@ def test_bad_inputs_raise_clear_errors():
 def test_model_recommend_many_equals_per_policy_exactly():
     # the fitted policies of every method (as the benchmark evaluates them), on a log with many
     # anonymous visits (context = the constant feature only) so that the deduplication matters
-    log, _ = tiny_log(n=4000, p=8, m=6, pool=4, seed=3)
-    X = log.contexts.tolil()
-    for t in range(0, len(log), 3):
-        X.rows[t], X.data[t] = [0], [1.0]
-    log = ClickLog(
-        log.timestamps,
-        log.displayed,
-        log.clicks,
-        X.tocsr(),
-        log.pool_indptr,
-        log.pool_indices,
-        log.n_articles,
-        log.article_names,
-    )
+    log = _anonymous_log(n=4000, p=8, m=6, pool=4, seed=3)
     model = RecommenderMethods(n_components=3).fit(log)
     pols = list(model.policies_.values()) + [model.popularity_]
     ref = np.stack([model_recommend(p, log.pool_indptr, log.pool_indices, contexts=log.contexts) for p in pols])
