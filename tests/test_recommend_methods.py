@@ -187,7 +187,8 @@ def test_pca_from_the_statistics_gram_is_sklearns_pca_bit_for_bit(data):
         np.testing.assert_array_equal(W, ref.components_.T)
         assert W.strides == ref.components_.T.strides  # products with it (BLAS) round alike
         np.testing.assert_array_equal(mu, ref.mean_)
-    # and the fitted PCA methods do not depend on which of the two computed the axes
+    # and the fitted PCA methods do not depend on whether the statistics of the fit or a pass over the
+    # events gave XᵀX and the column counts (both exact: the means are counts / N)
     with_stats = RecommenderMethods(n_components=3, methods=("lga", "pca-qr", "pca-blr"), gauges=("ranking",)).fit(log)
     alone = RecommenderMethods(n_components=3, methods=("pca-qr", "pca-blr")).fit(log)
     for key, pol in alone.policies_.items():

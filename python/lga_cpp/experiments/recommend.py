@@ -52,6 +52,8 @@ class RecommendConfig:
     workers: int | None = None  # LocalCluster size
     n_shards: int | None = None  # statistics shards (default: 1, or 2 per worker with Dask)
     skip_malformed: bool = False
+    in_memory: bool = False  # hold every event (else R6B data are read pass by pass, one batch at a time)
+    batch_size: int = 250_000  # events per reader batch of a streamed run
     plot: bool = True
     quiet: bool = False
 
@@ -141,6 +143,7 @@ def _validate(config: RecommendConfig) -> None:
     check_seed(config.seed, "seed")
     check_count(config.workers, "workers", allow_none=True)
     check_count(config.n_shards, "shards", allow_none=True)
+    check_count(config.batch_size, "batch_size")
     check_output_dir(config.out, "out")
     if config.data:
         from ..recommend.r6b import expand_paths
@@ -148,31 +151,35 @@ def _validate(config: RecommendConfig) -> None:
         check_input_files(expand_paths(config.data), "data")
 
 
-def _data_statistics(log) -> dict:
-    X = log.contexts
-    nnz = np.diff(X.indptr)
-    shows = np.bincount(log.displayed, minlength=log.n_articles)
-    clicks = np.bincount(log.displayed, weights=log.clicks, minlength=log.n_articles)
-    ctr = clicks[shows > 0] / shows[shows > 0]
-    return {
-        "n_events": len(log),
-        "n_articles": int(log.n_articles),
-        "n_clicks": int(log.clicks.sum()),
-        "ctr": float(log.clicks.mean()),
-        "features_seen": int(np.count_nonzero(np.asarray(X.sum(axis=0)))),
-        "mean_active_features": float(nnz.mean()),
-        "anonymous_fraction": float(np.mean(nnz == 1)),
-        "mean_pool_size": float(log.pool_sizes.mean()),
-        "article_ctr_min": float(ctr.min()) if ctr.size else None,
-        "article_ctr_max": float(ctr.max()) if ctr.size else None,
-        "time_span_s": int(log.timestamps.max() - log.timestamps.min()) if len(log) else 0,
-    }
+def _streamed(config: RecommendConfig) -> bool:
+    """Whether the run reads the events pass by pass (never all at once): R6B data, unless
+    ``in_memory`` or what needs the whole log (the progressive protocol, ridge="auto"'s validation
+    split, Dask shards of an in-memory log)."""
+    return not (
+        config.in_memory
+        or "progressive" in config.protocols
+        or config.ridge == "auto"
+        or config.scheduler
+        or config.workers
+    )
+
+
+def _read(config: RecommendConfig, paths, progress: bool):
+    """The events of the R6B files `paths`: a LogStream (read pass by pass) or an in-memory ClickLog.
+    A stream that is not time-ordered is read into memory for the held-out split, which sorts it."""
+    from ..recommend.log import read_log
+    from ..recommend.stream import LogStream
+
+    if _streamed(config):
+        stream = LogStream(paths, batch_size=config.batch_size, skip_malformed=config.skip_malformed, progress=progress)
+        if stream.summary.time_ordered or "held-out" not in config.protocols:
+            return stream, "one batch at a time"
+    return read_log(paths, skip_malformed=config.skip_malformed, progress=progress), "all"
 
 
 def _load(config: RecommendConfig, progress):
-    """(log, truth probabilities callable or None, data description)."""
-    from ..recommend.log import read_log
-
+    """(events, truth probabilities callable or None, data description); the events are a LogStream
+    or a ClickLog (:func:`_read`)."""
     if config.data:
         from ..recommend.obd import is_obd_file, read_obd
 
@@ -181,14 +188,17 @@ def _load(config: RecommendConfig, progress):
         if fmt == "auto":
             fmt = "obd" if is_obd_file(config.data[0]) else "r6b"
         if fmt == "obd":
-            log = read_obd(
-                config.data,
-                affinity=config.obd_affinity,
-                position=config.obd_position,
-                skip_malformed=config.skip_malformed,
+            log, held = (
+                read_obd(
+                    config.data,
+                    affinity=config.obd_affinity,
+                    position=config.obd_position,
+                    skip_malformed=config.skip_malformed,
+                ),
+                "all",
             )
         else:
-            log = read_log(config.data, skip_malformed=config.skip_malformed, progress=progress)
+            log, held = _read(config, config.data, progress)
         skipped = [[f, int(line), what] for f, line, what in getattr(log, "malformed_lines", [])]
         if getattr(log, "n_malformed", 0):  # where they are, not only how many (the first ones; results.json too)
             print(
@@ -203,6 +213,7 @@ def _load(config: RecommendConfig, progress):
                 "source": fmt,
                 "files": [os.path.abspath(p) for p in config.data],
                 "read_s": time.perf_counter() - t0,
+                "events_held": held,
                 "n_malformed": int(getattr(log, "n_malformed", 0)),
                 "malformed_lines": skipped,
             },
@@ -217,21 +228,21 @@ def _load(config: RecommendConfig, progress):
     path = os.path.join(config.out, f"simulated_r6b_seed{config.seed}_{config.events}{tag}.txt.gz")
     t0 = time.perf_counter()
     truth = simulate_r6b(path, int(config.events), seed=int(config.seed), config=sim)
-    sim_path = path
     sim_s = time.perf_counter() - t0
     t0 = time.perf_counter()
-    log = read_log(sim_path, progress=progress)
+    log, held = _read(config, path, progress)
     return (
         log,
         log_probabilities(truth, log),
         {
             "source": "simulated",
-            "file": os.path.abspath(sim_path),
+            "file": os.path.abspath(path),
             "seed": config.seed,
             "events": config.events,
             "user_propensity": sim.user_propensity,
             "simulate_s": sim_s,
             "read_s": time.perf_counter() - t0,
+            "events_held": held,
             "n_malformed": 0,
         },
     )
@@ -245,6 +256,8 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
     )
     from ..recommend.distributed import dask_client, methods_statistics
     from ..recommend.evaluation import log_nctr_many
+    from ..recommend.events import summarize
+    from ..recommend.stream import LogStream
 
     config = config or RecommendConfig()
     _validate(config)
@@ -255,7 +268,11 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
         f"lga recommend: {'reading ' + str(len(config.data)) + ' file(s)' if config.data else f'simulating {config.events} events (seed {config.seed})'}"
     )
     log, prob_fn, data_info = _load(config, not config.quiet)
-    result = RecommendResult(config=config, data={**data_info, **_data_statistics(log)}, timings={"load": data_info})
+    summary = log.summary if isinstance(log, LogStream) else summarize(log)
+    result = RecommendResult(
+        config=config, data={**data_info, **summary.data_statistics()}, timings={"load": data_info}
+    )
+    del summary
     with dask_client(config.scheduler, config.workers) as client:
         n_shards = config.n_shards or (2 * len(client.scheduler_info()["workers"]) if client is not None else 1)
         for protocol in config.protocols:
@@ -264,7 +281,9 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
                 continue
             fit_log, eval_log = split_log(log, protocol, config.fit_fraction)
             t0 = time.perf_counter()
-            if config.ridge == "auto":  # the validation split accumulates its own statistics per part
+            if config.ridge == "auto" or isinstance(log, LogStream):
+                # ridge="auto"'s validation split accumulates its own statistics per part; a streamed
+                # fit accumulates them batch by batch
                 columns, statistics = None, None
             else:
                 columns, statistics = methods_statistics(fit_log, config.methods, n_shards, client)
@@ -280,11 +299,15 @@ def run_recommend(config: RecommendConfig | None = None) -> RecommendResult:
             items = sorted(model.policies_.items(), key=lambda kv: _key(kv[0]))
             # every policy on one shared C++ visit plan per chunk of visits (the nested families scored
             # from their low-rank factors, the others exactly as model_recommend), reduced to nCTR sums
-            # at once: no policies x visits matrix of choices
-            scored = log_nctr_many([pol for _, pol in items] + [model.popularity_], eval_log)
+            # at once, the references in the same pass: no policies x visits matrix of choices
+            scored = log_nctr_many(
+                [pol for _, pol in items] + [model.popularity_],
+                eval_log,
+                extra_choices=_reference_choices(config, prob_fn),
+            )
             for (key, _pol), r in zip(items, scored):
                 _append_row(result, protocol, key, r)
-            result.references[protocol] = _references(config, eval_log, scored[-1], prob_fn)
+            result.references[protocol] = _references(scored[len(items) :], prob_fn)
             t_eval = time.perf_counter() - t0
             result.timings[protocol] = {
                 "statistics_s": t_stats,
@@ -352,16 +375,29 @@ def _append_row(result, protocol: str, key, r) -> None:
     )
 
 
-def _references(config, eval_log, popularity, prob_fn) -> dict:
-    """random, popularity and oracle on eval_log; ``popularity``: its choices or its nCTR already."""
-    from ..recommend import log_nctr, oracle_policy, random_policy
+def _reference_choices(config, prob_fn):
+    """``batch -> [random's choices, the oracle's (if prob_fn)]`` for consecutive batches of one
+    evaluation part: random draws from one generator seeded with ``config.seed``, as
+    :func:`~lga_cpp.recommend.random_policy` of the whole part does."""
+    from ..recommend import oracle_policy, random_policy
 
-    if isinstance(popularity, np.ndarray):
-        popularity = log_nctr(eval_log, popularity)
+    rng = np.random.default_rng(config.seed)
+
+    def choices(batch) -> list:
+        out = [random_policy(batch, rng=rng)]
+        if prob_fn is not None:
+            out.append(oracle_policy(batch, prob_fn))
+        return out
+
+    return choices
+
+
+def _references(scored, prob_fn) -> dict:
+    """{random, popularity, oracle} from the nCTRs [popularity, random, oracle (if prob_fn)]."""
     return {
-        "random": _ref(log_nctr(eval_log, random_policy(eval_log, config.seed))),
-        "popularity": _ref(popularity),
-        "oracle": _ref(log_nctr(eval_log, oracle_policy(eval_log, prob_fn))) if prob_fn else None,
+        "random": _ref(scored[1]),
+        "popularity": _ref(scored[0]),
+        "oracle": _ref(scored[2]) if prob_fn else None,
     }
 
 
@@ -379,6 +415,7 @@ def _run_progressive(config: RecommendConfig, log, prob_fn, result, say) -> None
     each block (from the second on) every method is refitted on all earlier events, from the running
     sum of the blocks' statistics (each block accumulated once, never re-read), and scores the block.
     nCTR over all scored blocks. With ridge="auto" each refit validates on the latest earlier block."""
+    from ..recommend.evaluation import ReplaySums
     from ..recommend.methods import accumulate_statistics, active_columns, select_columns, statistics_kinds
     from ..recommend.progressive import time_blocks
 
@@ -436,7 +473,10 @@ def _run_progressive(config: RecommendConfig, log, prob_fn, result, say) -> None
     partial = sorted((key for key in parts if key not in complete), key=_key)
     t0 = time.perf_counter()
     _add_rows(result, "progressive", eval_log, complete)
-    result.references["progressive"] = _references(config, eval_log, np.concatenate(pop_parts), prob_fn)
+    refs = _reference_choices(config, prob_fn)(eval_log)
+    sums = ReplaySums(1 + len(refs))
+    sums.add(np.vstack([np.concatenate(pop_parts), *refs]), eval_log)
+    result.references["progressive"] = _references(sums.results(), prob_fn)
     t_eval += time.perf_counter() - t0
     result.timings["progressive"] = {
         "statistics_s": t_stats,
@@ -541,6 +581,14 @@ def add_parser(sub) -> None:
     p.add_argument("--workers", type=int, default=None, help="start a dask LocalCluster with N workers")
     p.add_argument("--shards", type=int, default=None, help="statistics shards")
     p.add_argument("--skip-malformed", action="store_true", help="skip (and count) malformed lines of --data")
+    p.add_argument(
+        "--in-memory",
+        action="store_true",
+        help="hold every event in memory (default: R6B data are read again on every pass, one batch at a time)",
+    )
+    p.add_argument(
+        "--batch-size", type=int, default=250_000, help="events per reader batch of a streamed run (default 250000)"
+    )
     p.add_argument("--no-plot", action="store_true")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=_main)
@@ -587,6 +635,8 @@ def _main(args) -> int:
         workers=args.workers,
         n_shards=args.shards,
         skip_malformed=args.skip_malformed,
+        in_memory=args.in_memory,
+        batch_size=args.batch_size,
         plot=not args.no_plot,
         quiet=args.quiet,
     )

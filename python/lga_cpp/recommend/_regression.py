@@ -26,17 +26,33 @@ def check_gauge(gauge: str) -> str:
     return gauge
 
 
+def new_statistics(kind: str, n_context_features: int, n_actions: int):
+    """Empty sufficient statistics (C++ RewardStatistics) of the `kind` ("quadratic" or "bilinear")
+    regression on (ψc with n_context_features entries, ψa = e_a of n_actions)."""
+    from ..regression import RewardStatistics
+
+    return RewardStatistics(kind, int(n_context_features), int(n_actions), True)
+
+
+def accumulate(stats, contexts, actions, rewards):
+    """Add the events (ψc = rows of `contexts` (CSR or dense), ψa = e_actions, rewards) to `stats`."""
+    from ..regression import _as_contexts
+
+    stats.accumulate(
+        _as_contexts(contexts),
+        np.ascontiguousarray(actions, dtype=np.int64),
+        np.ascontiguousarray(rewards, dtype=np.float64),
+    )
+    return stats
+
+
 def statistics(kind: str, contexts, actions, rewards, n_actions: int):
     """Sufficient statistics (C++ RewardStatistics) of the `kind` ("quadratic" or "bilinear")
     regression of the rewards on (ψc = contexts (CSR or dense), ψa = e_actions)."""
-    from ..regression import RewardStatistics, _as_contexts
+    from ..regression import _as_contexts
 
     contexts = _as_contexts(contexts)
-    s = RewardStatistics(kind, int(contexts.shape[1]), int(n_actions), True)
-    s.accumulate(
-        contexts, np.ascontiguousarray(actions, dtype=np.int64), np.ascontiguousarray(rewards, dtype=np.float64)
-    )
-    return s
+    return accumulate(new_statistics(kind, contexts.shape[1], n_actions), contexts, actions, rewards)
 
 
 def merge(a, b):

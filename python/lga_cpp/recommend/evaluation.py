@@ -105,27 +105,37 @@ def check_protocol(protocol: str) -> str:
     return protocol
 
 
-def split_log(log: ClickLog, protocol: str = "held-out", fit_fraction: float = 2.0 / 3.0) -> tuple[ClickLog, ClickLog]:
+def split_log(log, protocol: str = "held-out", fit_fraction: float = 2.0 / 3.0):
     """(fit part, evaluation part) of a protocol. "in-sample": both are the whole log.
     "held-out": the log ordered by time (stable), the first `fit_fraction` of the visits to fit,
-    the rest to evaluate."""
+    the rest to evaluate. `log`: a ClickLog, or a :class:`~lga_cpp.recommend.stream.LogStream`
+    (whose parts are read pass by pass; it must be time-ordered, as the R6B files are)."""
     check_protocol(protocol)
+    streamed = not isinstance(log, ClickLog)
     if protocol == "in-sample":
-        return log, log
+        return (log.part(0, len(log)),) * 2 if streamed else (log, log)
     if not 0.0 < fit_fraction < 1.0:
         raise ValueError(f"fit_fraction must be in (0, 1), got {fit_fraction!r}")
-    order = np.argsort(log.timestamps, kind="stable")
     k = int(round(fit_fraction * len(log)))
     if k < 1 or k >= len(log):
         raise ValueError(f"fit_fraction = {fit_fraction} leaves an empty part of a log of {len(log)} visits")
+    if streamed:
+        if not log.summary.time_ordered:
+            raise ValueError(
+                "the held-out split of a streamed log needs its events in time order; read it into memory "
+                "(read_log), which sorts them"
+            )
+        return log.part(0, k), log.part(k, len(log))
+    order = np.argsort(log.timestamps, kind="stable")
     if np.all(order == np.arange(len(log))):  # already time-ordered (the R6B files are): views, no copies
         return log.slice(0, k), log.slice(k, len(log))
     return log.subset(order[:k]), log.subset(order[k:])
 
 
-def random_policy(log: ClickLog, seed: int = 0) -> np.ndarray:
-    """The uniform random policy: an article drawn uniformly from each pool (seeded)."""
-    rng = np.random.default_rng(seed)
+def random_policy(log, seed: int = 0, rng=None) -> np.ndarray:
+    """The uniform random policy: an article drawn uniformly from each pool (seeded; or drawn from
+    `rng`, a numpy Generator, so that consecutive batches draw as one log would)."""
+    rng = np.random.default_rng(seed) if rng is None else rng
     sizes = log.pool_sizes
     pick = np.minimum((rng.random(len(log)) * sizes).astype(np.int64), sizes - 1)
     return log.pool_indices[log.pool_indptr[:-1] + pick]
@@ -281,47 +291,75 @@ def relative_score_gaps(model, contexts, pool_indptr, pool_indices, visits, best
     return (S[rows, np.asarray(best)] - S[rows, np.asarray(other)]) / scale
 
 
+class ReplaySums:
+    """The sums of the replay estimator of P policies (ΣX = ΣX², ΣXY per policy, ΣY, ΣY²),
+    accumulated batch by batch (:meth:`add`), so that no P × N matrix of choices is held. The nCTR
+    of :meth:`results` equals :func:`log_nctr` of the whole log's choices up to the rounding of ΣY
+    (summed per batch); the interval uses Σ(X − R·Y)² = ΣX² − 2RΣXY + R²ΣY²."""
+
+    def __init__(self, n_policies: int):
+        self.sx, self.sxy = np.zeros(int(n_policies)), np.zeros(int(n_policies))  # ΣX² = ΣX: X_t ∈ {0, 1}
+        self.sy = self.syy = 0.0
+        self.n = 0
+
+    def add(self, chosen, batch) -> None:
+        """Add the visits of `batch` (a ClickLog) at which policy k chose ``chosen[k]`` (P × len(batch))."""
+        chosen = np.asarray(chosen)
+        if chosen.shape != (self.sx.shape[0], len(batch)):
+            raise ValueError(f"chosen must have shape {(self.sx.shape[0], len(batch))}, got {chosen.shape}")
+        r = batch.clicks
+        y = r / np.diff(batch.pool_indptr)  # Y_t = r_t / |A(t)|
+        x = (chosen == batch.displayed) * r  # X_t = r_t·1[a_t = π(c_t)], one row per policy
+        self.sx += x.sum(axis=1)
+        self.sxy += x @ y
+        self.sy += float(y.sum())
+        self.syy += float(y @ y)
+        self.n += len(batch)
+
+    def results(self, z: float = 1.959963984540054) -> list[NCTR]:
+        if self.n == 0:
+            raise ValueError("nctr needs at least one visit, got 0")
+        if self.sy <= 0:
+            raise ValueError("nctr is undefined on a log without clicks (Σ r_t = 0)")
+        out = []
+        for k in range(self.sx.shape[0]):
+            R = float(self.sx[k]) / self.sy
+            ss = max(float(self.sx[k]) - 2.0 * R * float(self.sxy[k]) + R * R * self.syy, 0.0)
+            half = z * float(np.sqrt(ss)) / self.sy
+            out.append(
+                NCTR(R, *_interval(R, half, float(self.sx[k]), self.sy, z), int(round(self.sx[k])), self.sy, self.n)
+            )
+        return out
+
+
 def log_nctr_many(
-    models, log: ClickLog, chunk: int = 250_000, z: float = 1.959963984540054, low_rank: bool = True
+    models,
+    log,
+    chunk: int = 250_000,
+    z: float = 1.959963984540054,
+    low_rank: bool = True,
+    extra_choices=None,
 ) -> list[NCTR]:
-    """nCTR of several fitted affine policies on `log`, scored chunk by chunk: the choices of
-    :func:`model_recommend_many` (with `low_rank`: the nested families scored from their factors)
-    on `chunk` visits at a time, reduced at once to the sums of the
-    replay estimator (ΣX = ΣX², ΣY, ΣXY, ΣY² per policy), so that no len(models)×N matrix of
-    choices is held. The nCTR equals :func:`log_nctr` of the whole log's choices up to the
-    rounding of ΣY (summed per chunk); the interval uses Σ(X − R·Y)² = ΣX² − 2RΣXY + R²ΣY²."""
+    """nCTR of several fitted affine policies on `log` (a ClickLog or a streamed part), scored chunk
+    by chunk: the choices of :func:`model_recommend_many` (with `low_rank`: the nested families
+    scored from their factors) on at most `chunk` visits at a time, reduced at once to the sums of
+    :class:`ReplaySums`. `extra_choices`: a callable ``batch -> [choices, ...]`` of further policies
+    (e.g. the references), scored in the same pass; their nCTRs follow those of `models`."""
     models = list(models)
     if int(chunk) < 1:
         raise ValueError(f"chunk must be >= 1, got {chunk}")
-    n = len(log)
-    if n == 0:
+    if len(log) == 0:
         raise ValueError("nctr needs at least one visit, got 0")
-    P = len(models)
-    sx, sxy = np.zeros(P), np.zeros(P)  # ΣX² = ΣX: X_t ∈ {0, 1}
-    sy = syy = 0.0
-    ptr, X = log.pool_indptr, log.contexts
-    for a in range(0, n, int(chunk)):
-        b = min(a + int(chunk), n)
-        chosen = model_recommend_many(
-            models, ptr[a : b + 1] - ptr[a], log.pool_indices[ptr[a] : ptr[b]], X[a:b], low_rank=low_rank
-        )
-        r = log.clicks[a:b]
-        y = r / np.diff(ptr[a : b + 1])  # Y_t = r_t / |A(t)|
-        x = (chosen == log.displayed[a:b]) * r  # X_t = r_t·1[a_t = π(c_t)], one row per policy
+    sums = None
+    for b in log.batches(int(chunk)):
+        chosen = model_recommend_many(models, b.pool_indptr, b.pool_indices, b.contexts, low_rank=low_rank)
+        if extra_choices is not None:
+            more = [np.asarray(c, dtype=chosen.dtype).reshape(1, -1) for c in extra_choices(b)]
+            chosen = np.vstack([chosen.reshape(len(models), len(b)), *more]) if more else chosen
+        sums = ReplaySums(chosen.shape[0]) if sums is None else sums
+        sums.add(chosen, b)
         del chosen
-        sx += x.sum(axis=1)
-        sxy += x @ y
-        sy += float(y.sum())
-        syy += float(y @ y)
-    if sy <= 0:
-        raise ValueError("nctr is undefined on a log without clicks (Σ r_t = 0)")
-    out = []
-    for k in range(P):
-        R = float(sx[k]) / sy
-        ss = max(float(sx[k]) - 2.0 * R * float(sxy[k]) + R * R * syy, 0.0)
-        half = z * float(np.sqrt(ss)) / sy
-        out.append(NCTR(R, *_interval(R, half, float(sx[k]), sy, z), int(round(sx[k])), sy, n))
-    return out
+    return sums.results(z)
 
 
 def expected_nctr(probabilities, chosen, pool_indptr, pool_indices) -> float:

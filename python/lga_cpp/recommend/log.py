@@ -8,7 +8,7 @@ reader's vocabulary), so a model fitted on one part scores the other.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -124,6 +124,18 @@ class ClickLog:
             self.n_articles,
             list(self.article_names),
         )
+
+    def batches(self, size: int | None = None) -> Iterator[ClickLog]:
+        """The visits as consecutive slices of at most `size` (None: the whole log, one batch), the
+        event-source interface that the fit and the evaluation read (:mod:`lga_cpp.recommend.events`)."""
+        n = len(self)
+        if size is not None and int(size) < 1:
+            raise ValueError(f"size must be >= 1, got {size}")
+        if size is None or int(size) >= n:
+            yield self
+            return
+        for a in range(0, n, int(size)):
+            yield self.slice(a, min(a + int(size), n))
 
     def pool_mask(self) -> sp.csr_matrix:
         """The pools as a binary N×m CSR matrix (row t = indicator of A(t))."""

@@ -37,6 +37,7 @@ import scipy.sparse as sp
 from ..regression import SparseInputEstimator
 from . import _regression as reg
 from .evaluation import model_recommend
+from .events import LogSummary, summarize
 from .log import ClickLog
 
 METHODS = ("lga", "lga-no-cost", "blr-svd", "pca-qr", "pca-blr")
@@ -214,14 +215,15 @@ def tie_identical(rep: np.ndarray, W: np.ndarray, bias: np.ndarray) -> tuple[np.
     return np.ascontiguousarray(W[:, rep]), np.ascontiguousarray(bias[rep])
 
 
-def popularity_affine(log: ClickLog) -> tuple[np.ndarray, np.ndarray]:
-    """Per-article CTR on `log` (unseen articles: the overall CTR), as a context-free policy."""
-    m = log.n_articles
-    shows = np.bincount(log.displayed, minlength=m).astype(np.float64)
-    clicks = np.bincount(log.displayed, weights=log.clicks, minlength=m)
-    overall = float(log.clicks.mean()) if len(log) else 0.0
+def popularity_affine(log) -> tuple[np.ndarray, np.ndarray]:
+    """Per-article CTR on `log` (a ClickLog, an event source, or their LogSummary; unseen articles:
+    the overall CTR), as a context-free policy."""
+    s = log if isinstance(log, LogSummary) else summarize(log)
+    shows = s.shows.astype(np.float64)
+    clicks = s.article_clicks.astype(np.float64)
+    overall = s.n_clicks / s.n_events if s.n_events else 0.0
     ctr = np.where(shows > 0, clicks / np.maximum(shows, 1.0), overall)
-    return np.zeros((log.n_features, m)), ctr
+    return np.zeros((s.n_features, shows.shape[0])), ctr
 
 
 def statistics_kinds(methods: Iterable[str]) -> tuple[str, ...]:
@@ -237,37 +239,66 @@ def _binary(X) -> bool:
 
 
 def accumulated_kinds(kinds, X) -> tuple[str, ...]:
-    """The kinds of `kinds` whose statistics are accumulated from the events of X. With "quadratic"
-    among them and binary contexts, "bilinear" is not: its statistics are a scaled sub-block of the
-    quadratic ones (``bilinear_part``, bit-identical to accumulating them), read off when blr-svd is
-    fitted (:func:`bilinear_statistics`). That saves a pass over the events, and the bilinear G
-    (0.26 GB for a full R6B day) is not held beside the quadratic one while that is solved."""
+    """The kinds of `kinds` whose statistics are accumulated from the events of X (or X: whether the
+    contexts are binary). With "quadratic" among them and binary contexts, "bilinear" is not: its
+    statistics are a scaled sub-block of the quadratic ones (``bilinear_part``, bit-identical to
+    accumulating them), read off when blr-svd is fitted (:func:`bilinear_statistics`). That saves a
+    pass over the events, and the bilinear G (0.26 GB for a full R6B day) is not held beside the
+    quadratic one while that is solved."""
     kinds = tuple(kinds)
-    if "bilinear" in kinds and "quadratic" in kinds and _binary(X):
+    if "bilinear" in kinds and "quadratic" in kinds and _is_binary(X):
         return tuple(k for k in kinds if k != "bilinear")
     return kinds
 
 
+def _is_binary(X) -> bool:
+    return X if isinstance(X, bool) else _binary(X)
+
+
 def bilinear_statistics(statistics: dict | None, X):
-    """The bilinear statistics of X: ``statistics["bilinear"]``, or, for binary contexts, read off
-    ``statistics["quadratic"]`` (G[ca, ca]/4, b[ca]/2: bit-identical to accumulating them)."""
+    """The bilinear statistics of X (or X: whether the contexts are binary):
+    ``statistics["bilinear"]``, or, for binary contexts, read off ``statistics["quadratic"]``
+    (G[ca, ca]/4, b[ca]/2: bit-identical to accumulating them)."""
     statistics = statistics or {}
+    binary = _is_binary(X)
     if "bilinear" in statistics:
         return statistics["bilinear"]
-    if "quadratic" in statistics and _binary(X):
+    if "quadratic" in statistics and binary:
         return statistics["quadratic"].bilinear_part()
     raise ValueError(
         "blr-svd needs bilinear statistics (statistics['bilinear']), or quadratic ones on binary contexts; "
-        f"got {sorted(statistics) or 'none'}" + ("" if _binary(X) else " on non-binary contexts")
+        f"got {sorted(statistics) or 'none'}" + ("" if binary else " on non-binary contexts")
     )
 
 
-def accumulate_statistics(log: ClickLog, X, kinds) -> dict:
+def accumulate_statistics(log, X, kinds) -> dict:
     """{kind: statistics} on (X, the log's displayed articles and clicks) for the kinds of
     :func:`accumulated_kinds` (the bilinear ones of binary contexts come from
     :func:`bilinear_statistics`)."""
     m = log.n_articles
     return {kind: reg.statistics(kind, X, log.displayed, log.clicks, m) for kind in accumulated_kinds(kinds, X)}
+
+
+def source_active_columns(log, constant_feature: int = 0) -> np.ndarray:
+    """:func:`active_columns` of an event source: of the contexts of a ClickLog, from the stream's
+    summary for a streamed part (or one pass over it)."""
+    if isinstance(log, ClickLog):
+        return active_columns(log.contexts, constant_feature)
+    cols = log.active_columns(constant_feature)
+    return cols if cols is not None else summarize(log).active_columns(constant_feature)
+
+
+def check_constant_column(log, constant_feature: int) -> None:
+    """:func:`constant_column` of an event source (a streamed part: from its stream's summary)."""
+    if isinstance(log, ClickLog):
+        constant_column(log.contexts, constant_feature)
+        return
+    s = log.stream.summary
+    if s.column_counts[constant_feature] != s.n_events or not s.binary:
+        raise ValueError(
+            f"context column {constant_feature} must be the constant feature (1 on every visit); "
+            f"it is non-zero on {int(s.column_counts[constant_feature])} of {s.n_events} visits"
+        )
 
 
 def _policy_key(k):
@@ -416,9 +447,11 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         merged = {k: reg.merge(st_train[k], st_val[k]) for k in st_train}
         return self._fit(log, merged or None, cols)
 
-    def _fit(self, log: ClickLog, statistics, columns):
+    def _fit(self, log, statistics, columns):
+        """The fit on an event source (a ClickLog, or a streamed part read batch by batch)."""
         methods, ns, solvers, gauges = self._check_params()
-        X, c0 = self._context_design(log, columns)
+        cols, c0 = self._context_design(log, columns)
+        binary = _binary(select_columns(log.contexts, cols)) if isinstance(log, ClickLog) else log.binary
         self.timings_: dict[str, float] = {}
         self.policies_: dict[tuple, AffinePolicy] = {}
         self.ranks_: dict[tuple, int] = {}
@@ -426,16 +459,16 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         self.warnings_: list[str] = []
         self.models_: dict[tuple, object] = {}
         bar = _bar(self.progress, total=self._n_steps(methods, ns, solvers, gauges), desc="fitting")
-        self.popularity_ = AffinePolicy("popularity", 0, *popularity_affine(log))
         kinds = statistics_kinds(methods)
-        self.statistics_ = self._statistics(log, X, kinds, statistics)
+        self.statistics_, summary = self._statistics(log, cols, binary, kinds, statistics)
+        self.popularity_ = AffinePolicy("popularity", 0, *popularity_affine(summary))
         if "quadratic" in kinds:
             self._fit_lga(methods, ns, solvers, gauges, bar)
         if "bilinear" in kinds:
-            self._fit_blr_svd(X, ns, solvers, c0, bar)
+            self._fit_blr_svd(binary, ns, solvers, c0, bar)
         pca_methods = [mm for mm in ("pca-qr", "pca-blr") if mm in methods]
         if pca_methods:
-            self._fit_pca(log, X, c0, ns, solvers, pca_methods, bar)
+            self._fit_pca(log, binary, c0, ns, solvers, pca_methods, bar)
         bar.close()
         return self
 
@@ -453,23 +486,22 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         gauges = tuple(reg.check_gauge(g) for g in (self.gauges if self.gauges is not None else reg.GAUGES))
         return methods, ns, solvers, gauges
 
-    def _context_design(self, log: ClickLog, columns):
-        """(X, c0): the contexts restricted to the fitted columns (``active_columns_``) and the
-        position of the constant feature among them. Features never active in the fit part carry no
-        information (their parameters are 0 in the minimum-norm solution): fit on the active columns
-        only, serve with zero rows."""
+    def _context_design(self, log, columns):
+        """(columns, c0): the fitted context columns (``active_columns_``) and the position of the
+        constant feature among them. Features never active in the fit part carry no information
+        (their parameters are 0 in the minimum-norm solution): fit on the active columns only, serve
+        with zero rows."""
         if len(log) == 0:
             raise ValueError("cannot fit on an empty log")
-        constant_column(log.contexts, self.constant_feature)
+        check_constant_column(log, self.constant_feature)
         if columns is None:
-            cols = active_columns(log.contexts, self.constant_feature)
+            cols = source_active_columns(log, self.constant_feature)
         else:
             cols = _check_columns(columns, log.n_features, self.constant_feature)
         self.active_columns_ = cols
         self.n_features_in_ = log.n_features
         self.n_articles_ = log.n_articles
-        c0 = int(np.searchsorted(cols, self.constant_feature))  # the constant feature among them
-        return select_columns(log.contexts, cols), c0
+        return cols, int(np.searchsorted(cols, self.constant_feature))  # the constant feature among them
 
     def _expand(self, W: np.ndarray) -> np.ndarray:
         """Rows of the fitted columns -> rows of every context column (zero where not fitted)."""
@@ -477,26 +509,38 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         out[self.active_columns_] = W
         return out
 
-    def _statistics(self, log: ClickLog, X, kinds, statistics):
-        """The given statistics (checked against X) or those of `kinds` accumulated on X."""
+    def _statistics(self, log, cols, binary: bool, kinds, statistics):
+        """(statistics, summary): the given statistics (checked against the columns) or those of
+        `kinds` accumulated batch by batch on the contexts' columns `cols`, and the LogSummary of the
+        fit part (from the same pass)."""
         t0 = time.perf_counter()
-        m, pa = log.n_articles, X.shape[1]
+        m, pa = log.n_articles, cols.shape[0]
+        summary = LogSummary(log.n_features)
         if kinds and statistics is None:
-            statistics = accumulate_statistics(log, X, kinds)
+            statistics = {kind: reg.new_statistics(kind, pa, m) for kind in accumulated_kinds(kinds, binary)}
+            for b in log.batches():
+                X = select_columns(b.contexts, cols)
+                for st in statistics.values():
+                    reg.accumulate(st, X, b.displayed, b.clicks)
+                summary.add(b)
+        else:
+            summary = summarize(log)
+        summary.shows = np.pad(summary.shows, (0, m - summary.shows.shape[0]))
+        summary.article_clicks = np.pad(summary.article_clicks, (0, m - summary.article_clicks.shape[0]))
         for kind, st in (statistics or {}).items():
             if st.n_context_features != pa or st.n_action_features != m:
                 raise ValueError(
                     f"{kind} statistics have {st.n_context_features} context features and "
                     f"{st.n_action_features} actions; this log needs {pa} (its active columns) and {m}"
                 )
-        missing = [k for k in accumulated_kinds(kinds, X) if k not in (statistics or {})]
+        missing = [k for k in accumulated_kinds(kinds, binary) if k not in (statistics or {})]
         if missing:
             raise ValueError(
                 f"the statistics given lack {missing} (the methods {self.methods!r} fit on {list(kinds)}); "
                 f"got {sorted(statistics or {}) or 'none'}"
             )
         self.timings_["statistics"] = time.perf_counter() - t0
-        return statistics
+        return statistics, summary
 
     def _fit_lga(self, methods, ns, solvers, gauges, bar) -> None:
         """The quadratic regression (one solve per solver, every gauge a re-parametrisation of it),
@@ -555,11 +599,13 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                 self.policies_[(mm, gauge, solver, n)] = AffinePolicy(mm, n, self._expand(W), b, gauge, solver)
         return lga
 
-    def _fit_blr_svd(self, X, ns, solvers, c0, bar) -> None:
+    def _fit_blr_svd(self, binary: bool, ns, solvers, c0, bar) -> None:
         """The bilinear regression B once per solver, truncated to every n."""
         for solver in solvers:
             t0 = time.perf_counter()
-            bl = reg.fit_bilinear(bilinear_statistics(self.statistics_, X), solver=solver, ridge=self._ridge_value())
+            bl = reg.fit_bilinear(
+                bilinear_statistics(self.statistics_, binary), solver=solver, ridge=self._ridge_value()
+            )
             self.models_[("bilinear", None, solver)] = bl
             B = np.asarray(bl.B_)
             rep = identical_articles(B)
@@ -581,40 +627,43 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         k += len(ns) * len(solvers) * sum(mm in methods for mm in ("blr-svd", "pca-qr", "pca-blr"))
         return k
 
-    def _fit_pca(self, log: ClickLog, X, c, ns, solvers, pca_methods, bar) -> None:
+    def _fit_pca(self, log, binary: bool, c, ns, solvers, pca_methods, bar) -> None:
         """PCA of the contexts (constant feature set aside), then the quadratic (pca-qr) or bilinear
         (pca-blr) regression on the first n principal coordinates, for every n."""
-        from sklearn.decomposition import PCA
-
-        p, m, N = X.shape[1], log.n_articles, len(log)
+        cols = self.active_columns_
+        p, m, N = cols.shape[0], log.n_articles, len(log)
         rest = np.delete(np.arange(p), c)  # ψc with the constant feature set aside (column c is 1 on every visit)
         n_max = min(max(ns), rest.shape[0], max(N - 1, 0))
         t0 = time.perf_counter()
-        stats = (self.statistics_ or {}).get("quadratic") or (self.statistics_ or {}).get("bilinear")
-        binary = X.nnz > N and np.all(X.data == 1.0)  # some non-constant entry, all entries 1
-        if n_max > 0 and stats is not None and stats.n_events == N and binary:
-            # binary contexts: XᵀX is a matrix of exact counts, already in the statistics, and the column
-            # means of X are exact counts / N, so no copy of X without its constant column is needed
-            mu_all = np.asarray(X.mean(axis=0)).reshape(-1)
-            axes, mu = pca_covariance_eigh(
-                None, n_max, np.asarray(stats.context_gram)[np.ix_(rest, rest)], n_rows=N, mean=mu_all[rest]
-            )
-        elif n_max > 0:
-            pca = PCA(n_components=n_max, svd_solver="covariance_eigh", random_state=self.random_state)
-            pca.fit(X[:, rest].tocsr())
-            axes, mu = pca.components_.T, pca.mean_  # W (p'−1 × n_max), μ
-        else:
-            axes, mu = np.zeros((rest.shape[0], 0)), np.asarray(X.mean(axis=0)).ravel()[rest]
+        axes, mu = self._pca_axes(log, cols, c, rest, n_max, binary)
         self.pca_axes_, self.pca_mean_ = axes, mu
+        self.timings_["pca"] = time.perf_counter() - t0
         # x for n is the prefix [1, first n coordinates] of x for n_max, so the regression features
         # z of n are a subset of those of n_max: one accumulation at n_max, then the statistics of
-        # every n are sub-blocks (G[idx, idx], b[idx]) -- exact, no re-reading. Built once for both.
-        x_max = pca_coordinates(X, rest, axes, mu)  # x = [1; Wᵀ(ψc − μ)]
-        self.timings_["pca"] = time.perf_counter() - t0
+        # every n are sub-blocks (G[idx, idx], b[idx]) -- exact, no re-reading. The paper's gradient
+        # descent needs its own statistics (and whitening) per n: accumulated in the same pass.
+        kinds = {mm: "quadratic" if mm == "pca-qr" else "bilinear" for mm in pca_methods}
+        exact = "exact" in solvers
+        paper_ns = [n for n in ns if n <= n_max] if any(s != "exact" for s in solvers) else []
+        stats_max = {mm: reg.new_statistics(kinds[mm], n_max + 1, m) for mm in pca_methods} if exact else {}
+        stats_n = {(mm, n): reg.new_statistics(kinds[mm], n + 1, m) for mm in pca_methods for n in paper_ns}
+        spent = dict.fromkeys(pca_methods, 0.0)
+        if stats_max or stats_n:
+            for b in log.batches():
+                t1 = time.perf_counter()
+                x_max = pca_coordinates(select_columns(b.contexts, cols), rest, axes, mu)  # x = [1; Wᵀ(ψc − μ)]
+                self.timings_["pca"] += time.perf_counter() - t1
+                for mm in pca_methods:
+                    t1 = time.perf_counter()
+                    if mm in stats_max:
+                        reg.accumulate(stats_max[mm], x_max, b.displayed, b.clicks)
+                    for n in paper_ns:
+                        reg.accumulate(stats_n[(mm, n)], np.ascontiguousarray(x_max[:, : n + 1]), b.displayed, b.clicks)
+                    spent[mm] += time.perf_counter() - t1
+                del x_max
         for mm in pca_methods:
-            kind = "quadratic" if mm == "pca-qr" else "bilinear"
+            kind = kinds[mm]
             t0 = time.perf_counter()
-            stats_max = reg.statistics(kind, x_max, log.displayed, log.clicks, m) if "exact" in solvers else None
             for n in ns:
                 if n > n_max:
                     for solver in solvers:
@@ -624,26 +673,50 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                 Wn = axes[:, :n]
                 for solver in solvers:
                     if solver == "exact":
-                        lin, b = _prefix_solve(stats_max, kind, n + 1, m, self._ridge_value())
-                    else:  # the paper's gradient descent needs its own statistics (and whitening) per n
-                        stats = reg.statistics(
-                            kind, np.ascontiguousarray(x_max[:, : n + 1]), log.displayed, log.clicks, m
+                        lin, b = _prefix_solve(stats_max[mm], kind, n + 1, m, self._ridge_value())
+                    elif kind == "quadratic":
+                        K = np.asarray(reg.fit_quadratic(stats_n[(mm, n)], solver=solver, ridge=self._ridge_value()).K_)
+                        lin, b = 2.0 * K[: n + 1, n + 1 :], np.diag(K)[n + 1 :].copy()
+                    else:
+                        lin = np.asarray(
+                            reg.fit_bilinear(stats_n[(mm, n)], solver=solver, ridge=self._ridge_value()).B_
                         )
-                        if kind == "quadratic":
-                            K = np.asarray(reg.fit_quadratic(stats, solver=solver, ridge=self._ridge_value()).K_)
-                            lin, b = 2.0 * K[: n + 1, n + 1 :], np.diag(K)[n + 1 :].copy()
-                        else:
-                            lin, b = (
-                                np.asarray(reg.fit_bilinear(stats, solver=solver, ridge=self._ridge_value()).B_),
-                                np.zeros(m),
-                            )
+                        b = np.zeros(m)
                     # back to ψc-space: x = [1; Wᵀ(ψc − μ)] → bias += lin[0] − μᵀW lin[1:], W_ψ = W lin[1:]
                     W = np.zeros((p, m))
                     W[rest] = Wn @ lin[1:]
                     bias = b + lin[0] - mu @ W[rest]
                     self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, self._expand(W), bias, None, solver)
                     bar.update(1)
-            self.timings_[mm] = time.perf_counter() - t0
+            self.timings_[mm] = spent[mm] + time.perf_counter() - t0
+
+    def _pca_axes(self, log, cols, c, rest, n_max: int, binary: bool):
+        """(W, μ): the first n_max principal axes of the contexts' columns `cols` without the constant
+        one (position c), and their means, by scikit-learn's covariance solver
+        (:func:`pca_covariance_eigh`). For binary contexts XᵀX holds exact counts and its row c the
+        column counts, so the statistics of the fit give both (means = counts / N, exactly rounded)
+        without reading the events; without those statistics XᵀX and the column sums are accumulated
+        batch by batch (the same numbers). Non-binary contexts of an in-memory log: scikit-learn's PCA."""
+        from sklearn.decomposition import PCA
+
+        N = len(log)
+        stats = (self.statistics_ or {}).get("quadratic") or (self.statistics_ or {}).get("bilinear")
+        if n_max > 0 and stats is not None and stats.n_events == N and binary:
+            gram = np.asarray(stats.context_gram)
+            return pca_covariance_eigh(None, n_max, gram[np.ix_(rest, rest)], n_rows=N, mean=gram[c, rest] / N)
+        if isinstance(log, ClickLog) and not binary and n_max > 0:
+            X = select_columns(log.contexts, cols)
+            pca = PCA(n_components=n_max, svd_solver="covariance_eigh", random_state=self.random_state)
+            pca.fit(X[:, rest].tocsr())
+            return pca.components_.T, pca.mean_  # W (p'−1 × n_max), μ
+        gram, sums = np.zeros((rest.shape[0], rest.shape[0])), np.zeros(rest.shape[0])
+        for b in log.batches():
+            Xr = select_columns(b.contexts, cols)[:, rest]
+            gram += (Xr.T @ Xr).toarray()
+            sums += np.asarray(Xr.sum(axis=0)).ravel()
+        if n_max == 0:
+            return np.zeros((rest.shape[0], 0)), sums / N
+        return pca_covariance_eigh(None, n_max, gram, n_rows=N, mean=sums / N)
 
 
 def pca_coordinates(X, rest, axes, mu, chunk: int = 65_536) -> np.ndarray:
