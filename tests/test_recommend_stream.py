@@ -164,3 +164,6 @@ def test_summary_add_sees_explicit_zeros_as_inactive():
     assert not s.binary and s.n_anonymous == 0 and s.n_clicks == 1  # stored entries per visit: 2
     np.testing.assert_array_equal(s.shows, [1, 1])
     np.testing.assert_array_equal(s.article_clicks, [1, 0])
+    counts = LogSummary(3).add(log, contexts=False)  # what the popularity policy needs, no more
+    assert counts.n_events == 2 and counts.n_clicks == 1 and not counts.column_counts.any()
+    np.testing.assert_array_equal(counts.shows, s.shows)

@@ -46,16 +46,24 @@ class LogSummary:
             self.column_counts = np.zeros(p, np.int64)
             self.column_first = np.full(p, -1, np.int64)
 
-    def add(self, batch) -> LogSummary:
-        """Add the visits of `batch` (a ClickLog), which follow those already added."""
+    def add(self, batch, contexts: bool = True) -> LogSummary:
+        """Add the visits of `batch` (a ClickLog), which follow those already added; without
+        `contexts` only the counts of events, clicks and per-article shows and clicks (what the
+        popularity policy needs) are added."""
         n = len(batch)
         if n == 0:
             return self
-        X = batch.contexts
         offset = self.n_events
-        nnz = np.diff(X.indptr)
         self.n_events += n
         self.n_clicks += int(batch.clicks.sum())
+        m = max(int(batch.n_articles), self.shows.shape[0])
+        self.shows = _grown(self.shows, m) + np.bincount(batch.displayed, minlength=m)
+        clicked = batch.displayed[batch.clicks > 0]
+        self.article_clicks = _grown(self.article_clicks, m) + np.bincount(clicked, minlength=m)
+        if not contexts:
+            return self
+        X = batch.contexts
+        nnz = np.diff(X.indptr)
         self.n_active_entries += int(nnz.sum())
         self.n_anonymous += int(np.count_nonzero(nnz == 1))
         self.pool_entries += int(batch.pool_indptr[-1] - batch.pool_indptr[0])
@@ -66,21 +74,24 @@ class LogSummary:
         self.t_min = lo if self.t_min is None else min(self.t_min, lo)
         self.t_max = hi if self.t_max is None else max(self.t_max, hi)
         self.binary = self.binary and bool(np.all(X.data == 1.0))
-        m = max(int(batch.n_articles), self.shows.shape[0])
-        self.shows = _grown(self.shows, m) + np.bincount(batch.displayed, minlength=m)
-        clicked = batch.displayed[batch.clicks > 0]
-        self.article_clicks = _grown(self.article_clicks, m) + np.bincount(clicked, minlength=m)
         nonzero = X.indices
         stored = X.data != 0
         if not stored.all():  # explicit zeros are not activity
             nonzero = nonzero[stored]
         self.column_counts += np.bincount(nonzero, minlength=self.n_features)
+        # the first visit of each column not seen before, over growing stretches of rows: after the
+        # first rows almost no column is new, so almost no entry reaches the sort
         unseen = self.column_first < 0
-        if unseen.any():  # after the first batches, no column is new: only the rare new ones are located
-            pos = np.flatnonzero(unseen[X.indices] & stored)
+        lo, step = 0, 4096
+        while lo < n and unseen.any():
+            hi = min(n, lo + step)
+            a, z = int(X.indptr[lo]), int(X.indptr[hi])
+            pos = a + np.flatnonzero(unseen[X.indices[a:z]] & stored[a:z])
             if pos.size:
                 cols, first = np.unique(X.indices[pos], return_index=True)
                 self.column_first[cols] = offset + np.searchsorted(X.indptr, pos[first], side="right") - 1
+                unseen[cols] = False
+            lo, step = hi, 2 * step
         return self
 
     def active_columns(self, constant_feature: int = 0) -> np.ndarray:
@@ -118,11 +129,12 @@ def _grown(a: np.ndarray, m: int) -> np.ndarray:
     return out
 
 
-def summarize(source, size: int | None = None) -> LogSummary:
-    """The :class:`LogSummary` of every event of `source`, one pass."""
+def summarize(source, size: int | None = None, contexts: bool = True) -> LogSummary:
+    """The :class:`LogSummary` of every event of `source`, one pass (`contexts`: as in
+    :meth:`LogSummary.add`)."""
     s = LogSummary(int(source.n_features))
     for b in source.batches(size):
-        s.add(b)
+        s.add(b, contexts)
     s.shows = _grown(s.shows, int(source.n_articles))
     s.article_clicks = _grown(s.article_clicks, int(source.n_articles))
     return s

@@ -218,7 +218,7 @@ def tie_identical(rep: np.ndarray, W: np.ndarray, bias: np.ndarray) -> tuple[np.
 def popularity_affine(log) -> tuple[np.ndarray, np.ndarray]:
     """Per-article CTR on `log` (a ClickLog, an event source, or their LogSummary; unseen articles:
     the overall CTR), as a context-free policy."""
-    s = log if isinstance(log, LogSummary) else summarize(log)
+    s = log if isinstance(log, LogSummary) else summarize(log, contexts=False)
     shows = s.shows.astype(np.float64)
     clicks = s.article_clicks.astype(np.float64)
     overall = s.n_clicks / s.n_events if s.n_events else 0.0
@@ -522,9 +522,9 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                 X = select_columns(b.contexts, cols)
                 for st in statistics.values():
                     reg.accumulate(st, X, b.displayed, b.clicks)
-                summary.add(b)
+                summary.add(b, contexts=False)
         else:
-            summary = summarize(log)
+            summary = summarize(log, contexts=False)
         summary.shows = np.pad(summary.shows, (0, m - summary.shows.shape[0]))
         summary.article_clicks = np.pad(summary.article_clicks, (0, m - summary.article_clicks.shape[0]))
         for kind, st in (statistics or {}).items():
