@@ -99,6 +99,7 @@ gauge 'minimum-norm' or 'ranking' (same predictions, Kca centred over actions; d
           [](Q& self, const lga::RewardStatistics& s, const std::string& solver, double ridge, const std::string& gauge,
              py::object c0, double step, long epochs, double wstep, long wepochs) -> Q& {
             auto o = make_options(solver, ridge, gauge, c0, step, epochs, wstep, wepochs);
+            s.settle();  // under the GIL: pending counts are added once, by one thread
             py::gil_scoped_release release;
             return self.fit(s, o);
           },
@@ -138,6 +139,7 @@ Only the 'minimum-norm' gauge.)doc");
           [](B& self, const lga::RewardStatistics& s, const std::string& solver, double ridge, const std::string& gauge,
              py::object c0, double step, long epochs, double wstep, long wepochs) -> B& {
             auto o = make_options(solver, ridge, gauge, c0, step, epochs, wstep, wepochs);
+            s.settle();  // under the GIL: pending counts are added once, by one thread
             py::gil_scoped_release release;
             return self.fit(s, o);
           },

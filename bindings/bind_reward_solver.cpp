@@ -61,6 +61,7 @@ void bind_reward_solver(py::module_& m) {
                      "constant_feature must be -1 or a column in [0, ", stats.n_context_features(), "), got ",
                      constant_feature);
         lga::MinNormSolution sol;
+        stats.settle();  // under the GIL: pending counts are added once, by one thread
         {
           py::gil_scoped_release release;  // the caller holds the statistics
           sol = lga::solve_min_norm(stats, ridge, constant_feature, rtol,

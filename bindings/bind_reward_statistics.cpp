@@ -19,6 +19,14 @@ py::array view_of(const lga::Vector& v, py::handle owner) {
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
 }
+// The statistics of `self` with their pending counts added (under the GIL; refused while another thread
+// accumulates into them).
+const lga::RewardStatistics& settled(py::object self, const char* what) {
+  const auto& s = self.cast<const lga::RewardStatistics&>();
+  s.exclusive_use().check_idle(what);
+  s.settle();
+  return s;
+}
 }  // namespace
 
 void bind_reward_statistics(py::module_& m) {
@@ -52,6 +60,15 @@ with to_bytes()/from_bytes() or pickle.)doc")
           py::arg("contexts"), py::arg("actions"), py::arg("rewards"), py::arg("n_threads") = 0,
           "Adds a batch: contexts (N×p' float array or CSR matrix), actions (N integer indices or N×m' floats), "
           "rewards (N). Binary contexts with one-hot actions take the fast subset-count path.")
+      .def(
+          "settle",
+          [](const S& s) {
+            const lga::ExclusiveUse::Scope busy(s.exclusive_use(), "RewardStatistics.settle");
+            py::gil_scoped_release release;
+            s.settle();
+          },
+          "Adds the pending subset counts of binary batches into G, b and the context moments (every reader\n"
+          "of the statistics does it first; accumulating batch by batch defers it to one assembly).")
       .def(
           "bilinear_part",
           [](const S& s) {
@@ -123,17 +140,19 @@ with to_bytes()/from_bytes() or pickle.)doc")
       .def_property_readonly("n_parameters", &S::n_parameters)
       .def_property_readonly("n_events", &S::n_events)
       .def_property_readonly(
-          "gram", [](py::object self) { return view_of(self.cast<const S&>().gram(), self); },
+          "gram", [](py::object self) { return view_of(settled(self, "RewardStatistics.gram").gram(), self); },
           "G = ZᵀZ (q×q, read-only view)")
       .def_property_readonly(
-          "moment", [](py::object self) { return view_of(self.cast<const S&>().moment(), self); },
+          "moment", [](py::object self) { return view_of(settled(self, "RewardStatistics.moment").moment(), self); },
           "b = Zᵀr (read-only view)")
       .def_property_readonly("sum_squared_rewards", &S::sum_squared_rewards)
       .def_property_readonly("sum_rewards", &S::sum_rewards)
-      .def_property_readonly("context_sum",
-                             [](py::object self) { return view_of(self.cast<const S&>().context_sum(), self); })
-      .def_property_readonly("context_gram",
-                             [](py::object self) { return view_of(self.cast<const S&>().context_gram(), self); })
+      .def_property_readonly(
+          "context_sum",
+          [](py::object self) { return view_of(settled(self, "RewardStatistics.context_sum").context_sum(), self); })
+      .def_property_readonly(
+          "context_gram",
+          [](py::object self) { return view_of(settled(self, "RewardStatistics.context_gram").context_gram(), self); })
       .def_property_readonly(
           "constant_feature",
           [](const S& s) -> py::object {

@@ -167,3 +167,20 @@ def test_summary_add_sees_explicit_zeros_as_inactive():
     counts = LogSummary(3).add(log, contexts=False)  # what the popularity policy needs, no more
     assert counts.n_events == 2 and counts.n_clicks == 1 and not counts.column_counts.any()
     np.testing.assert_array_equal(counts.shows, s.shows)
+
+
+def test_statistics_accumulated_batch_by_batch_are_those_of_one_accumulate(day):
+    from lga_cpp.recommend import _regression as reg
+    from lga_cpp.recommend.methods import select_columns
+
+    log = read_log(day)
+    cols = active_columns(log.contexts, 0)
+    whole = reg.statistics("quadratic", select_columns(log.contexts, cols), log.displayed, log.clicks, log.n_articles)
+    for size in (BATCH, 1999):
+        st = reg.new_statistics("quadratic", cols.shape[0], log.n_articles)
+        for b in log.batches(size):
+            reg.accumulate(st, select_columns(b.contexts, cols), b.displayed, b.clicks)
+        assert st.n_events == whole.n_events
+        for name in ("gram", "moment", "context_sum", "context_gram"):
+            np.testing.assert_array_equal(getattr(st, name), getattr(whole, name), err_msg=name)
+        assert st.to_bytes() == whole.to_bytes()

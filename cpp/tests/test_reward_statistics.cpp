@@ -241,6 +241,72 @@ TEST(RewardStatistics, BinaryFastPathIsExactOnRepeatedContextsAndEveryThreadCoun
   }
 }
 
+// Events [lo, hi) of a CSR log, with rebased row offsets.
+CsrLog slice_log(const CsrLog& L, Index lo, Index hi) {
+  CsrLog out;
+  const std::int64_t b = L.indptr[lo];
+  for (Index e = lo; e < hi; ++e) out.indptr.push_back(L.indptr[e + 1] - b);
+  out.indices.assign(L.indices.begin() + b, L.indices.begin() + L.indptr[hi]);
+  out.a.assign(L.a.begin() + lo, L.a.begin() + hi);
+  out.r.assign(L.r.begin() + lo, L.r.begin() + hi);
+  return out;
+}
+
+void accumulate_log(lga::RewardStatistics& s, const CsrLog& L, Index p, Index m, int threads = 2) {
+  const Index N = static_cast<Index>(L.a.size());
+  s.accumulate(lga::ContextBatch::csr(L.indptr.data(), N, L.indices.data(), nullptr, L.indices.size(), p),
+               lga::ActionBatch::one_hot(L.a.data(), N, m), L.r.data(), N, threads);
+}
+
+void expect_same(const lga::RewardStatistics& s, const Expected& x) {
+  EXPECT_TRUE((s.gram().array() == x.G.array()).all()) << "max |ΔG| " << (s.gram() - x.G).cwiseAbs().maxCoeff();
+  EXPECT_TRUE((s.moment().array() == x.b.array()).all()) << "max |Δb| " << (s.moment() - x.b).cwiseAbs().maxCoeff();
+  EXPECT_TRUE((s.context_sum().array() == x.cs.array()).all());
+  EXPECT_TRUE((s.context_gram().array() == x.cg.array()).all());
+}
+
+// Binary batches are counted into pending counts that are added into G once, when the statistics are read:
+// batch by batch gives the statistics of the whole log bit for bit (the reward sums continue in event
+// order), also in a copy taken between batches. A batch counted differently (a one-event batch: all its
+// features are in every event of it) has the pending counts added first: G stays exact, b's reward sums
+// are then grouped by batch. merge and to_bytes see the pending counts.
+TEST(RewardStatistics, BatchByBatchEqualsTheWholeLogBitForBit) {
+  const Index p = 9, m = 5;
+  for (auto d : {lga::RewardDesign::Quadratic, lga::RewardDesign::Bilinear}) {
+    SCOPED_TRACE(lga::to_string(d));
+    const CsrLog L = make_repeated_log(2000, p, m, {0, 5}, false, false, 300, 8);
+    const Expected whole = explicit_statistics(d, L, p, m);
+    const std::vector<Index> cuts{0, 700, 1300, 2000};
+    lga::RewardStatistics s(d, p, m, true);
+    lga::RewardStatistics first(d, p, m, true);
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      accumulate_log(s, slice_log(L, cuts[k], cuts[k + 1]), p, m, 1 + static_cast<int>(k % 2));
+      if (k == 0) first = s;  // shares the pending counts of the first batch
+    }
+    EXPECT_EQ(s.n_events(), 2000);
+    expect_same(s, whole);
+    EXPECT_EQ(s.sum_squared_rewards(), whole.r2);
+    expect_same(first, explicit_statistics(d, slice_log(L, 0, 700), p, m));
+
+    lga::RewardStatistics cut(d, p, m, true);  // the one-event batch is counted differently
+    for (auto [lo, hi] : {std::pair<Index, Index>{0, 700}, {700, 701}, {701, 2000}})
+      accumulate_log(cut, slice_log(L, lo, hi), p, m);
+    EXPECT_TRUE((cut.gram().array() == whole.G.array()).all());        // integer counts: exact in any grouping
+    EXPECT_LE((cut.moment() - whole.b).cwiseAbs().maxCoeff(), 1e-12);  // reward sums grouped by batch
+
+    lga::RewardStatistics a(d, p, m, true), b(d, p, m, true), settled(d, p, m, true), pending(d, p, m, true);
+    accumulate_log(a, slice_log(L, 0, 1000), p, m);
+    accumulate_log(b, slice_log(L, 1000, 2000), p, m);
+    a.merge(b);  // both pending
+    EXPECT_LE((a.gram() - whole.G).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LE((a.moment() - whole.b).cwiseAbs().maxCoeff(), 1e-12);
+    accumulate_log(settled, L, p, m);
+    settled.settle();
+    accumulate_log(pending, L, p, m);
+    EXPECT_EQ(pending.to_bytes(), settled.to_bytes());
+  }
+}
+
 TEST(RewardStatistics, BytesRoundTripAndCorruptBuffers) {
   const Index N = 80, p = 4, m = 3;
   Log L = make_log(N, p, m, false, 3);

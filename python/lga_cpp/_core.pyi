@@ -449,6 +449,9 @@ class ObjectMotion:
         Advance one step; returns o_t.
         """
     @property
+    def angle_exponent(self) -> float:
+        ...
+    @property
     def angle_max(self) -> float:
         ...
     @property
@@ -464,9 +467,6 @@ class ObjectMotion:
         ...
     @property
     def r_min(self) -> float:
-        ...
-    @property
-    def angle_exponent(self) -> float:
         ...
     @property
     def speed(self) -> float:
@@ -722,7 +722,7 @@ class R6BWriter:
         ...
     def close(self) -> None:
         ...
-    def write(self, timestamps: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], displayed: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], clicks: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], feature_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], feature_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> None:
+    def write(self, timestamps: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], displayed: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], clicks: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], feature_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], feature_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int32]) -> None:
         ...
     @property
     def events_written(self) -> int:
@@ -753,6 +753,14 @@ class ReachingParams:
         """
     @cutoff.setter
     def cutoff(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def distal_limit(self) -> float:
+        """
+        joint limits of q2, q3: [-distal_limit, distal_limit] [rad]
+        """
+    @distal_limit.setter
+    def distal_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def epoch_samples(self) -> int:
@@ -801,22 +809,6 @@ class ReachingParams:
         """
     @gb_radius.setter
     def gb_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def distal_limit(self) -> float:
-        """
-        joint limits of q2, q3: [-distal_limit, distal_limit] [rad]
-        """
-    @distal_limit.setter
-    def distal_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def object_angle_exponent(self) -> float:
-        """
-        γ of the object's target angle (1 = uniform; < 1 visits the ends of the angle range more often)
-        """
-    @object_angle_exponent.setter
-    def object_angle_exponent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def gb_replay_passes(self) -> int:
@@ -915,9 +907,17 @@ class ReachingParams:
     def noise_std(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def object_angle_exponent(self) -> float:
+        """
+        γ of the object's target angle (1 = uniform; < 1 visits the ends of the angle range more often)
+        """
+    @object_angle_exponent.setter
+    def object_angle_exponent(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def object_angle_max(self) -> float:
         """
-        angle range of the object's half-annulus [rad]: end
+        angle range of the object region [rad]: end
         """
     @object_angle_max.setter
     def object_angle_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -925,7 +925,7 @@ class ReachingParams:
     @property
     def object_angle_min(self) -> float:
         """
-        angle range of the object's half-annulus [rad]: start
+        angle range of the object region [rad]: start
         """
     @object_angle_min.setter
     def object_angle_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -933,7 +933,7 @@ class ReachingParams:
     @property
     def object_r_max(self) -> float:
         """
-        outer radius of the object's half-annulus
+        outer radius of the object region
         """
     @object_r_max.setter
     def object_r_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -941,7 +941,7 @@ class ReachingParams:
     @property
     def object_r_min(self) -> float:
         """
-        inner radius of the object's upper half-annulus (0.4 <= |o| <= 0.9)
+        inner radius of the object region (0.4 <= |o| <= 0.9)
         """
     @object_r_min.setter
     def object_r_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1081,7 +1081,7 @@ class ReachingExperiment:
     def epochs(self) -> int:
         ...
     @property
-    def joint_limits(self) -> tuple:
+    def joint_limits(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
         """
         (lower, upper) joint limits of the arm: q1 in [-pi, pi], q2, q3 in [-distal_limit, distal_limit]
         """
@@ -1107,6 +1107,54 @@ class ReachingExperiment:
         ...
     @property
     def seed(self) -> int:
+        ...
+class VisitPlan:
+    """
+    The preparation shared by batched evaluations of policies on the same visits:
+    the contexts (CSR: context_indptr (N+1,), context_indices, context_data of the same length or empty
+    for binary contexts) and pools (CSR of article indices) validated for n_features context columns and
+    n_articles articles, the distinct pools, the visits sorted by (context, pool) with the reuse of
+    repeated visits and the shared prefixes of consecutive contexts, the shards of n_threads threads
+    (≤ 0: OpenMP default). ``recommend_linear(W_stacked, biases)`` and ``recommend_low_rank(U, V,
+    biases, ranks)`` score policies on it (equal to recommend_linear_many / recommend_low_rank_many on
+    the same inputs). ValueError / IndexError as recommend_linear.
+    """
+    def __init__(self, context_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], n_features: typing.SupportsInt | typing.SupportsIndex, n_articles: typing.SupportsInt | typing.SupportsIndex, n_threads: typing.SupportsInt | typing.SupportsIndex = 0, deduplicate: bool = True) -> None:
+        ...
+    def recommend_linear(self, W_stacked: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        recommend_linear_many on the plan's visits: W_stacked (P·n_features, n_articles), biases (P, n_articles); int32 (N, P).
+        """
+    def recommend_linear_into(self, W_stacked: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], out: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]], columns: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> None:
+        """
+        recommend_linear, written into out[:, columns] (out: a writable C-contiguous int32 (N, Q) array; columns: P distinct column indices); the other columns are not touched.
+        """
+    def recommend_low_rank(self, U: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ranks: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        recommend_low_rank_many on the plan's visits: U (n_features, R), V (R, n_articles), biases (J, n_articles), ranks (J,) in [0, R]; int32 (N, J).
+        """
+    def recommend_low_rank_into(self, U: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ranks: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], out: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]], columns: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> None:
+        """
+        recommend_low_rank, written into out[:, columns] (as recommend_linear_into).
+        """
+    @property
+    def n_articles(self) -> int:
+        ...
+    @property
+    def n_features(self) -> int:
+        ...
+    @property
+    def n_pool_entries(self) -> int:
+        """
+        the total length of the distinct pools
+        """
+    @property
+    def n_pools(self) -> int:
+        """
+        the distinct pools (rows equal entry by entry)
+        """
+    @property
+    def n_visits(self) -> int:
         ...
 class QuadraticRewardModel:
     """
@@ -1296,6 +1344,11 @@ class RewardStatistics:
         """
         self += other (same design and dimensions); returns self.
         """
+    def settle(self) -> None:
+        """
+        Adds the pending subset counts of binary batches into G, b and the context moments (every reader
+        of the statistics does it first; accumulating batch by batch defers it to one assembly).
+        """
     def to_bytes(self) -> bytes:
         ...
     @property
@@ -1473,60 +1526,6 @@ class SceneRenderer:
     @property
     def size(self) -> int:
         ...
-class VisitPlan:
-    """
-    The preparation shared by batched evaluations of policies on the same visits:
-    the contexts (CSR: context_indptr (N+1,), context_indices, context_data of the same length or empty
-    for binary contexts) and pools (CSR of article indices) validated for n_features context columns and
-    n_articles articles, the distinct pools, the visits sorted by (context, pool) with the reuse of
-    repeated visits and the shared prefixes of consecutive contexts, the shards of n_threads threads
-    (≤ 0: OpenMP default). ``recommend_linear(W_stacked, biases)`` and ``recommend_low_rank(U, V,
-    biases, ranks)`` score policies on it (equal to recommend_linear_many / recommend_low_rank_many on
-    the same inputs). ValueError / IndexError as recommend_linear.
-    """
-    def __init__(self, context_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], n_features: typing.SupportsInt | typing.SupportsIndex, n_articles: typing.SupportsInt | typing.SupportsIndex, n_threads: typing.SupportsInt | typing.SupportsIndex = 0, deduplicate: bool = True) -> None:
-        ...
-    def recommend_linear(self, W_stacked: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.int32]:
-        """
-        recommend_linear_many on the plan's visits: W_stacked (P·n_features, n_articles), biases (P, n_articles); int32 (N, P).
-        """
-    def recommend_linear_into(self, W_stacked: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], out: numpy.ndarray, columns: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> None:
-        """
-        recommend_linear, written into out[:, columns] (out: a writable C-contiguous int32 (N, Q) array; columns: P distinct column indices); the other columns are not touched.
-        """
-    def recommend_low_rank_into(self, U: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ranks: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], out: numpy.ndarray, columns: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> None:
-        """
-        recommend_low_rank, written into out[:, columns] (as recommend_linear_into).
-        """
-    def recommend_low_rank(self, U: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], V: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ranks: typing.Annotated[numpy.typing.ArrayLike, numpy.int64]) -> numpy.typing.NDArray[numpy.int32]:
-        """
-        recommend_low_rank_many on the plan's visits: U (n_features, R), V (R, n_articles), biases (J, n_articles), ranks (J,) in [0, R]; int32 (N, J).
-        """
-    @property
-    def n_articles(self) -> int:
-        ...
-    @property
-    def n_features(self) -> int:
-        ...
-    @property
-    def n_pool_entries(self) -> int:
-        """
-        the total length of the distinct pools
-        """
-    @property
-    def n_pools(self) -> int:
-        """
-        the distinct pools (rows equal entry by entry)
-        """
-    @property
-    def n_visits(self) -> int:
-        ...
-def ridge_penalty(statistics: RewardStatistics, constant_feature: typing.SupportsInt | typing.SupportsIndex = -1) -> numpy.typing.NDArray[numpy.float64]:
-    """
-    The ridge weights w (one per parameter, in the layout of the statistics) of solver='exact' and
-    'paper': 0 for the per-article terms (Kaa[a,a], Kca[c0,a]; bilinear B[c0,a]) and the constant
-    feature's terms (Kcc[c0,i]), 1 otherwise (docs/design/lga_batch.md §4). constant_feature -1: none.
-    """
 def numerical_rank(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> int:
     """
     number of singular values of A above rtol·σ₁ (0 for a zero or empty A): the rank check of
@@ -1581,6 +1580,12 @@ def recommend_matches(scores: typing.Annotated[numpy.typing.ArrayLike, numpy.flo
     Validates as recommend_from_scores and that each displayed article is in its visit's pool
     (ValueError naming the visit otherwise).
     """
+def ridge_penalty(statistics: ..., constant_feature: typing.SupportsInt | typing.SupportsIndex = -1) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The ridge weights w (one per parameter, in the layout of the statistics) of solver='exact' and
+    'paper': 0 for the per-article terms (Kaa[a,a], Kca[c0,a]; bilinear B[c0,a]) and the constant
+    feature's terms (Kcc[c0,i]), 1 otherwise (docs/design/lga_batch.md §4). constant_feature -1: none.
+    """
 def solve_goal_space_lbfgs(problem: GoalSpaceProblem, gradient_tol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, max_iter: typing.SupportsInt | typing.SupportsIndex = 1000, history: typing.SupportsInt | typing.SupportsIndex = 10, n_starts: typing.SupportsInt | typing.SupportsIndex = 1, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> dict:
     """
     Default solver: normalise by c = max(d), L-BFGS over X = L L^T from X0 = D/c (+ n_starts-1 seeded random SPD starts), keep the best; returns a dict (X, v, s, objective, n_iter, best_start, ...)
@@ -1598,7 +1603,7 @@ def solve_min_norm(G: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b
     directions below are null (0), the others are solved exactly. Parameters with G_tt = 0 are 0.
     ValueError for bad shapes or non-finite input, RuntimeError if the factorisation breaks down.
     """
-def solve_statistics_min_norm(statistics: RewardStatistics, ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, constant_feature: typing.SupportsInt | typing.SupportsIndex = -1, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, null_space: str = 'per-block') -> dict:
+def solve_statistics_min_norm(statistics: ..., ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, constant_feature: typing.SupportsInt | typing.SupportsIndex = -1, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, null_space: str = 'per-block') -> dict:
     """
     The exact solve of solver='exact' on the statistics: θ minimising (1/2N)‖Zθ − r‖² + (ridge/2)Σ_t w_t θ_t²
     (w: ridge_penalty(statistics, constant_feature)), minimum-norm among the minimisers, with the

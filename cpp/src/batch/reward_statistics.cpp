@@ -159,6 +159,7 @@ void RewardStatistics::accumulate(const ContextBatch& contexts, const ActionBatc
     accumulate_binary_one_hot(contexts, actions, rewards, n_threads);
     return;
   }
+  settle();  // the other paths add into G directly
   if (one_hot_) {
     // Dense-ish contexts (at least half the entries non-zero on average): grouped matrix products.
     if (2 * contexts.stored_entries() >= contexts.rows() * p_ && p_ <= 256) {
@@ -375,6 +376,7 @@ struct FeatureNumbering {
   std::vector<std::int64_t> g;  // g[f], −1 for a feature active in every event
   Index n = 0;                  // the features counted
 
+  FeatureNumbering(std::vector<std::int64_t> numbering, Index counted) : g(std::move(numbering)), n(counted) {}
   FeatureNumbering(const ContextBatch& C, int n_threads) : g(C.cols(), -1) {
     const Index N = C.rows(), p = C.cols();
     std::vector<Index> freq(p, 0);
@@ -574,11 +576,13 @@ void merge_thread_tables(std::vector<std::vector<Count>>& tab, std::int64_t tota
 struct RewardSums {
   std::int64_t n1, n2;
   std::vector<double> r0, r1, r2;
-  double sum_r2 = 0.0, sum_r = 0.0;
 
-  RewardSums(const ContextBatch& C, const ActionBatch& A, const double* r, const FeatureNumbering& F,
-             const SubsetTables& L, const Binomials& bin, bool quad, Index m)
-      : n1(L.n1), n2(L.n2), r0(m, 0.0), r1(m * L.n1, 0.0), r2(quad ? m * L.n2 : 0, 0.0) {
+  RewardSums(const SubsetTables& L, bool quad, Index m)
+      : n1(L.n1), n2(L.n2), r0(m, 0.0), r1(m * L.n1, 0.0), r2(quad ? m * L.n2 : 0, 0.0) {}
+
+  // Continues the sums over the events of a further batch (counted with the same numbering), and Σr², Σr.
+  void add(const ContextBatch& C, const ActionBatch& A, const double* r, const FeatureNumbering& F,
+           const Binomials& bin, bool quad, double& sum_r2, double& sum_r) {
     const Index N = C.rows(), p = C.cols();
     std::vector<std::int64_t> idx(p), ac(p);
     std::vector<double> val(p);
@@ -826,10 +830,22 @@ void add_context_moments(const SubsetCounts& K, Index p, Vector& c_sum, Matrix& 
 
 }  // namespace
 
+// Counts of binary one-hot batches not yet added into G (see the header): the numbering they were counted
+// with, their summed subset counts and their reward sums, continued in event order.
+struct RewardStatistics::PendingCounts {
+  std::vector<std::int64_t> numbering;  // FeatureNumbering::g
+  Index n_counted;                      // FeatureNumbering::n
+  std::vector<Count> tables;
+  RewardSums sums;
+  std::int64_t n_events = 0;
+  int n_threads = 1;
+};
+
 void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const ActionBatch& A, const double* r,
                                                  int n_threads) {
   const Index N = C.rows(), p = p_, m = m_;
   if (N > kMaxCountedEvents) {  // beyond the range of the counts (more than 4·10⁹ events in one batch)
+    settle();
     accumulate_generic(C, A, r, n_threads);
     return;
   }
@@ -837,10 +853,21 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
   const int TA = thread_count(n_threads);
   const Binomials bin(p);
   const FeatureNumbering F(C, TA);
+  // The pending counts of earlier batches continue when this batch is counted alike and the counts stay in
+  // range; otherwise they are added into G first.
+  if (pending_ && (pending_->numbering != F.g || pending_->n_events > kMaxCountedEvents - N)) settle();
+  if (pending_ && pending_.use_count() > 1)  // shared with a copy, which keeps the original
+    pending_ = std::make_shared<PendingCounts>(*pending_);
   const SubsetTables L(F.n, m, quad, bin);
   int T = static_cast<int>(std::min<Index>(TA, std::max<Index>(1, N / 256)));
-  // Allocated here, outside the parallel region, so that std::bad_alloc reaches the caller.
-  std::vector<std::vector<Count>> tab(T, std::vector<Count>(L.total, 0));
+  // Allocated here, outside the parallel region, so that std::bad_alloc reaches the caller (before the
+  // pending counts are touched).
+  std::vector<std::vector<Count>> tab(T);
+  for (int t = 1; t < T; ++t) tab[t].assign(L.total, 0);
+  if (!pending_)
+    pending_ = std::make_shared<PendingCounts>(
+        PendingCounts{F.g, F.n, std::vector<Count>(L.total, 0), RewardSums(L, quad, m), 0, TA});
+  tab[0].swap(pending_->tables);  // thread 0 counts on top of the pending counts
 #pragma omp parallel num_threads(T)
   {
     const int t = this_thread();
@@ -851,20 +878,32 @@ void RewardStatistics::accumulate_binary_one_hot(const ContextBatch& C, const Ac
     for (Index c0 = lo_t; c0 < hi_t; c0 += kChunk) counter.add_chunk(c0, std::min(hi_t, c0 + kChunk));
   }
   merge_thread_tables(tab, L.total);
-  const RewardSums R(C, A, r, F, L, bin, quad, m);
-  const SubsetCounts K(F, L, tab[0].data(), R, bin, N, m);
+  tab[0].swap(pending_->tables);
+  pending_->sums.add(C, A, r, F, bin, quad, sum_r2_, sum_r_);
+  pending_->n_events += N;
+  pending_->n_threads = TA;
+  n_ += N;
+}
+
+void RewardStatistics::settle() const {
+  if (!pending_) return;
+  const std::shared_ptr<PendingCounts> pc = std::move(pending_);
+  pending_.reset();
+  const bool quad = design_ == RewardDesign::Quadratic;
+  const Binomials bin(p_);
+  const FeatureNumbering F(pc->numbering, pc->n_counted);
+  const SubsetTables L(F.n, m_, quad, bin);
+  const SubsetCounts K(F, L, pc->tables.data(), pc->sums, bin, pc->n_events, m_);
+  const int TA = pc->n_threads;
   if (quad) {
     add_kcc_columns(*this, K, G_, b_, TA);
-    // G_ was symmetric before this batch, so mirroring the updated lower part of the Kcc columns gives
+    // G_ was symmetric before these counts, so mirroring the updated lower part of the Kcc columns gives
     // the upper part exactly what adding the same values there would have given.
-    mirror_lower_columns(G_, p * (p + 1) / 2, TA);
+    mirror_lower_columns(G_, p_ * (p_ + 1) / 2, TA);
   }
   add_context_action_rows(*this, K, quad, G_, b_, TA);
   if (quad) add_action_diagonal(*this, K, G_, b_);
-  add_context_moments(K, p, c_sum_, c_gram_);
-  sum_r2_ += R.sum_r2;
-  sum_r_ += R.sum_r;
-  n_ += N;
+  add_context_moments(K, p_, c_sum_, c_gram_);
 }
 
 void RewardStatistics::merge(const RewardStatistics& o) {
@@ -872,6 +911,8 @@ void RewardStatistics::merge(const RewardStatistics& o) {
           to_string(o.design_), "'");
   require(o.p_ == p_ && o.m_ == m_ && o.one_hot_ == one_hot_, "other must have the same dimensions (p' = ", p_,
           ", m' = ", m_, ", one-hot = ", one_hot_, "), got (", o.p_, ", ", o.m_, ", ", o.one_hot_, ")");
+  settle();
+  o.settle();
   G_ += o.G_;
   b_ += o.b_;
   sum_r2_ += o.sum_r2_;
@@ -885,6 +926,7 @@ RewardStatistics RewardStatistics::bilinear_part() const {
   require(design_ == RewardDesign::Quadratic && one_hot_,
           "bilinear_part needs quadratic statistics with one-hot actions, got design '", to_string(design_),
           "' with one-hot = ", one_hot_);
+  settle();
   RewardStatistics out(RewardDesign::Bilinear, p_, m_, true);
   const Index o = ca_offset(), nq = p_ * m_;  // bilinear θ index i·m + k = quadratic ca_index(i, k) − o
 #pragma omp parallel for schedule(static) if (nq > 2048)
@@ -900,6 +942,7 @@ RewardStatistics RewardStatistics::bilinear_part() const {
 
 Index RewardStatistics::constant_feature() const {
   if (n_ == 0) return -1;
+  settle();
   const double n = static_cast<double>(n_), tol = 1e-12 * n;
   for (Index i = 0; i < p_; ++i)
     if (std::abs(c_sum_[i] - n) <= tol && std::abs(c_gram_(i, i) - n) <= tol) return i;
@@ -909,6 +952,7 @@ Index RewardStatistics::constant_feature() const {
 double RewardStatistics::loss(const Vector& theta) const {
   require(theta.size() == q_, "theta must have ", q_, " entries, got ", theta.size());
   require(n_ > 0, "the statistics are empty (no events accumulated)");
+  settle();
   const double quad = theta.dot(G_.selfadjointView<Eigen::Lower>() * theta);
   return std::max(0.0, quad - 2.0 * b_.dot(theta) + sum_r2_) / (2.0 * static_cast<double>(n_));
 }
@@ -920,6 +964,7 @@ constexpr std::uint32_t kVersion = 1;
 }  // namespace
 
 std::string RewardStatistics::to_bytes() const {
+  settle();
   ByteWriter w;
   w.reserve(64 + sizeof(double) * (q_ * (q_ + 1) / 2 + q_ + p_ * (p_ + 3) / 2 + 4));
   w.put_bytes(kMagic, sizeof kMagic);

@@ -13,10 +13,14 @@
 // Accumulation of one-hot actions with binary contexts (dense 0/1 or CSR without values) takes a fast
 // path: per event, counts of the subsets of its active features of size ≤ 4 (action independent) and
 // ≤ 3 (per action) are accumulated (x_i² = x_i makes every entry of G such a count), then G is
-// assembled from them once per batch. The counts are 32-bit integers (OpenMP over the events, one table
-// per thread, summed exactly); features active in every event of the batch (the constant feature) are
-// left out of the subsets, whose counts they do not change. The reward sums (b, Σr², Σr) run over the
-// events in their order, per action: the statistics are the same on any number of threads.
+// assembled from them. The counts are 32-bit integers (OpenMP over the events, one table per thread,
+// summed exactly); features active in every event of the batch (the constant feature) are left out of
+// the subsets, whose counts they do not change. The reward sums (b, Σr², Σr) run over the events in their
+// order, per action: the statistics are the same on any number of threads. The assembly (adding the
+// counts into G, b and the context moments: ≈ 0.4 s for a day of R6B) happens once, when the statistics
+// are first read after accumulating: consecutive binary batches with the same features active in every
+// event add to the same pending counts and continue the same reward sums, so accumulating a log batch by
+// batch gives the statistics of one accumulate over the whole log, bit for bit, at the cost of one.
 // One-hot actions with dense (non-binary, mostly non-zero) contexts — e.g. the PCA-reduced contexts of
 // the PCA&QR baseline — take a second fast path: the events are grouped by action, and for each action
 // the non-zero part of z, w = [upper-tri(ψcψcᵀ)·w_ij; 2ψc; 1] (quadratic) or w = ψc (bilinear), is
@@ -25,6 +29,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "lga/batch/reward_features.hpp"
@@ -69,12 +74,28 @@ class RewardStatistics {
   bool one_hot_actions() const noexcept { return one_hot_; }
   Index n_parameters() const noexcept { return q_; }
   std::int64_t n_events() const noexcept { return n_; }
-  const Matrix& gram() const noexcept { return G_; }    // G = ZᵀZ
-  const Vector& moment() const noexcept { return b_; }  // b = Zᵀr
+  // Adds the pending counts of binary one-hot batches into G, b and the context moments (see the file
+  // comment); the accessors below and every reader of the statistics call it first.
+  void settle() const;
+  // The accessors of G, b and the context moments add pending counts first (see the file comment).
+  const Matrix& gram() const {  // G = ZᵀZ
+    settle();
+    return G_;
+  }
+  const Vector& moment() const {  // b = Zᵀr
+    settle();
+    return b_;
+  }
   double sum_squared_rewards() const noexcept { return sum_r2_; }
   double sum_rewards() const noexcept { return sum_r_; }
-  const Vector& context_sum() const noexcept { return c_sum_; }    // Σψc
-  const Matrix& context_gram() const noexcept { return c_gram_; }  // Σψcψcᵀ
+  const Vector& context_sum() const {  // Σψc
+    settle();
+    return c_sum_;
+  }
+  const Matrix& context_gram() const {  // Σψcψcᵀ
+    settle();
+    return c_gram_;
+  }
 
   // Smallest index of a context feature equal to 1 in every event so far, -1 if none.
   Index constant_feature() const;
@@ -97,16 +118,22 @@ class RewardStatistics {
   void accumulate_binary_one_hot(const ContextBatch& c, const ActionBatch& a, const double* r, int n_threads);
   void accumulate_dense_one_hot(const ContextBatch& c, const ActionBatch& a, const double* r, int n_threads);
 
+  // Counts of binary one-hot batches not yet added into G, b and the context moments (defined in the
+  // .cpp). Copies share it until one of them accumulates (which settles its own first) or settles.
+  struct PendingCounts;
+
   RewardDesign design_;
   Index p_, m_;
   bool one_hot_;
   Index q_;
   std::int64_t n_ = 0;
-  Matrix G_;
-  Vector b_;
+  // Assembled lazily from pending_ by the const accessors (settle), hence mutable.
+  mutable Matrix G_;
+  mutable Vector b_;
   double sum_r2_ = 0.0, sum_r_ = 0.0;
-  Vector c_sum_;
-  Matrix c_gram_;
+  mutable Vector c_sum_;
+  mutable Matrix c_gram_;
+  mutable std::shared_ptr<PendingCounts> pending_;
 };
 
 }  // namespace lga
