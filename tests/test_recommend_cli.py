@@ -69,3 +69,21 @@ def test_bad_configs_raise_clear_errors(tmp_path):
     with pytest.raises(ValueError, match="unknown gauge"):
         run_recommend(RecommendConfig(gauges=("none",), out=str(tmp_path)))
     assert main(["recommend", "--methods", "knn", "--out", str(tmp_path), "--quiet"]) == 2
+
+
+def test_cli_reads_data_pass_by_pass_or_in_memory(tmp_path, capsys):
+    from lga_cpp import simulate_r6b
+
+    day = tmp_path / "day.txt"
+    simulate_r6b(str(day), 2000, seed=6)
+    held = {}
+    for flags in (["--batch-size", "300"], ["--in-memory"]):
+        out = tmp_path / flags[0].strip("-")
+        args = ["recommend", "--data", str(day), "--components", "1", "--methods", "lga", "blr-svd"]
+        assert main([*args, *flags, "--no-plot", "--out", str(out), "--quiet"]) == 0
+        res = json.loads((out / "results.json").read_text())
+        held[flags[0]] = res["data"]["events_held"], [r["nctr"] for r in res["rows"]]
+    assert held["--batch-size"][0] == "one batch at a time" and held["--in-memory"][0] == "all"
+    assert held["--batch-size"][1] == pytest.approx(held["--in-memory"][1], rel=1e-12)
+    assert main(["recommend", "--data", str(day), "--batch-size", "0", "--out", str(tmp_path / "x"), "--quiet"]) == 2
+    assert "batch_size must be >= 1, got 0" in capsys.readouterr().err
