@@ -94,6 +94,13 @@ class LogSummary:
             lo, step = hi, 2 * step
         return self
 
+    def cover_articles(self, n_articles: int) -> LogSummary:
+        """Extend the per-article counts to `n_articles` (articles of the vocabulary never displayed
+        in the events added count 0)."""
+        self.shows = _grown(self.shows, int(n_articles))
+        self.article_clicks = _grown(self.article_clicks, int(n_articles))
+        return self
+
     def active_columns(self, constant_feature: int = 0) -> np.ndarray:
         """Sorted context columns non-zero at some visit, with the constant feature
         (:func:`lga_cpp.recommend.methods.active_columns` of the whole stretch)."""
@@ -135,6 +142,4 @@ def summarize(source, size: int | None = None, contexts: bool = True) -> LogSumm
     s = LogSummary(int(source.n_features))
     for b in source.batches(size):
         s.add(b, contexts)
-    s.shows = _grown(s.shows, int(source.n_articles))
-    s.article_clicks = _grown(s.article_clicks, int(source.n_articles))
-    return s
+    return s.cover_articles(source.n_articles)

@@ -525,8 +525,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                 summary.add(b, contexts=False)
         else:
             summary = summarize(log, contexts=False)
-        summary.shows = np.pad(summary.shows, (0, m - summary.shows.shape[0]))
-        summary.article_clicks = np.pad(summary.article_clicks, (0, m - summary.article_clicks.shape[0]))
+        summary.cover_articles(m)
         for kind, st in (statistics or {}).items():
             if st.n_context_features != pa or st.n_action_features != m:
                 raise ValueError(

@@ -1,5 +1,5 @@
 """R6B files read pass by pass: the event source of ``lga recommend --data`` that never holds all
-events at once (docs/recommend_performance.md, "Memory").
+events at once (docs/recommend.md, "Memory: the events are read pass by pass").
 
 :class:`LogStream` reads the files once to learn what the fit needs before it sees a model (the
 number of events, the article vocabulary, the :class:`~lga_cpp.recommend.events.LogSummary`), then
@@ -55,11 +55,7 @@ class LogStream:
         if summary is None or summary.n_events == 0:
             raise ValueError(f"no events in {', '.join(self.paths)}")
         self.articles = list(reader.articles)
-        summary.shows = np.pad(summary.shows, (0, len(self.articles) - summary.shows.shape[0]))
-        summary.article_clicks = np.pad(
-            summary.article_clicks, (0, len(self.articles) - summary.article_clicks.shape[0])
-        )
-        self.summary = summary
+        self.summary = summary.cover_articles(len(self.articles))
         self.n_malformed = int(reader.n_malformed)
         self.malformed_lines = reader.malformed_reasons
 
