@@ -189,25 +189,14 @@ def read_log(
     (the C++ reader) and ``assembly_s`` (the ClickLog from its batches)."""
     import time
 
-    from .r6b import R6BBatch, R6BReader
+    from .r6b import R6BBatch, R6BReader, read_batches
 
     t0 = time.perf_counter()
 
     if batch_size is None:
         batch_size = 500_000 if progress else 1 << 40
     reader = R6BReader(paths, batch_size=batch_size, skip_malformed=skip_malformed, articles=articles)
-    bar = None
-    if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=reader.total_bytes, unit="B", unit_scale=True, desc="reading", leave=False)
-    batches = []
-    for b in reader:
-        batches.append(b)
-        if bar is not None:
-            bar.update(reader.bytes_read - bar.n)
-    if bar is not None:
-        bar.close()
+    batches = list(read_batches(reader, progress))
     t1 = time.perf_counter()
     batch = R6BBatch.concatenate(batches, reader.n_articles, reader.articles)
     log = log_from_batch(batch, reader.articles)

@@ -29,7 +29,7 @@ import scipy.sparse as sp
 from .. import _core
 from ..exceptions import ParseError
 
-__all__ = ["n_features", "R6BBatch", "R6BReader", "read_r6b", "expand_paths", "ParseError"]
+__all__ = ["n_features", "R6BBatch", "R6BReader", "read_batches", "read_r6b", "expand_paths", "ParseError"]
 
 #: Number of user feature columns of R6B (ids 1..136 -> columns 0..135; column 0 is the constant).
 n_features: int = int(_core.R6B_N_FEATURES)
@@ -284,6 +284,19 @@ class R6BReader:
             f"R6BReader({len(self.paths)} file(s), n_events={self.n_events}, n_articles={self.n_articles}, "
             f"n_malformed={self.n_malformed})"
         )
+
+
+def read_batches(reader: R6BReader, progress: bool = False) -> Iterator[R6BBatch]:
+    """The batches of `reader`, with a tqdm bar over the bytes read when `progress` asks for one."""
+    if not progress:
+        yield from reader
+        return
+    from tqdm.auto import tqdm
+
+    with tqdm(total=reader.total_bytes, unit="B", unit_scale=True, desc="reading", leave=False) as bar:
+        for b in reader:
+            bar.update(reader.bytes_read - bar.n)
+            yield b
 
 
 def read_r6b(

@@ -18,7 +18,7 @@ import numpy as np
 
 from .events import LogSummary
 from .log import ClickLog, log_from_batch
-from .r6b import R6BReader, expand_paths
+from .r6b import R6BReader, expand_paths, read_batches
 
 #: Visits per reader batch of a pass (≈ 160 MB of events for R6B).
 BATCH_SIZE = 250_000
@@ -38,20 +38,11 @@ class LogStream:
         self.batch_size = int(batch_size)
         self.skip_malformed = bool(skip_malformed)
         reader = R6BReader(self.paths, batch_size=self.batch_size, skip_malformed=self.skip_malformed)
-        bar = None
-        if progress:
-            from tqdm.auto import tqdm
-
-            bar = tqdm(total=reader.total_bytes, unit="B", unit_scale=True, desc="reading", leave=False)
         summary = None
-        for b in reader:
+        for b in read_batches(reader, progress):
             log = log_from_batch(b, reader.articles)
             summary = LogSummary(log.n_features) if summary is None else summary
             summary.add(log)
-            if bar is not None:
-                bar.update(reader.bytes_read - bar.n)
-        if bar is not None:
-            bar.close()
         if summary is None or summary.n_events == 0:
             raise ValueError(f"no events in {', '.join(self.paths)}")
         self.articles = list(reader.articles)
