@@ -47,9 +47,13 @@ def step_work(log, model, n_file_bytes: int, n_policies: int) -> dict:
     - statistics: G (q² doubles) written once; bilinear statistics / LGA / BLR-SVD: none counted;
     - exact solve: the Schur complement S −= WᵀW (lower half: nr²·nw multiply-adds = 2·nr²·nw/2 flops)
       and its Cholesky (nr³/3), nr = the Kcc parameters seen, nw = the others seen;
-    - PCA: the projection Xr·W (2·nnz·n flops) and x written;
-    - PCA&QR / PCA&BLR: one rank-1 update of the dense statistics per event (z_t² flops, z_t the
-      features of an event: the Kcc and Kca (or Bca) entries of its article);
+    - PCA: the axes only when the PCA statistics are read off those of ψc (projected); else also the
+      projection Xr·W (2·nnz·n flops) and x written;
+    - PCA&QR / PCA&BLR, projected (``pca_statistics_``): T G Tᵀ, the product of T's context-pair rows
+      with G's context-pair rows (2·pk·pc·q flops, pk = the pairs of x, pc = those of ψc) and one
+      L·B·Lᵀ per article (2·m·(x·p² + x²·p)); accumulated: one rank-1 update of the dense
+      statistics per event (z_t² flops, z_t the features of an event: the Kcc and Kca (or Bca)
+      entries of its article); both also the Cholesky of each prefix's sub-block (q_n³/3, n = 0..N);
     - evaluate: one comparison per pool entry and policy (P·Σ|A(t)|)."""
     st = model.statistics_["quadratic"]
     pa = model.active_columns_.shape[0]
@@ -62,6 +66,15 @@ def step_work(log, model, n_file_bytes: int, n_policies: int) -> dict:
     nmax = model.pca_axes_.shape[1]
     x = nmax + 1
     nnz = log.contexts.nnz
+    how = getattr(model, "pca_statistics_", {})
+    projected = {mm: how.get(mm) == "projected" for mm in ("pca-qr", "pca-blr")}
+    pk, pc, m = x * (x + 1) // 2, pa * (pa + 1) // 2, log.n_articles
+    per_article = 2.0 * m * (x * pa**2 + x**2 * pa)
+    # the Cholesky of every prefix's sub-block (q_n³/3), n = 0..nmax
+    solves = {
+        "pca-qr": sum(((k * (k + 1)) // 2 + k * m + m) ** 3 / 3.0 for k in range(1, x + 1)),
+        "pca-blr": sum((k * m) ** 3 / 3.0 for k in range(1, x + 1)),
+    }
     clog_bytes = (
         log.timestamps.nbytes
         + log.displayed.nbytes
@@ -77,9 +90,13 @@ def step_work(log, model, n_file_bytes: int, n_policies: int) -> dict:
         "assembly": (clog_bytes, 0.0),
         "statistics": (8.0 * q * q, 0.0),
         "exact solve": (8.0 * q * q, float(nr) * nr * nw + nr**3 / 3.0),
-        "pca": (8.0 * n * x, 2.0 * nnz * nmax),
-        "pca-qr": (0.0, float(n) * (x * (x + 1) // 2 + x + 1) ** 2),
-        "pca-blr": (0.0, float(n) * x**2),
+        "pca": (8.0 * n * x, 2.0 * nnz * nmax) if not all(projected.values()) else (0.0, 0.0),
+        "pca-qr": (
+            0.0,
+            solves["pca-qr"]
+            + (2.0 * pk * pc * q + per_article if projected["pca-qr"] else float(n) * (pk + x + 1) ** 2),
+        ),
+        "pca-blr": (0.0, solves["pca-blr"] + (per_article if projected["pca-blr"] else float(n) * x**2)),
         "evaluate": (0.0, float(n_policies) * log.pool_indices.shape[0]),
     }
 
@@ -149,8 +166,9 @@ def main(argv=None) -> int:
     ap.add_argument(
         "--agreement",
         action="store_true",
-        help="then score the nested policies both ways, in-sample and held-out (a second fit), and print how many "
-        "choices agree, the largest exact-score gap of a disagreement and the largest nCTR difference",
+        help="then score the nested policies both ways, and compare the PCA policies fitted on projected statistics "
+        "with those of the statistics accumulated from the events, in-sample and held-out (a second fit); print how "
+        "many choices agree, the largest exact-score gap of a disagreement and the largest nCTR difference",
     )
     args = ap.parse_args(argv)
     path = args.data
@@ -165,14 +183,52 @@ def main(argv=None) -> int:
     print(f"evaluation: {'every policy from W_' if args.exact_evaluation else 'nested families from their factors'}")
     print(step_table(times, work, peaks))
     if args.agreement:
-        print("in-sample (the fit above):", agreement(log, model))
         from lga_cpp.recommend import RecommenderMethods, split_log
 
+        def oracle(part):  # the PCA methods alone: their statistics accumulated from the events
+            pca = RecommenderMethods(n_components=args.components, methods=("pca-qr", "pca-blr"), solvers=("exact",))
+            return pca.fit(part)
+
+        print("in-sample (the fit above):", agreement(log, model))
+        print("in-sample (the fit above):", pca_agreement(log, model, oracle(log)))
         fit_log, eval_log = split_log(log, "held-out")
         model = None
         held = RecommenderMethods(n_components=args.components, solvers=("exact",), gauges=("ranking",)).fit(fit_log)
         print("held-out (fit on the first 2/3, scored on the rest):", agreement(eval_log, held))
+        print("held-out (fit on the first 2/3, scored on the rest):", pca_agreement(eval_log, held, oracle(fit_log)))
     return 0
+
+
+def pca_agreement(log, model, oracle) -> str:
+    """The choices of the PCA&QR and PCA&BLR policies of `model` (statistics projected from those of
+    ψc) against `oracle`'s (statistics accumulated from the events) on `log`, as :func:`agreement`."""
+    from lga_cpp.recommend import log_nctr, model_recommend_many
+    from lga_cpp.recommend.evaluation import relative_score_gaps
+
+    keys = sorted(k for k in oracle.policies_ if k in model.policies_)
+    mine = [model.policies_[k] for k in keys]
+    ref = [oracle.policies_[k] for k in keys]
+    got = model_recommend_many(mine, log.pool_indptr, log.pool_indices, log.contexts)
+    exact = model_recommend_many(ref, log.pool_indptr, log.pool_indices, log.contexts)
+    differ = got != exact
+    worst_gap, worst_nctr, worst_key = 0.0, 0.0, keys[0]
+    for k, key in enumerate(keys):
+        t = np.flatnonzero(differ[k])
+        if t.size:
+            gaps = relative_score_gaps(
+                ref[k], log.contexts, log.pool_indptr, log.pool_indices, t, exact[k, t], got[k, t]
+            )
+            worst_gap = max(worst_gap, float(np.abs(gaps).max()))
+        d = abs(log_nctr(log, got[k]).nctr - log_nctr(log, exact[k]).nctr)
+        if d >= worst_nctr:
+            worst_nctr, worst_key = d, key
+    n = differ.size
+    return (
+        f"PCA policies, projected vs accumulated statistics: {len(keys)} policies x {len(log)} visits; "
+        f"choices agreeing {n - int(differ.sum())} of {n} ({100.0 * (1 - differ.mean()):.5f}%); visits with any "
+        f"disagreement {int(np.count_nonzero(differ.any(axis=0)))}; largest relative exact-score gap of a "
+        f"disagreement {worst_gap:.3g}; largest nCTR difference {worst_nctr:.3g} ({worst_key[0]}, n = {worst_key[3]})"
+    )
 
 
 def agreement(log, model) -> str:

@@ -189,7 +189,10 @@ def test_pca_from_the_statistics_gram_is_sklearns_pca_bit_for_bit(data):
         np.testing.assert_array_equal(mu, ref.mean_)
     # and the fitted PCA methods do not depend on whether the statistics of the fit or a pass over the
     # events gave XᵀX and the column counts (both exact: the means are counts / N)
-    with_stats = RecommenderMethods(n_components=3, methods=("lga", "pca-qr", "pca-blr"), gauges=("ranking",)).fit(log)
+    with_stats = RecommenderMethods(
+        n_components=3, methods=("lga", "pca-qr", "pca-blr"), gauges=("ranking",), pca_statistics="accumulated"
+    ).fit(log)
+    assert with_stats.pca_statistics_ == {"pca-qr": "accumulated", "pca-blr": "accumulated"}
     alone = RecommenderMethods(n_components=3, methods=("pca-qr", "pca-blr")).fit(log)
     for key, pol in alone.policies_.items():
         np.testing.assert_array_equal(pol.W_, with_stats.policies_[key].W_)

@@ -18,7 +18,9 @@ without forming an N×m score matrix.
   rows B[1:, :] (so n = 0 is the per-article bias alone, a context-free policy).
 - ``pca-qr`` / ``pca-blr``: PCA of the contexts with the constant feature set aside, x = [1; Wᵀ(ψc − μ)]
   (W: the first n principal axes, sklearn PCA, covariance eigen-solver, sparse input), then the
-  quadratic or bilinear regression on (x, e_a); mapped back to ψc-space for serving.
+  quadratic or bilinear regression on (x, e_a); mapped back to ψc-space for serving. x is linear in
+  ψc, so the exact fits read the statistics of (x, e_a) off those of (ψc, e_a) when the fit has them
+  (``projected_statistics``) instead of projecting every visit.
 - ``popularity`` (best context-free): argmax of the per-article CTR on the fit part (articles never
   displayed there get the overall CTR of the fit part).
 - ``random`` (in evaluation.py) and ``oracle`` (true click probabilities of the simulator).
@@ -33,17 +35,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
+from threadpoolctl import threadpool_info, threadpool_limits
 
 from ..regression import SparseInputEstimator
 from . import _regression as reg
 from .evaluation import model_recommend
 from .events import LogSummary, summarize
 from .log import ClickLog
+from .projected_statistics import pca_map, project_statistics
 
 METHODS = ("lga", "lga-no-cost", "blr-svd", "pca-qr", "pca-blr")
 # ridge="auto": the λ tried on the validation split (the last quarter of the time-ordered fit part)
 RIDGE_GRID = (0.0, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1)
 VALIDATION_FRACTION = 0.25
+# where the exact PCA&QR / PCA&BLR fits take the statistics of the principal coordinates from
+PCA_STATISTICS = ("projected", "accumulated")
 REFERENCES = ("random", "popularity", "oracle")
 LGA_METHODS = ("lga", "lga-no-cost")
 
@@ -316,7 +322,11 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
     docs/design/lga_batch.md §4; "auto": chosen from `ridge_grid` by the mean nCTR of all policies
     on a time-ordered validation split, the last `validation_fraction` of the log, then refitted on all
     of it from the merged statistics), lga_norm / lga_solver (LGA's search for v, s), constant_feature
-    (the context column that is 1 on every visit), random_state.
+    (the context column that is 1 on every visit), random_state, pca_statistics ("projected": the
+    exact PCA&QR and PCA&BLR fits read the statistics of the principal coordinates off the quadratic
+    (or bilinear) statistics of ψc that the other methods fit on, with no pass over the events;
+    "accumulated": project every visit and accumulate them, as the "paper" solver always does; the
+    two agree up to rounding).
 
     ``fit(log, statistics=None, active_columns=None)``: `statistics` ({kind: RewardStatistics}, see
     :func:`statistics_kinds`) accumulated elsewhere (e.g. sharded on a cluster) on the context columns
@@ -327,7 +337,8 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
     ``warnings_`` (messages of the LGA search, recorded instead of raised), ``active_columns_`` (the
     context columns fitted), ``statistics_``, ``models_`` (the fitted regressors), ``timings_``,
     ``n_features_in_`` (context columns of the log), ``n_articles_``, ``ridge_`` (the λ used),
-    ``ridge_search_`` (ridge="auto": the grid, the validation nCTR per λ and the choice; else None).
+    ``ridge_search_`` (ridge="auto": the grid, the validation nCTR per λ and the choice; else None),
+    ``pca_statistics_`` ({PCA method: "projected" or "accumulated"}, what the exact fit used).
     """
 
     def __init__(
@@ -344,6 +355,7 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         progress=False,
         ridge_grid=RIDGE_GRID,
         validation_fraction=VALIDATION_FRACTION,
+        pca_statistics="projected",
     ):
         self.n_components = n_components
         self.methods = methods
@@ -357,14 +369,15 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         self.progress = progress
         self.ridge_grid = ridge_grid
         self.validation_fraction = validation_fraction
+        self.pca_statistics = pca_statistics
 
     def fit(self, log: ClickLog, statistics=None, active_columns=None):
         # The BLAS calls of the fit are small (SVDs of p'×m' matrices, the PCA of the contexts): one
         # BLAS thread is faster than OpenBLAS's pool, whose busy-waiting threads compete with the
         # OpenMP threads of the C++ core on a shared machine (a BLAS Cholesky of 1.3k took 0.25 s instead of
         # 8 ms, 2 cores under load). The large solves are the C++ core's (OpenMP).
-        from threadpoolctl import threadpool_limits
-
+        # the BLAS threads allowed outside the fit: for the one large GEMM of the PCA statistics
+        self._gemm_threads = max([i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"] or [1])
         with threadpool_limits(limits=1, user_api="blas"):
             if isinstance(self.ridge, str):
                 if self.ridge != "auto":
@@ -484,6 +497,8 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         ns = _components(self.n_components)
         solvers = tuple(reg.check_solver(s) for s in self.solvers)
         gauges = tuple(reg.check_gauge(g) for g in (self.gauges if self.gauges is not None else reg.GAUGES))
+        if self.pca_statistics not in PCA_STATISTICS:
+            raise ValueError(f"pca_statistics must be one of {PCA_STATISTICS}, got {self.pca_statistics!r}")
         return methods, ns, solvers, gauges
 
     def _context_design(self, log, columns):
@@ -644,17 +659,32 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         kinds = {mm: "quadratic" if mm == "pca-qr" else "bilinear" for mm in pca_methods}
         exact = "exact" in solvers
         paper_ns = [n for n in ns if n <= n_max] if any(s != "exact" for s in solvers) else []
-        stats_max = {mm: reg.new_statistics(kinds[mm], n_max + 1, m) for mm in pca_methods} if exact else {}
-        stats_n = {(mm, n): reg.new_statistics(kinds[mm], n + 1, m) for mm in pca_methods for n in paper_ns}
+        # The exact fits need the statistics of x = [1; first n_max coordinates] only: read off those
+        # of ψc (projected_statistics) where the fit has them, else accumulated from the projected visits.
         spent = dict.fromkeys(pca_methods, 0.0)
-        if stats_max or stats_n:
+        sources = self._pca_sources(pca_methods, kinds, N) if exact else {}
+        self.pca_statistics_ = {mm: "projected" if mm in sources else "accumulated" for mm in pca_methods}
+        stats_max = {}
+        if sources:
+            L = pca_map(axes, mu, rest, c, p)
+            with threadpool_limits(limits=self._gemm_threads, user_api="blas"):
+                for mm, src in sources.items():
+                    t1 = time.perf_counter()
+                    stats_max[mm] = project_statistics(src, L, kinds[mm])
+                    spent[mm] += time.perf_counter() - t1
+        stats_max.update(
+            {mm: reg.new_statistics(kinds[mm], n_max + 1, m) for mm in pca_methods if exact and mm not in sources}
+        )
+        stats_n = {(mm, n): reg.new_statistics(kinds[mm], n + 1, m) for mm in pca_methods for n in paper_ns}
+        to_accumulate = [mm for mm in pca_methods if (exact and mm not in sources) or paper_ns]
+        if to_accumulate:
             for b in log.batches():
                 t1 = time.perf_counter()
                 x_max = pca_coordinates(select_columns(b.contexts, cols), rest, axes, mu)  # x = [1; Wᵀ(ψc − μ)]
                 self.timings_["pca"] += time.perf_counter() - t1
-                for mm in pca_methods:
+                for mm in to_accumulate:
                     t1 = time.perf_counter()
-                    if mm in stats_max:
+                    if exact and mm not in sources:
                         reg.accumulate(stats_max[mm], x_max, b.displayed, b.clicks)
                     for n in paper_ns:
                         reg.accumulate(stats_n[(mm, n)], np.ascontiguousarray(x_max[:, : n + 1]), b.displayed, b.clicks)
@@ -688,6 +718,22 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
                     self.policies_[(mm, None, solver, n)] = AffinePolicy(mm, n, self._expand(W), bias, None, solver)
                     bar.update(1)
             self.timings_[mm] = spent[mm] + time.perf_counter() - t0
+
+    def _pca_sources(self, pca_methods, kinds, n_events: int) -> dict:
+        """{method: the fit's statistics of ψc its exact statistics are read off} (pca_statistics=
+        "projected"): the quadratic ones (either design) or, for PCA&BLR, the bilinear ones, of one-hot
+        actions and the whole fit part."""
+        if self.pca_statistics != "projected":
+            return {}
+        have = {
+            kind: st for kind, st in (self.statistics_ or {}).items() if st.n_events == n_events and st.one_hot_actions
+        }
+        out = {}
+        for mm in pca_methods:
+            src = have.get("quadratic") or (have.get("bilinear") if kinds[mm] == "bilinear" else None)
+            if src is not None:
+                out[mm] = src
+        return out
 
     def _pca_axes(self, log, cols, c, rest, n_max: int, binary: bool):
         """(W, μ): the first n_max principal axes of the contexts' columns `cols` without the constant
