@@ -175,6 +175,8 @@ namespace {
 
 // A random CSR of binary (or valued) contexts with many exact duplicates and shared prefixes, small
 // integer weights (so that ties are frequent), pools drawn from a few distinct ones in random order.
+// `features` columns are used, column j at j·stride of p = features·stride: a large stride makes the
+// plan's sort keys hold fewer features than many rows have.
 struct ManyCase {
   lga::IndexVector ci, cj, pi, pj;
   lga::Vector cd;
@@ -182,10 +184,10 @@ struct ManyCase {
   lga::Index n, p, m, P;
 };
 
-ManyCase make_many_case(std::uint32_t seed, bool valued, lga::Index P) {
+ManyCase make_many_case(std::uint32_t seed, bool valued, lga::Index P, lga::Index features = 9, lga::Index stride = 1) {
   std::mt19937 rng(seed);
   ManyCase c;
-  c.n = 3000, c.p = 9, c.m = 11, c.P = P;
+  c.n = 3000, c.p = features * stride, c.m = 11, c.P = P;
   std::vector<std::int64_t> ind, ptr{0}, pind, pptr{0};
   std::vector<double> val;
   std::vector<std::vector<std::int64_t>> pools;
@@ -200,9 +202,9 @@ ManyCase make_many_case(std::uint32_t seed, bool valued, lga::Index P) {
       ind.push_back(0);
       val.push_back(1.0);
     } else {
-      for (lga::Index j = 0; j < c.p; ++j)
+      for (lga::Index j = 0; j < features; ++j)
         if (j == 0 || rng() % 2 == 0) {
-          ind.push_back(j);
+          ind.push_back(j * stride);
           val.push_back(valued ? static_cast<double>(rng() % 3) * 0.5 : 1.0);
         }
     }
@@ -245,6 +247,27 @@ TEST(RecommendLinearMany, EqualsRecommendLinearPerPolicyExactly) {
           ASSERT_EQ(ref_dedup(t, k), one(t)) << "policy " << k << " visit " << t << " valued " << valued;
       }
     }
+}
+
+TEST(RecommendLinearMany, RowsLongerThanTheSortKeysAreOrderedAndReusedAlike) {
+  // p = 6,400 columns: 13 bits per feature, 4 features per key word, so rows of more than 8 features
+  // (about a third of these) are ordered beyond the keys; the choices must not depend on it
+  for (lga::Index P : {1, 9}) {
+    const ManyCase c = make_many_case(101 + static_cast<std::uint32_t>(P), false, P, 16, 400);
+    lga::Index long_rows = 0;
+    for (lga::Index t = 0; t < c.n; ++t) long_rows += (c.ci(t + 1) - c.ci(t)) > 8;
+    ASSERT_GT(long_rows, c.n / 4);
+    const lga::ChoiceMatrix ref = lga::recommend_linear_many(c.ci, c.cj, c.cd, c.W, c.B, c.pi, c.pj, 1, false);
+    for (int threads : {1, 2, 3}) {
+      const lga::ChoiceMatrix got = lga::recommend_linear_many(c.ci, c.cj, c.cd, c.W, c.B, c.pi, c.pj, threads, true);
+      EXPECT_TRUE((got.array() == ref.array()).all()) << "P " << P << " threads " << threads;
+    }
+    for (lga::Index k = 0; k < P; ++k) {
+      const lga::IndexVector one =
+          lga::recommend_linear(c.ci, c.cj, c.cd, c.W.middleRows(k * c.p, c.p), c.B.row(k).transpose(), c.pi, c.pj);
+      for (lga::Index t = 0; t < c.n; ++t) ASSERT_EQ(ref(t, k), one(t)) << "policy " << k << " visit " << t;
+    }
+  }
 }
 
 TEST(RecommendLinearMany, TiesToLowestIndexAndBadInputs) {

@@ -145,11 +145,15 @@ inline std::vector<Index> visit_order(const ContextRows& X, const std::vector<st
     if (pool_id[a] != pool_id[b]) return pool_id[a] < pool_id[b];
     return a < b;
   };
-  // Sort keys: the first feature indices (+1; 0 = end of row) packed into 64 bits decide most
+  // Sort keys: the first feature indices (+1; 0 = end of row) packed into two 64-bit words decide most
   // comparisons without touching the rows (binary contexts; with values every comparison is a full one).
-  // Key order agrees with row_less, which breaks the ties: a total order.
+  // Key order agrees with row_less. A row of at most 2·fields features is the key itself, so two such
+  // rows with equal keys are equal and only their pools and visit indices decide, from the item (the
+  // anonymous visits, which share one row, are a third of a day); longer rows are broken by row_less.
+  // A total order, the one of row_less.
   struct Item {
-    std::uint64_t key;
+    std::uint64_t key[2];
+    std::int32_t len, pool;
     Index row;
   };
   int bits = 1;  // bits per field: feature index + 1 ∈ [1, p], 0 = end of row
@@ -158,14 +162,19 @@ inline std::vector<Index> visit_order(const ContextRows& X, const std::vector<st
   std::vector<Item> items(n);
 #pragma omp parallel for schedule(static) num_threads(T)
   for (Index t = 0; t < n; ++t) {
-    std::uint64_t key = 0;
     const Index rb = X.indptr(t), l = X.indptr(t + 1) - rb;
-    for (int k = 0; k < fields; ++k)
-      key = (key << bits) | (k < l ? static_cast<std::uint64_t>(X.indices(rb + k) + 1) : 0);
-    items[t] = Item{key, t};
+    Item it{{0, 0}, static_cast<std::int32_t>(std::min<Index>(l, Index{1} << 30)), pool_id[t], t};
+    for (int w = 0; w < 2; ++w)
+      for (int k = w * fields; k < (w + 1) * fields; ++k)
+        it.key[w] = (it.key[w] << bits) | (k < l ? static_cast<std::uint64_t>(X.indices(rb + k) + 1) : 0);
+    items[t] = it;
   }
+  const Index whole = 2 * static_cast<Index>(fields);  // rows this long or shorter are their key
   auto item_less = [&](const Item& x, const Item& y) {
-    return x.key != y.key ? x.key < y.key : row_less(x.row, y.row);
+    if (x.key[0] != y.key[0]) return x.key[0] < y.key[0];
+    if (x.key[1] != y.key[1]) return x.key[1] < y.key[1];
+    if (x.len <= whole && y.len <= whole) return x.pool != y.pool ? x.pool < y.pool : x.row < y.row;
+    return row_less(x.row, y.row);
   };
   // T contiguous pieces sorted in parallel, then merged pairwise (the same result as one sort).
   std::vector<Index> cut(T + 1);
