@@ -4,17 +4,45 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common.hpp"
 #include "lga/batch/reward_solver.hpp"
 #include "lga/batch/reward_statistics.hpp"
 
 namespace lga_py {
+namespace {
+
+// The groups passed as `blocks` must not be coupled in G (G[I_a, I_b] = 0 for a != b): the solver
+// eliminates each on its own and would otherwise return a wrong θ without noticing.
+void require_uncoupled_blocks(const lga::Matrix& G, const std::vector<std::vector<lga::Index>>& groups) {
+  if (groups.empty()) return;
+  const lga::Index q = G.rows();
+  std::vector<lga::Index> label(static_cast<std::size_t>(q), -1);
+  for (std::size_t a = 0; a < groups.size(); ++a)
+    for (lga::Index t : groups[a]) {
+      lga::require(t >= 0 && t < q, "blocks must hold parameter indices in [0, ", q, "), got ", t);
+      lga::require(label[static_cast<std::size_t>(t)] < 0, "blocks must be disjoint: parameter ", t, " is in two");
+      label[static_cast<std::size_t>(t)] = static_cast<lga::Index>(a);
+    }
+  for (lga::Index c = 0; c < q; ++c) {
+    const lga::Index lc = label[static_cast<std::size_t>(c)];
+    if (lc < 0) continue;
+    for (lga::Index r = 0; r < q; ++r) {
+      const lga::Index lr = label[static_cast<std::size_t>(r)];
+      lga::require(lr < 0 || lr == lc || G(r, c) == 0.0, "blocks must be uncoupled in G: G[", r, ", ", c,
+                   "] = ", G(r, c), " joins blocks ", lr, " and ", lc);
+    }
+  }
+}
+
+}  // namespace
 
 void bind_reward_solver(py::module_& m) {
   m.def(
       "solve_min_norm",
-      [](const DoubleArray& G, const DoubleArray& b, double ridge, std::optional<DoubleArray> penalty, double rtol) {
+      [](const DoubleArray& G, const DoubleArray& b, double ridge, std::optional<DoubleArray> penalty, double rtol,
+         std::optional<std::vector<Int64Array>> blocks) {
         const auto Gm = as_matrix(G, "G");
         const auto bv = as_vector(b, "b");
         lga::require(Gm.rows() == Gm.cols(), "G must be square, got ", Gm.rows(), "x", Gm.cols());
@@ -27,6 +55,16 @@ void bind_reward_solver(py::module_& m) {
                        wv.size());
           w = wv;
         }
+        std::vector<std::vector<lga::Index>> groups;
+        if (blocks) {
+          groups.reserve(blocks->size());
+          for (std::size_t a = 0; a < blocks->size(); ++a) {
+            const Int64Array& B = (*blocks)[a];
+            lga::require(B.ndim() == 1, "blocks[", a, "] must be a 1-D array of parameter indices, got ", B.ndim(),
+                         " dimensions");
+            groups.emplace_back(B.data(), B.data() + B.size());
+          }
+        }
         lga::Vector theta;
         {
           py::gil_scoped_release release;  // G and b stay alive: the caller holds the arrays
@@ -37,19 +75,23 @@ void bind_reward_solver(py::module_& m) {
           lga::require(asym <= 1e-10 * scale, "G must be symmetric: max |G - G^T| = ", asym,
                        " exceeds 1e-10 * max |G| = ", 1e-10 * scale);
           const lga::Matrix Gc = Gm;
-          theta = lga::solve_min_norm(Gc, lga::Vector(bv), ridge, {}, w, rtol).theta;
+          require_uncoupled_blocks(Gc, groups);
+          theta = lga::solve_min_norm(Gc, lga::Vector(bv), ridge, groups, w, rtol).theta;
         }
         DoubleArray out(theta.size());
         std::copy(theta.data(), theta.data() + theta.size(), out.mutable_data());
         return out;
       },
       py::arg("G"), py::arg("b"), py::arg("ridge") = 0.0, py::arg("penalty") = py::none(),
-      py::arg("rtol") = lga::kRankRtol,
+      py::arg("rtol") = lga::kRankRtol, py::arg("blocks") = py::none(),
       "The minimum-norm θ minimising ½θᵀGθ − bᵀθ + (ridge/2)Σ_t w_t θ_t² for symmetric PSD G (e.g. G = ZᵀZ,\n"
       "b = Zᵀr; w = penalty, default all 1): the minimum-norm least-squares solution of H = G + ridge·diag(w)\n"
       "with a relative rank cut-off (docs/design/lga_batch.md §4), the solve of solver='exact'. A pivoted\n"
       "Cholesky keeps a parameter in the basis while its Schur diagonal exceeds rtol·max_t H_tt; the\n"
       "directions below are null (0), the others are solved exactly. Parameters with G_tt = 0 are 0.\n"
+      "blocks: optional disjoint groups of parameter indices with G[I_a, I_b] = 0 for a != b (checked), e.g.\n"
+      "the per-action parameters of one-hot actions: each is factored on its own and only the others form\n"
+      "a dense Schur complement (the same solution, up to rounding, at a fraction of the cost).\n"
       "ValueError for bad shapes or non-finite input, RuntimeError if the factorisation breaks down.");
   m.def(
       "solve_statistics_min_norm",

@@ -140,3 +140,33 @@ def test_per_block_null_space_equals_the_whole_basis_one(rng, kind, ridge):
         np.testing.assert_allclose(b, ref, rtol=0, atol=1e-9 * np.abs(ref).max())  # Z: the statistics' layout
     with pytest.raises(ValueError, match=r"null_space must be 'per-block' or 'whole', got 'all'"):
         _core.solve_statistics_min_norm(stats, ridge, 0, null_space="all")
+
+
+def test_blocks_of_uncoupled_parameters_give_the_dense_solution(rng):
+    # G = ZᵀZ = [[A, C1, C2], [C1ᵀ, B1, 0], [C2ᵀ, 0, B2]]: as with one-hot actions, no row of Z has
+    # features of both groups, so the groups are uncoupled; a null direction inside the second one
+    Z = rng.normal(size=(40, 9))
+    Z[:20, 6:] = 0.0
+    Z[20:, 3:6] = 0.0
+    Z[:, 8] = Z[:, 6] - Z[:, 7]
+    G = Z.T @ Z
+    assert not G[np.ix_([3, 4, 5], [6, 7, 8])].any()
+    b = G @ rng.normal(size=9)
+    blocks = [np.array([3, 4, 5]), np.array([6, 7, 8])]
+    dense = _core.solve_min_norm(G, b)
+    np.testing.assert_allclose(_core.solve_min_norm(G, b, blocks=blocks), dense, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(dense, np.linalg.pinv(G) @ b, rtol=0, atol=1e-9)
+    w = np.r_[np.zeros(3), np.ones(6)]
+    np.testing.assert_allclose(
+        _core.solve_min_norm(G, b, 0.5, w, blocks=blocks), _core.solve_min_norm(G, b, 0.5, w), rtol=0, atol=1e-10
+    )
+    coupled = G.copy()
+    coupled[4, 7] = coupled[7, 4] = 0.25
+    with pytest.raises(ValueError, match=r"blocks must be uncoupled in G: G\[7, 4\] = 0.25 joins blocks 1 and 0"):
+        _core.solve_min_norm(coupled, b, blocks=blocks)
+    with pytest.raises(ValueError, match=r"blocks must hold parameter indices in \[0, 9\), got 9"):
+        _core.solve_min_norm(G, b, blocks=[np.array([9])])
+    with pytest.raises(ValueError, match="blocks must be disjoint"):
+        _core.solve_min_norm(G, b, blocks=[np.array([3, 4]), np.array([4, 5])])
+    with pytest.raises(ValueError, match=r"blocks\[0\] must be a 1-D array"):
+        _core.solve_min_norm(G, b, blocks=[np.array([[3, 4]])])

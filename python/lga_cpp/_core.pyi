@@ -1594,13 +1594,16 @@ def solve_goal_space_paper(problem: GoalSpaceProblem, step: typing.SupportsFloat
     """
     The paper's solver: v = s = I, fixed step on (v, s), polar re-orthonormalisation of v; divergence is reported in the dict (diverged, message), never as NaNs
     """
-def solve_min_norm(G: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, penalty: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> numpy.typing.NDArray[numpy.float64]:
+def solve_min_norm(G: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, penalty: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, blocks: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.int64]] | None = None) -> numpy.typing.NDArray[numpy.float64]:
     """
     The minimum-norm θ minimising ½θᵀGθ − bᵀθ + (ridge/2)Σ_t w_t θ_t² for symmetric PSD G (e.g. G = ZᵀZ,
     b = Zᵀr; w = penalty, default all 1): the minimum-norm least-squares solution of H = G + ridge·diag(w)
     with a relative rank cut-off (docs/design/lga_batch.md §4), the solve of solver='exact'. A pivoted
     Cholesky keeps a parameter in the basis while its Schur diagonal exceeds rtol·max_t H_tt; the
     directions below are null (0), the others are solved exactly. Parameters with G_tt = 0 are 0.
+    blocks: optional disjoint groups of parameter indices with G[I_a, I_b] = 0 for a != b (checked), e.g.
+    the per-action parameters of one-hot actions: each is factored on its own and only the others form
+    a dense Schur complement (the same solution, up to rounding, at a fraction of the cost).
     ValueError for bad shapes or non-finite input, RuntimeError if the factorisation breaks down.
     """
 def solve_statistics_min_norm(statistics: ..., ridge: typing.SupportsFloat | typing.SupportsIndex = 0.0, constant_feature: typing.SupportsInt | typing.SupportsIndex = -1, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10, null_space: str = 'per-block') -> dict:

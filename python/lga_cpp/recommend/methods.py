@@ -828,7 +828,15 @@ def _prefix_solve(stats, kind: str, k: int, m: int, ridge: float = 0.0):
     if kind == "quadratic":
         penalty[np.isin(idx, cc[:k])] = 0.0  # cc_index(0, j) are the first k entries of cc
         penalty[np.isin(idx, aa)] = 0.0
-    theta[idx] = reg.solve_min_norm(G, b, ridge * stats.n_events, penalty)
+    # one article per visit: each article's parameters (its Kca column and Kaa[a,a]; B[:, a]) meet no
+    # other article's in G, so they are factored per article and only the Kcc ones are dense
+    start = idx.size - k * m - m if kind == "quadratic" else 0  # where the Kca (B) entries start in idx
+    ca_pos = start + np.arange(k * m).reshape(k, m)
+    own = [[start + k * m + a] if kind == "quadratic" else [] for a in range(m)]
+    blocks = [np.concatenate([ca_pos[:, a], own[a]]).astype(np.int64) for a in range(m)]
+    if not getattr(stats, "one_hot_actions", True):
+        blocks = None
+    theta[idx] = reg.solve_min_norm(G, b, ridge * stats.n_events, penalty, blocks=blocks)
     if kind == "quadratic":
         return 2.0 * theta[ca], theta[aa]  # θ of Kca, Kaa entries (z_ij = 2φiφj off the diagonal)
     return theta[ca], np.zeros(m)
