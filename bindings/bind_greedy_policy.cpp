@@ -1,4 +1,7 @@
 // Bindings of lga/recommend/greedy_policy.hpp: the batched greedy policy over a score matrix and a pool CSR.
+#include <string>
+#include <vector>
+
 #include "common.hpp"
 #include "lga/recommend/greedy_policy.hpp"
 #include "lga/recommend/low_rank_policy.hpp"
@@ -21,6 +24,22 @@ struct VisitViews {
         p(as_index_vector(pool_indptr, "pool_indptr")),
         i(as_index_vector(pool_indices, "pool_indices")) {}
 };
+
+// An index array of a VisitPlan as an IndexSpan: an int32 or int64 C-contiguous 1-D array where it
+// lies, any other array converted to int64 (kept alive in `held`), as the Int64Array arguments are.
+lga::IndexSpan index_span(const py::array& a, const char* name, std::vector<Int64Array>& held) {
+  if (a.ndim() == 1 && (a.flags() & py::array::c_style) && a.dtype().is(py::dtype::of<std::int32_t>()))
+    return lga::IndexSpan(static_cast<const std::int32_t*>(a.data()), a.shape(0));
+  held.push_back(Int64Array::ensure(a));
+  if (!held.back()) {
+    PyErr_Clear();
+    throw py::type_error(std::string(name) + " must be an array of integer indices");
+  }
+  const Int64Array& v = held.back();
+  if (v.ndim() != 1)
+    throw py::value_error(std::string(name) + " must be 1-D, got " + std::to_string(v.ndim()) + " dimensions");
+  return lga::IndexSpan(v.data(), v.shape(0));
+}
 
 // Hand a choice matrix to NumPy without a copy (N·P entries: ~0.7 GB for a day of visits and 105 policies).
 py::array_t<std::int32_t> choice_array(lga::ChoiceMatrix&& out) {
@@ -141,12 +160,18 @@ repeated visits and the shared prefixes of consecutive contexts, the shards of n
 (≤ 0: OpenMP default). ``recommend_linear(W_stacked, biases)`` and ``recommend_low_rank(U, V,
 biases, ranks)`` score policies on it (equal to recommend_linear_many / recommend_low_rank_many on
 the same inputs). ValueError / IndexError as recommend_linear.)doc")
-      .def(py::init([](const Int64Array& context_indptr, const Int64Array& context_indices,
-                       const DoubleArray& context_data, const Int64Array& pool_indptr, const Int64Array& pool_indices,
+      .def(py::init([](const py::array& context_indptr, const py::array& context_indices,
+                       const DoubleArray& context_data, const py::array& pool_indptr, const py::array& pool_indices,
                        lga::Index n_features, lga::Index n_articles, int n_threads, bool deduplicate) {
-             const VisitViews x(context_indptr, context_indices, context_data, pool_indptr, pool_indices);
+             std::vector<Int64Array> held;
+             held.reserve(4);
+             const lga::IndexSpan ci = index_span(context_indptr, "context_indptr", held);
+             const lga::IndexSpan cj = index_span(context_indices, "context_indices", held);
+             const lga::IndexSpan pi = index_span(pool_indptr, "pool_indptr", held);
+             const lga::IndexSpan pj = index_span(pool_indices, "pool_indices", held);
+             const auto cd = as_vector(context_data, "context_data");
              py::gil_scoped_release release;
-             return new lga::VisitPlan(x.ci, x.cj, x.cd, x.p, x.i, n_features, n_articles, n_threads, deduplicate);
+             return new lga::VisitPlan(ci, cj, cd, pi, pj, n_features, n_articles, n_threads, deduplicate);
            }),
            py::arg("context_indptr"), py::arg("context_indices"), py::arg("context_data"), py::arg("pool_indptr"),
            py::arg("pool_indices"), py::arg("n_features"), py::arg("n_articles"), py::arg("n_threads") = 0,

@@ -366,6 +366,26 @@ def test_low_rank_factors_are_checked():
     c = log.contexts
     plan = _core.VisitPlan(c.indptr, c.indices, np.empty(0), log.pool_indptr, log.pool_indices, p, m)
     assert (plan.n_visits, plan.n_features, plan.n_articles) == (len(log), p, m)
+    # int32 index arrays are read where they lie, others converted: the same plan and the same choices
+    gen = np.random.default_rng(5)
+    W1, b1 = gen.integers(-2, 3, size=(p, m)) * 0.25, gen.integers(0, 3, size=(1, m)) * 0.125
+    ref = plan.recommend_linear(W1, b1)
+    for dtype in (np.int32, np.int64, np.uint16):
+        other = _core.VisitPlan(
+            c.indptr.astype(dtype),
+            c.indices.astype(dtype),
+            np.empty(0),
+            log.pool_indptr.astype(dtype),
+            log.pool_indices.astype(dtype),
+            p,
+            m,
+        )
+        assert (other.n_pools, other.n_pool_entries) == (plan.n_pools, plan.n_pool_entries)
+        np.testing.assert_array_equal(other.recommend_linear(W1, b1), ref)
+    with pytest.raises(ValueError, match="pool_indices must be 1-D, got 2 dimensions"):
+        _core.VisitPlan(c.indptr, c.indices, np.empty(0), log.pool_indptr, log.pool_indices.reshape(1, -1), p, m)
+    with pytest.raises(IndexError, match=r"pool_indices\[0\] = -1 is not an article index"):
+        _core.VisitPlan(c.indptr, c.indices, np.empty(0), log.pool_indptr, np.full_like(log.pool_indices, -1), p, m)
     for out in (
         np.empty((len(log), 2), np.int64),
         np.empty((len(log), 2), np.int32)[:, ::2],

@@ -1119,7 +1119,7 @@ class VisitPlan:
     biases, ranks)`` score policies on it (equal to recommend_linear_many / recommend_low_rank_many on
     the same inputs). ValueError / IndexError as recommend_linear.
     """
-    def __init__(self, context_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], pool_indices: typing.Annotated[numpy.typing.ArrayLike, numpy.int64], n_features: typing.SupportsInt | typing.SupportsIndex, n_articles: typing.SupportsInt | typing.SupportsIndex, n_threads: typing.SupportsInt | typing.SupportsIndex = 0, deduplicate: bool = True) -> None:
+    def __init__(self, context_indptr: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]], context_indices: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]], context_data: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], pool_indptr: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]], pool_indices: numpy.ndarray[typing.Any, numpy.dtype[typing.Any]], n_features: typing.SupportsInt | typing.SupportsIndex, n_articles: typing.SupportsInt | typing.SupportsIndex, n_threads: typing.SupportsInt | typing.SupportsIndex = 0, deduplicate: bool = True) -> None:
         ...
     def recommend_linear(self, W_stacked: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], biases: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.int32]:
         """

@@ -239,11 +239,9 @@ std::vector<std::int32_t> choose_in_sorted_order(const PrefixProgram& prog, cons
 
 }  // namespace
 
-VisitPlan::VisitPlan(const Eigen::Ref<const IndexVector>& context_indptr,
-                     const Eigen::Ref<const IndexVector>& context_indices, const Eigen::Ref<const Vector>& context_data,
-                     const Eigen::Ref<const IndexVector>& pool_indptr,
-                     const Eigen::Ref<const IndexVector>& pool_indices, Index n_features, Index n_articles,
-                     int n_threads, bool deduplicate) {
+VisitPlan::VisitPlan(IndexSpan context_indptr, IndexSpan context_indices, const Eigen::Ref<const Vector>& context_data,
+                     IndexSpan pool_indptr, IndexSpan pool_indices, Index n_features, Index n_articles, int n_threads,
+                     bool deduplicate) {
   require(n_features >= 0, "n_features must be >= 0, got ", n_features);
   require(n_articles >= 1, "n_articles must be >= 1, got ", n_articles);
   require(n_articles < (Index{1} << 31), "n_articles must be below 2^31, got ", n_articles);

@@ -12,8 +12,8 @@
 
 #include <Eigen/Core>
 
-#include "lga/byte_stream.hpp"
 #include "lga/errors.hpp"
+#include "lga/recommend/greedy_policy.hpp"
 #include "lga/types.hpp"
 
 #ifdef _OPENMP
@@ -23,8 +23,7 @@
 namespace lga::detail {
 
 // The pools as CSR rows of N visits over m articles: offsets, non-empty rows, indices in [0, m).
-inline void check_pool_rows(Index n, Index m, const Eigen::Ref<const IndexVector>& indptr,
-                            const Eigen::Ref<const IndexVector>& indices) {
+inline void check_pool_rows(Index n, Index m, IndexSpan indptr, IndexSpan indices) {
   require(indptr.size() == n + 1, "pool_indptr must have length scores.shape[0] + 1 = ", n + 1, ", got ",
           indptr.size());
   require(indptr.size() == 0 || indptr(0) == 0, "pool_indptr[0] must be 0, got ", indptr.size() ? indptr(0) : 0);
@@ -42,11 +41,9 @@ inline void check_pool_rows(Index n, Index m, const Eigen::Ref<const IndexVector
 }
 
 // Validation shared by recommend_linear and recommend_linear_many (W: p×m, one bias of length m).
-inline void check_linear(const Eigen::Ref<const IndexVector>& context_indptr,
-                         const Eigen::Ref<const IndexVector>& context_indices,
-                         const Eigen::Ref<const Vector>& context_data, Index p, Index m,
-                         const Eigen::Ref<const IndexVector>& pool_indptr,
-                         const Eigen::Ref<const IndexVector>& pool_indices) {
+inline void check_linear(IndexSpan context_indptr, IndexSpan context_indices,
+                         const Eigen::Ref<const Vector>& context_data, Index p, Index m, IndexSpan pool_indptr,
+                         IndexSpan pool_indices) {
   require(context_indptr.size() >= 1, "context_indptr must have at least one entry (N+1 offsets), got 0");
   const Index n = context_indptr.size() - 1;
   require(context_indptr(0) == 0, "context_indptr[0] must be 0, got ", context_indptr(0));
@@ -67,12 +64,10 @@ inline void check_linear(const Eigen::Ref<const IndexVector>& context_indptr,
   check_pool_rows(n, m, pool_indptr, pool_indices);
 }
 
-using IndexRef = Eigen::Ref<const IndexVector>;
-
 // The CSR context rows ψc(t) (context_data empty: binary).
 struct ContextRows {
-  const IndexRef& indptr;
-  const IndexRef& indices;
+  IndexSpan indptr;
+  IndexSpan indices;
   const Eigen::Ref<const Vector>& data;
   bool binary;
 };
@@ -84,12 +79,12 @@ struct DistinctPools {
   std::vector<Index> ptr{0};
   std::vector<std::int32_t> idx;
 
-  DistinctPools(Index n, const IndexRef& pool_indptr, const IndexRef& pool_indices) : id(n) {
+  DistinctPools(Index n, IndexSpan pool_indptr, IndexSpan pool_indices) : id(n) {
     std::unordered_map<std::uint64_t, std::vector<std::int32_t>> by_hash;
     for (Index t = 0; t < n; ++t) {
       const Index b = pool_indptr(t), e = pool_indptr(t + 1);
-      const std::uint64_t h = fnv1a64(reinterpret_cast<const char*>(pool_indices.data() + b),
-                                      static_cast<std::size_t>(e - b) * sizeof(std::int64_t));
+      std::uint64_t h = 1469598103934665603ULL;  // FNV-1a over the row's entries
+      for (Index k = b; k < e; ++k) h = (h ^ static_cast<std::uint64_t>(pool_indices(k))) * 1099511628211ULL;
       auto& cands = by_hash[h];
       std::int32_t found = -1;
       for (std::int32_t c : cands) {
@@ -297,8 +292,8 @@ struct PlanData {
   std::vector<std::int64_t> pool_sorted;
   std::vector<std::int32_t> pool_at;  // the pool id of sorted position i (pools.id[order[i]], read in order)
 
-  PlanData(const ContextRows& X, const IndexRef& pool_indptr, const IndexRef& pool_indices, Index p_, Index m_,
-           int n_threads, bool deduplicate)
+  PlanData(const ContextRows& X, IndexSpan pool_indptr, IndexSpan pool_indices, Index p_, Index m_, int n_threads,
+           bool deduplicate)
       : n(X.indptr.size() - 1),
         p(p_),
         m(m_),

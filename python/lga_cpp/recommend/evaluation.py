@@ -149,6 +149,17 @@ def _index_array(a, name: str) -> np.ndarray:
     return np.ascontiguousarray(arr, dtype=np.int64)
 
 
+def _plan_indices(a, name: str) -> np.ndarray:
+    """Integer indices for a VisitPlan: int32 or int64 as they are (contiguous), other integer
+    types as int64; floats are refused, not truncated."""
+    arr = np.asarray(a)
+    if arr.size and arr.dtype.kind not in "iu":
+        raise ValueError(f"{name} must be integer indices, got dtype {arr.dtype}")
+    if arr.dtype in (np.int32, np.int64):
+        return np.ascontiguousarray(arr)
+    return np.ascontiguousarray(arr, dtype=np.int64)
+
+
 def _check_weights(W, contexts, name: str = "W_") -> None:
     if W.ndim != 2 or W.shape[0] != contexts.shape[1]:
         raise ValueError(f"{name} must have one row per context column ({contexts.shape[1]}), got shape {W.shape}")
@@ -223,12 +234,14 @@ def model_recommend_many(
     _check_weights(Ws[0], c, "models[0].W_")
     data = c.data if not np.all(c.data == 1.0) else np.empty(0)
     # the visits sorted and deduplicated once, for every pass below
+    # int32 index arrays (SciPy's, the log's pools) are read where they lie: a widened copy of a day's
+    # is 0.56 GB of fresh memory, about a second of page faults
     plan = _core.VisitPlan(
-        c.indptr.astype(np.int64, copy=False),
-        c.indices.astype(np.int64, copy=False),
+        _plan_indices(c.indptr, "context_indptr"),
+        _plan_indices(c.indices, "context_indices"),
         data,
-        _index_array(pool_indptr, "pool_indptr"),
-        _index_array(pool_indices, "pool_indices"),
+        _plan_indices(pool_indptr, "pool_indptr"),
+        _plan_indices(pool_indices, "pool_indices"),
         int(shape[0]),
         int(shape[1]),
         int(n_threads),

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 
 #include "lga/types.hpp"
@@ -44,6 +45,25 @@ IndexVector recommend_linear(const Eigen::Ref<const IndexVector>& context_indptr
 // Choices of several policies, one row per visit (int32 article indices: N·P entries can be many).
 using ChoiceMatrix = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// A read-only view of an index array held as int64 or as int32 (SciPy's CSR index arrays and the pools
+// of a click log are int32), so that a VisitPlan reads it where it lies: a widened copy of a day's
+// pools and context indices is 0.56 GB of fresh memory. The viewed memory must outlive the view.
+class IndexSpan {
+ public:
+  IndexSpan(const IndexVector& v) noexcept : p64_(v.data()), n_(v.size()) {}                    // NOLINT
+  IndexSpan(const Eigen::Ref<const IndexVector>& v) noexcept : p64_(v.data()), n_(v.size()) {}  // NOLINT
+  IndexSpan(const Eigen::Map<const IndexVector>& v) noexcept : p64_(v.data()), n_(v.size()) {}  // NOLINT
+  IndexSpan(const std::int64_t* data, Index size) noexcept : p64_(data), n_(size) {}
+  IndexSpan(const std::int32_t* data, Index size) noexcept : p32_(data), n_(size) {}
+  Index size() const noexcept { return n_; }
+  Index operator()(Index k) const noexcept { return p32_ != nullptr ? Index{p32_[k]} : Index{p64_[k]}; }
+
+ private:
+  const std::int64_t* p64_ = nullptr;
+  const std::int32_t* p32_ = nullptr;
+  Index n_ = 0;
+};
+
 namespace detail {
 struct PlanData;
 }
@@ -56,9 +76,8 @@ struct PlanData;
 // deduplicate = false: every visit on its own (the same results). Holds no reference to its inputs.
 class VisitPlan {
  public:
-  VisitPlan(const Eigen::Ref<const IndexVector>& context_indptr, const Eigen::Ref<const IndexVector>& context_indices,
-            const Eigen::Ref<const Vector>& context_data, const Eigen::Ref<const IndexVector>& pool_indptr,
-            const Eigen::Ref<const IndexVector>& pool_indices, Index n_features, Index n_articles, int n_threads = 0,
+  VisitPlan(IndexSpan context_indptr, IndexSpan context_indices, const Eigen::Ref<const Vector>& context_data,
+            IndexSpan pool_indptr, IndexSpan pool_indices, Index n_features, Index n_articles, int n_threads = 0,
             bool deduplicate = true);
   Index n_visits() const;
   Index n_features() const;
