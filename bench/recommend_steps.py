@@ -202,17 +202,36 @@ def main(argv=None) -> int:
 def pca_agreement(log, model, oracle) -> str:
     """The choices of the PCA&QR and PCA&BLR policies of `model` (statistics projected from those of
     ψc) against `oracle`'s (statistics accumulated from the events) on `log`, as :func:`agreement`."""
-    from lga_cpp.recommend import log_nctr, model_recommend_many
-    from lga_cpp.recommend.evaluation import relative_score_gaps
+    from lga_cpp.recommend import model_recommend_many
 
     keys = sorted(k for k in oracle.policies_ if k in model.policies_)
-    mine = [model.policies_[k] for k in keys]
     ref = [oracle.policies_[k] for k in keys]
-    got = model_recommend_many(mine, log.pool_indptr, log.pool_indices, log.contexts)
+    got = model_recommend_many([model.policies_[k] for k in keys], log.pool_indptr, log.pool_indices, log.contexts)
     exact = model_recommend_many(ref, log.pool_indptr, log.pool_indices, log.contexts)
+    return choice_agreement("PCA policies, projected vs accumulated statistics", log, ref, got, exact)
+
+
+def agreement(log, model) -> str:
+    """The choices of the low-rank scoring of the nested families against the exact W_ path on `log`:
+    choices agreeing, the largest relative exact-score gap of a disagreement, the largest nCTR difference."""
+    from lga_cpp.recommend import model_recommend_many
+
+    sub = [p for p in model.policies_.values() if p.factors is not None]
+    got = model_recommend_many(sub, log.pool_indptr, log.pool_indices, log.contexts)
+    exact = model_recommend_many(sub, log.pool_indptr, log.pool_indices, log.contexts, low_rank=False)
+    return choice_agreement("low-rank vs exact", log, sub, got, exact)
+
+
+def choice_agreement(label: str, log, ref, got, exact) -> str:
+    """How the choices `got` (P × N) agree with `exact` of the policies `ref` on `log`: choices
+    agreeing, visits with any disagreement, the largest relative exact-score gap of a disagreement
+    (``relative_score_gaps`` of ref's exact scores) and the largest nCTR difference."""
+    from lga_cpp.recommend import log_nctr
+    from lga_cpp.recommend.evaluation import relative_score_gaps
+
     differ = got != exact
-    worst_gap, worst_nctr, worst_key = 0.0, 0.0, keys[0]
-    for k, key in enumerate(keys):
+    worst_gap, worst_nctr, worst = 0.0, 0.0, 0
+    for k in range(len(ref)):
         t = np.flatnonzero(differ[k])
         if t.size:
             gaps = relative_score_gaps(
@@ -221,46 +240,13 @@ def pca_agreement(log, model, oracle) -> str:
             worst_gap = max(worst_gap, float(np.abs(gaps).max()))
         d = abs(log_nctr(log, got[k]).nctr - log_nctr(log, exact[k]).nctr)
         if d >= worst_nctr:
-            worst_nctr, worst_key = d, key
+            worst_nctr, worst = d, k
     n = differ.size
     return (
-        f"PCA policies, projected vs accumulated statistics: {len(keys)} policies x {len(log)} visits; "
-        f"choices agreeing {n - int(differ.sum())} of {n} ({100.0 * (1 - differ.mean()):.5f}%); visits with any "
-        f"disagreement {int(np.count_nonzero(differ.any(axis=0)))}; largest relative exact-score gap of a "
-        f"disagreement {worst_gap:.3g}; largest nCTR difference {worst_nctr:.3g} ({worst_key[0]}, n = {worst_key[3]})"
-    )
-
-
-def agreement(log, model) -> str:
-    """The choices of the low-rank scoring of the nested families against the exact W_ path on `log`:
-    choices agreeing, the largest relative exact-score gap of a disagreement, the largest nCTR difference."""
-    from lga_cpp.recommend import log_nctr, model_recommend_many
-    from lga_cpp.recommend.evaluation import relative_score_gaps
-
-    pols = list(model.policies_.values())
-    low = [k for k, p in enumerate(pols) if p.factors is not None]
-    sub = [pols[k] for k in low]
-    got = model_recommend_many(sub, log.pool_indptr, log.pool_indices, log.contexts)
-    exact = model_recommend_many(sub, log.pool_indptr, log.pool_indices, log.contexts, low_rank=False)
-    differ = got != exact
-    worst_gap, worst_nctr, worst_policy = 0.0, 0.0, 0
-    for k in range(len(sub)):
-        t = np.flatnonzero(differ[k])
-        if t.size:
-            gaps = relative_score_gaps(
-                sub[k], log.contexts, log.pool_indptr, log.pool_indices, t, exact[k, t], got[k, t]
-            )
-            worst_gap = max(worst_gap, float(np.abs(gaps).max()))
-        d = abs(log_nctr(log, got[k]).nctr - log_nctr(log, exact[k]).nctr)
-        if d >= worst_nctr:
-            worst_nctr, worst_policy = d, k
-    n = differ.size
-    per_visit = int(np.count_nonzero(differ.any(axis=0)))
-    return (
-        f"low-rank vs exact: {len(sub)} policies x {len(log)} visits; choices agreeing {n - int(differ.sum())} of {n} "
-        f"({100.0 * (1 - differ.mean()):.5f}%); visits with any disagreement {per_visit}; "
+        f"{label}: {len(ref)} policies x {len(log)} visits; choices agreeing {n - int(differ.sum())} of {n} "
+        f"({100.0 * (1 - differ.mean()):.5f}%); visits with any disagreement {int(np.count_nonzero(differ.any(axis=0)))}; "
         f"largest relative exact-score gap of a disagreement {worst_gap:.3g}; "
-        f"largest nCTR difference {worst_nctr:.3g} ({sub[worst_policy].method}, n = {sub[worst_policy].n})"
+        f"largest nCTR difference {worst_nctr:.3g} ({ref[worst].method}, n = {ref[worst].n})"
     )
 
 
