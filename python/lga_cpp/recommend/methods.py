@@ -730,7 +730,9 @@ class RecommenderMethods(SparseInputEstimator):  # the contexts of the log are C
         }
         out = {}
         for mm in pca_methods:
-            src = have.get("quadratic") or (have.get("bilinear") if kinds[mm] == "bilinear" else None)
+            src = have.get("quadratic")
+            if src is None and kinds[mm] == "bilinear":
+                src = have.get("bilinear")
             if src is not None:
                 out[mm] = src
         return out
