@@ -7,7 +7,7 @@ reward) over the scenes with hand contact (‖hand − o‖ <= 0.1 + 2.5/24), so
 rewards lie in [0, 1] up to the top percent. Also prints the overall maximum of max Ŝ / C.
 
     PYTHONPATH=python python3 studies/saliency_normaliser.py [--objects 100] [--postures 2000] [--seed 0]
-        [--angle-min A --angle-max B] [--distal-limit L]
+        [--angle-min A --angle-max B] [--distal-limit L] [--hand-intensity H]
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import argparse
 
 import numpy as np
 
-from lga_cpp import PlanarArm, SaliencyReward
+from lga_cpp import PlanarArm, SaliencyReward, SceneRenderer
 from lga_cpp.reaching.config import ReachingConfig
 from lga_cpp.reaching.perception import sample_objects
 
@@ -31,11 +31,13 @@ def main() -> None:
     ap.add_argument("--angle-min", type=float, default=cfg.object_angle_min)
     ap.add_argument("--angle-max", type=float, default=cfg.object_angle_max)
     ap.add_argument("--distal-limit", type=float, default=cfg.distal_limit)
+    ap.add_argument("--hand-intensity", type=float, default=cfg.hand_intensity)
     args = ap.parse_args()
     rng = np.random.default_rng(args.seed)
     lim = args.distal_limit
     arm = PlanarArm(lower=[-np.pi, -lim, -lim], upper=[np.pi, lim, lim])
-    raw = SaliencyReward(normaliser=1.0)  # rewards = max Ŝ
+    renderer = SceneRenderer(arm, hand_intensity=args.hand_intensity)
+    raw = SaliencyReward(renderer, normaliser=1.0)  # rewards = max Ŝ
     objs = sample_objects(args.objects, rng, angle_min=args.angle_min, angle_max=args.angle_max)
     sal_contact, sal_all = [], []
     for o in objs:

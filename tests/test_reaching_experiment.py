@@ -36,6 +36,7 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     # The turned scene with its home posture and the distal limits ±3π/4 (docs/design/reaching.md §1)
     assert (cfg.object_angle_min, cfg.object_angle_max, cfg.home_q1) == (-math.pi / 2, math.pi / 2, -math.pi / 2)
     assert cfg.distal_limit == 3 * math.pi / 4 and cfg.object_angle_exponent == 0.5
+    assert cfg.hand_intensity == 0.5  # the hand disk drawn like the segments (docs/design/reaching.md §2)
     assert cfg.gb_replay_passes == 0  # g is not consolidated (the paper; an option, see docs/reaching.md)
 
 
@@ -102,6 +103,7 @@ def test_epoch_arrays_and_state_round_trip():
         ({"trials": 0}, "trials"),
         ({"distal_limit": 0.0}, "distal_limit"),
         ({"object_angle_exponent": -1.0}, "object_angle_exponent"),
+        ({"hand_intensity": -0.5}, "hand_intensity must be finite and >= 0"),
     ],
 )
 def test_bad_parameters_raise(override, match):
@@ -171,30 +173,59 @@ def test_distal_limit_bounds_the_executed_actions_and_the_clipped_share():
     assert all(sum(e["sector_samples"]) == 250 for e in wide)
 
 
-def _as_format_2(state: bytes) -> bytes:
-    """A format-3 state of an experiment with the legacy distal_limit and object_angle_exponent,
-    rewritten as the format-2 state the same experiment gave before those fields existed: tags
-    ReachingExperiment/2 and ObjectMotion/1, without the two fields."""
+def _tag(t: str) -> bytes:
     import struct
 
-    def tag(t: str) -> bytes:
-        return struct.pack("<Q", len(t)) + t.encode()
+    return struct.pack("<Q", len(t)) + t.encode()
 
-    assert state.startswith(tag("ReachingExperiment/3"))
+
+def _params_span(state: bytes) -> tuple[int, int]:
+    """Where the params of a format-4 state start and end (they follow the tag)."""
+    assert state.startswith(_tag("ReachingExperiment/4"))
     sizes = [1 if isinstance(getattr(ReachingConfig(), n), bool) else 8 for n in lga_cpp.ReachingParams.field_names]
-    p0 = len(tag("ReachingExperiment/3"))
-    p1 = p0 + sum(sizes)  # end of the params; the new fields are the last two doubles
+    p0 = len(_tag("ReachingExperiment/4"))
+    return p0, p0 + sum(sizes)
+
+
+def _as_format_3(state: bytes) -> bytes:
+    """A format-4 state of an experiment with the legacy hand_intensity (0.5), rewritten as the
+    format-3 state the same experiment gave before the field existed: tag ReachingExperiment/3,
+    without the last double of the params."""
+    p0, p1 = _params_span(state)
+    return _tag("ReachingExperiment/3") + state[p0 : p1 - 8] + state[p1:]
+
+
+def _as_format_2(state: bytes) -> bytes:
+    """A format-4 state of an experiment with the legacy distal_limit, object_angle_exponent and
+    hand_intensity, rewritten as the format-2 state the same experiment gave before those fields
+    existed: tags ReachingExperiment/2 and ObjectMotion/1, without the three fields."""
+    p0, p1 = _params_span(state)  # the new fields are the last three doubles of the params
     om = p1 + 8  # after the seed: ObjectMotion/2, then r_min, r_max, angle_min, angle_max, speed, angle_exponent
-    assert state[om:].startswith(tag("ObjectMotion/2"))
-    body = om + len(tag("ObjectMotion/2"))
+    assert state[om:].startswith(_tag("ObjectMotion/2"))
+    body = om + len(_tag("ObjectMotion/2"))
     return (
-        tag("ReachingExperiment/2")
-        + state[p0 : p1 - 16]
+        _tag("ReachingExperiment/2")
+        + state[p0 : p1 - 24]
         + state[p1:om]
-        + tag("ObjectMotion/1")
+        + _tag("ObjectMotion/1")
         + state[body : body + 40]
         + state[body + 48 :]
     )
+
+
+def test_a_state_of_format_3_loads_with_the_hand_at_the_arms_intensity():
+    # A state saved before hand_intensity existed drew the hand at the segments' 0.5.
+    cfg = ReachingConfig(**FAST)
+    exp = lga_cpp.ReachingExperiment(make_params(cfg), 3)
+    exp.run_epoch()
+    old = _as_format_3(exp.save())
+    loaded = lga_cpp.ReachingExperiment.from_bytes(old)
+    assert loaded.params.hand_intensity == 0.5
+    assert loaded.save() == exp.save()
+    np.testing.assert_array_equal(loaded.run_epoch()["goal"], exp.run_epoch()["goal"])
+    bright = lga_cpp.ReachingExperiment(make_params(dataclasses.replace(cfg, hand_intensity=1.0)), 3)
+    with pytest.raises(ValueError, match="different ReachingParams"):
+        bright.load(old)
 
 
 def test_a_state_of_format_2_loads_with_the_legacy_arm_and_motion():

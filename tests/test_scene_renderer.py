@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -64,3 +66,29 @@ def test_parameters_and_errors():
         SceneRenderer().render(np.zeros(3), [np.inf, 0.0])
     with pytest.raises(ValueError, match="o must have 2 entries"):
         SceneRenderer().render(np.zeros(3), [0.0, 0.0, 0.0])
+
+
+def test_hand_intensity_of_its_own():
+    # By default the hand disk follows the segments' intensity; given, it scales the disk alone.
+    q = np.array([0.0, np.pi / 2, -np.pi / 2])  # hand at pixel (40, 16), segments far from it
+    assert SceneRenderer(arm_intensity=0.25).hand_intensity == 0.25
+    bright = SceneRenderer(hand_intensity=1.0)
+    assert bright.hand_intensity == 1.0 and bright.arm_intensity == 0.5
+    img, ref = bright.render(q), SceneRenderer().render(q)
+    assert img[16, 40] == pytest.approx(1.0) and ref[16, 40] == pytest.approx(0.5)
+    no_hand = SceneRenderer(hand_radius_px=0).render(q)
+    far = no_hand > 0  # the segments' pixels outside the disk keep 0.5 of coverage
+    far &= SceneRenderer(arm_intensity=0.0, hand_intensity=1.0).render(q) == 0
+    assert far.sum() > 10
+    np.testing.assert_array_equal(img[far], ref[far])
+    again = pickle.loads(pickle.dumps(bright))
+    assert again.hand_intensity == 1.0
+    np.testing.assert_array_equal(again.render(q), img)
+    # a pickle of 7 fields predates hand_intensity: the hand at the arm's intensity
+    state = bright.__getstate__()
+    assert len(state) == 8
+    old = SceneRenderer.__new__(SceneRenderer)
+    old.__setstate__(state[:5] + (0.3,) + state[6:7])
+    assert old.hand_intensity == 0.3 and old.arm_intensity == 0.3
+    with pytest.raises(ValueError, match="hand_intensity must be finite and >= 0, got -1"):
+        SceneRenderer(hand_intensity=-1)

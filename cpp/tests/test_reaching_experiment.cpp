@@ -182,20 +182,24 @@ TEST(ReachingExperiment, ConsolidationOfGoalBabblingTrainsOnlyG) {
   EXPECT_THROW(ReachingExperiment(p, 0), std::invalid_argument);
 }
 
-// Format 1 (before gb_replay_passes) = format 3 with tag ".../1" and without the three fields added
-// since (the int64 gb_replay_passes, the doubles distal_limit and object_angle_exponent, stored last);
-// format 2 = format 3 without the two doubles. The experiment is built with the older formats' values
-// of those fields, so the cut state loads as the same experiment.
+// Format 1 (before gb_replay_passes) = format 4 with tag ".../1" and without the four fields added
+// since (the int64 gb_replay_passes, the doubles distal_limit, object_angle_exponent and
+// hand_intensity, stored last); format 2 = format 4 without the three doubles; format 3 = format 4
+// without hand_intensity. The experiment is built with the older formats' values of those fields,
+// so the cut state loads as the same experiment.
 namespace {
 ReachingParams legacy_params(int format) {
   ReachingParams p = small();
-  p.distal_limit = lga::kPi / 2;
-  p.object_angle_exponent = 1.0;
+  if (format < 4) p.hand_intensity = 0.5;
+  if (format < 3) {
+    p.distal_limit = lga::kPi / 2;
+    p.object_angle_exponent = 1.0;
+  }
   if (format < 2) p.gb_replay_passes = 0;
   return p;
 }
 
-// A state of `format` made from a format-3 state of `marked` (gb_replay_passes marked to find it).
+// A state of `format` made from a format-4 state of `marked` (gb_replay_passes marked to find it).
 std::string older_state(const ReachingParams& marked, int format) {
   std::string v = ReachingExperiment(marked, 4).save();
   const std::int64_t mark = marked.gb_replay_passes;
@@ -203,9 +207,10 @@ std::string older_state(const ReachingParams& marked, int format) {
   const auto at = v.find(needle);
   EXPECT_NE(at, std::string::npos);
   EXPECT_EQ(v.find(needle, at + 1), std::string::npos);
-  if (format == 1) v.erase(at, sizeof mark + 2 * sizeof(double));
-  if (format == 2) v.erase(at + sizeof mark, 2 * sizeof(double));
-  const auto tag = v.find("ReachingExperiment/3");
+  if (format == 1) v.erase(at, sizeof mark + 3 * sizeof(double));
+  if (format == 2) v.erase(at + sizeof mark, 3 * sizeof(double));
+  if (format == 3) v.erase(at + sizeof mark + 2 * sizeof(double), sizeof(double));
+  const auto tag = v.find("ReachingExperiment/4");
   EXPECT_NE(tag, std::string::npos);
   v[tag + 19] = static_cast<char>('0' + format);
   return v;
@@ -213,13 +218,14 @@ std::string older_state(const ReachingParams& marked, int format) {
 }  // namespace
 
 TEST(ReachingExperiment, LoadsStatesOfFormat1WithoutGoalBabblingConsolidation) {
-  ReachingParams marked = legacy_params(3);
+  ReachingParams marked = legacy_params(2);
   marked.gb_replay_passes = 0x5A17C0DE42LL;
   std::string v1 = older_state(marked, 1);
   ReachingExperiment loaded = ReachingExperiment::from_bytes(v1);
   EXPECT_EQ(loaded.params().gb_replay_passes, 0);
   EXPECT_EQ(loaded.params().distal_limit, lga::kPi / 2);
   EXPECT_EQ(loaded.params().object_angle_exponent, 1.0);
+  EXPECT_EQ(loaded.params().hand_intensity, 0.5);
   EXPECT_TRUE(loaded == ReachingExperiment(legacy_params(1), 4));
   const auto tag = v1.find("ReachingExperiment/1");
   ASSERT_NE(tag, std::string::npos);
@@ -228,7 +234,7 @@ TEST(ReachingExperiment, LoadsStatesOfFormat1WithoutGoalBabblingConsolidation) {
 }
 
 TEST(ReachingExperiment, LoadsStatesOfFormat2WithTheUpperSceneLimits) {
-  ReachingParams marked = legacy_params(3);
+  ReachingParams marked = legacy_params(2);
   marked.gb_replay_passes = 0x5A17C0DE42LL;
   ReachingExperiment loaded = ReachingExperiment::from_bytes(older_state(marked, 2));
   EXPECT_EQ(loaded.params().gb_replay_passes, 0x5A17C0DE42LL);
@@ -237,35 +243,52 @@ TEST(ReachingExperiment, LoadsStatesOfFormat2WithTheUpperSceneLimits) {
   EXPECT_TRUE(loaded == ReachingExperiment(marked, 4));
 }
 
-TEST(ReachingExperiment, SavedTagParamsAndSeedAreByteIdenticalToFormat3) {
-  // The leading part of save() (tag, every ReachingParams field, seed) written by the format-3 layout
+TEST(ReachingExperiment, LoadsStatesOfFormat3WithTheHandAtTheArmsIntensity) {
+  ReachingParams marked = legacy_params(3);
+  marked.gb_replay_passes = 0x5A17C0DE42LL;
+  marked.distal_limit = 2.0;  // format 3 stores these two: they must survive the load
+  marked.object_angle_exponent = 0.7;
+  ReachingExperiment loaded = ReachingExperiment::from_bytes(older_state(marked, 3));
+  EXPECT_EQ(loaded.params().gb_replay_passes, 0x5A17C0DE42LL);
+  EXPECT_EQ(loaded.params().distal_limit, 2.0);
+  EXPECT_EQ(loaded.params().object_angle_exponent, 0.7);
+  EXPECT_EQ(loaded.params().hand_intensity, 0.5);
+  EXPECT_TRUE(loaded == ReachingExperiment(marked, 4));
+  ReachingParams bright = marked;
+  bright.hand_intensity = 1.0;
+  EXPECT_FALSE(loaded == ReachingExperiment(bright, 4));
+}
+
+TEST(ReachingExperiment, SavedTagParamsAndSeedAreByteIdenticalToFormat4) {
+  // The leading part of save() (tag, every ReachingParams field, seed) written by the format-4 layout
   // that checkpoints on disk have: its FNV-1a (lga::fnv1a64) and length are fixed. The rest of the state
   // (learners, streams, buffer) depends on floating-point contraction of the build and is not compared.
   auto prefix_of = [](const std::string& state) {
-    const std::size_t n = 28 + 27 * 8 + 7 * 8 + 1 + 8;  // tag "ReachingExperiment/3"; doubles, int64s, bool; seed
+    const std::size_t n = 28 + 28 * 8 + 7 * 8 + 1 + 8;  // tag "ReachingExperiment/4"; doubles, int64s, bool; seed
     const std::string object_tag = state.substr(n + 8, 14);
     EXPECT_EQ(object_tag, "ObjectMotion/2");  // the object's part follows the seed
     return std::make_pair(n, lga::fnv1a64(state.data(), n));
   };
   const auto initial = prefix_of(ReachingExperiment().save());
-  EXPECT_EQ(initial.first, 309u);
-  EXPECT_EQ(initial.second, 0xa6c3bb09c93ecc0fULL);
+  EXPECT_EQ(initial.first, 317u);
+  EXPECT_EQ(initial.second, 0x1057d1f1dcb4bd7dULL);
   ReachingParams p;
   p.epoch_samples = 50;
   p.replay_size = 120;
   ReachingExperiment e(p, 7);
   for (int k = 0; k < 3; ++k) e.run_epoch();
-  EXPECT_EQ(prefix_of(e.save()).second, 0x5b467b4fc93ecc0fULL);
+  EXPECT_EQ(prefix_of(e.save()).second, 0x64e9aef3dcb4bd7dULL);
 }
 
 TEST(ReachingExperiment, FieldNamesFollowTheDeclarationOrder) {
   const std::vector<std::string> names(std::begin(ReachingParams::field_names), std::end(ReachingParams::field_names));
-  ASSERT_EQ(names.size(), 35u);
+  ASSERT_EQ(names.size(), 36u);
   EXPECT_EQ(names.front(), "object_r_min");
   EXPECT_EQ(names[5], "noise_dims");
   EXPECT_EQ(names[29], "consolidation");
   EXPECT_EQ(names[32], "gb_replay_passes");
-  EXPECT_EQ(names.back(), "object_angle_exponent");
+  EXPECT_EQ(names[34], "object_angle_exponent");
+  EXPECT_EQ(names.back(), "hand_intensity");
 }
 
 TEST(ReachingExperiment, EachValidationRuleHasItsMessage) {

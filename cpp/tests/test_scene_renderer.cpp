@@ -92,6 +92,35 @@ TEST(SceneRenderer, AdditiveOverlapReachesOneAndAHalf) {
   EXPECT_FLOAT_EQ(static_cast<float>(mx), 1.0f);
 }
 
+TEST(SceneRenderer, HandIntensityOfItsOwnScalesOnlyTheHandDisk) {
+  // A = max(segments · 0.5, hand · 1.0) = max(the arm without its hand disk, 2 · the hand disk alone),
+  // exactly (the scales differ by a power of 2); at the arm's own intensity nothing changes.
+  lga::RenderParams bright, no_hand, hand_only, same;
+  bright.hand_intensity = 1.0;
+  no_hand.hand_radius_px = 0.0;
+  hand_only.arm_intensity = 0.0;
+  same.hand_intensity = same.arm_intensity;
+  SceneRenderer rb(PlanarArm(), bright), rn(PlanarArm(), no_hand), rh(PlanarArm(), hand_only), rs(PlanarArm(), same),
+      rd;
+  std::mt19937_64 rng(5);
+  for (int i = 0; i < 50; ++i) {
+    const PlanarArm::Joints q = rb.arm().sample_posture(rng);
+    const PlanarArm::Point o = rb.arm().hand(q);
+    rb.render(q, o);
+    rn.render(q, o);
+    rh.render(q, o);
+    cv::Mat expect = cv::max(rn.arm_layer(), 2.0 * rh.arm_layer());
+    EXPECT_EQ(cv::norm(rb.arm_layer(), expect, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(rb.image(), rb.arm_layer() + rb.object_layer(), cv::NORM_INF), 0.0);
+    double mx = 0;
+    cv::minMaxLoc(rb.arm_layer(), nullptr, &mx);
+    EXPECT_FLOAT_EQ(static_cast<float>(mx), 1.0f);  // the hand disk's centre
+    EXPECT_EQ(cv::norm(rs.render(q, o), rd.render(q, o), cv::NORM_INF), 0.0);
+  }
+  EXPECT_EQ(rb.params().hand_intensity, 1.0);
+  EXPECT_EQ(rd.params().hand_intensity, rd.params().arm_intensity);
+}
+
 TEST(SceneRenderer, ObjectDiskHasSubPixelPosition) {
   SceneRenderer ren;
   const PlanarArm::Joints far(kPi, 0, 0);  // arm along −x, far from the object
@@ -141,6 +170,14 @@ TEST(SceneRenderer, BadParametersThrow) {
   p = lga::RenderParams();
   p.arm_intensity = std::nan("");
   EXPECT_THROW(SceneRenderer(PlanarArm(), p), std::invalid_argument);
+  p = lga::RenderParams();
+  p.hand_intensity = -0.1;
+  try {
+    SceneRenderer bad(PlanarArm(), p);
+    ADD_FAILURE() << "a negative hand_intensity was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("hand_intensity"), std::string::npos) << e.what();
+  }
   SceneRenderer ren;
   EXPECT_THROW(ren.render(PlanarArm::Joints(0, 0, 0), PlanarArm::Point(std::nan(""), 0)), std::invalid_argument);
   EXPECT_THROW(ren.render(PlanarArm::Joints(INFINITY, 0, 0)), std::invalid_argument);

@@ -731,7 +731,7 @@ class ReachingParams:
     """
     Every parameter of the reaching experiment; defaults = the paper's values or docs/design/reaching.md's.
     """
-    field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes', 'gb_replay_passes', 'distal_limit', 'object_angle_exponent']
+    field_names: typing.ClassVar[list] = ['object_r_min', 'object_r_max', 'object_angle_min', 'object_angle_max', 'object_speed', 'noise_dims', 'noise_std', 'reward_normaliser', 'saliency_sigma', 'latent_dim', 'eta_d', 'eta_c', 'epsilon', 'radius_h', 'radius_f', 'radius_ec', 'radius_ea', 'init_sd', 'cutoff', 'gb_eta', 'gb_radius', 'gb_sigma', 'gb_sigma_delta_ratio', 'home_q1', 'home_q2', 'home_q3', 'home_probability', 'home_interval', 'epoch_samples', 'consolidation', 'replay_size', 'replay_passes', 'gb_replay_passes', 'distal_limit', 'object_angle_exponent', 'hand_intensity']
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
@@ -833,6 +833,14 @@ class ReachingParams:
         """
     @gb_sigma_delta_ratio.setter
     def gb_sigma_delta_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def hand_intensity(self) -> float:
+        """
+        intensity of the hand disk in the camera image (segments: 0.5)
+        """
+    @hand_intensity.setter
+    def hand_intensity(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def home_interval(self) -> int:
@@ -1470,13 +1478,14 @@ class SceneRenderer:
     """
     The 48×48 camera image of the reaching experiment.
     
-    Pixel (col, row) = (24 + 24x, 24 − 24y). Arm layer: three 1-px anti-aliased segments and a hand disk
-    of radius 2.5 px at intensity 0.5, combined by max; object layer: a disk of radius 2.4 px at 1.0;
-    image = arm layer + object layer (overlap reaches 1.5). render() returns a float32 copy.
+    Pixel (col, row) = (24 + 24x, 24 − 24y). Arm layer: three 1-px anti-aliased segments at intensity
+    arm_intensity (0.5) and a hand disk of radius 2.5 px at hand_intensity (None: arm_intensity),
+    combined by max; object layer: a disk of radius 2.4 px at 1.0; image = arm layer + object layer
+    (overlap reaches 1.5). render() returns a float32 copy.
     """
-    def __getstate__(self) -> tuple[typing.Any, int, float, float, float, float, float]:
+    def __getstate__(self) -> tuple[typing.Any, int, float, float, float, float, float, float]:
         ...
-    def __init__(self, arm: PlanarArm = None, size: typing.SupportsInt | typing.SupportsIndex = 48, pixels_per_unit: typing.SupportsFloat | typing.SupportsIndex = 24.0, hand_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.5, object_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.4, arm_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.5, object_intensity: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
+    def __init__(self, arm: PlanarArm = None, size: typing.SupportsInt | typing.SupportsIndex = 48, pixels_per_unit: typing.SupportsFloat | typing.SupportsIndex = 24.0, hand_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.5, object_radius_px: typing.SupportsFloat | typing.SupportsIndex = 2.4, arm_intensity: typing.SupportsFloat | typing.SupportsIndex = 0.5, object_intensity: typing.SupportsFloat | typing.SupportsIndex = 1.0, hand_intensity: typing.SupportsFloat | typing.SupportsIndex | None = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -1501,6 +1510,9 @@ class SceneRenderer:
         """
         Arm layer of the last render.
         """
+    @property
+    def hand_intensity(self) -> float:
+        ...
     @property
     def hand_radius_px(self) -> float:
         ...

@@ -14,10 +14,11 @@ namespace {
 // Stream ids of derive_seed (fixed: changing them changes every result).
 enum : std::uint64_t { kStreamObject = 1, kStreamNoise = 2, kStreamBabbling = 3, kStreamReplay = 4, kStreamLGA = 5 };
 
-// Format 2 added gb_replay_passes to the params, format 3 distal_limit and object_angle_exponent;
-// an older state loads with the fields' LGA_REACHING_LEGACY values.
-constexpr int kFormat = 3;
-constexpr const char* kTag = "ReachingExperiment/3";
+// Format 2 added gb_replay_passes to the params, format 3 distal_limit and object_angle_exponent,
+// format 4 hand_intensity; an older state loads with the fields' LGA_REACHING_LEGACY values.
+constexpr int kFormat = 4;
+constexpr const char* kTag = "ReachingExperiment/4";
+constexpr const char* kTagV3 = "ReachingExperiment/3";
 constexpr const char* kTagV2 = "ReachingExperiment/2";
 constexpr const char* kTagV1 = "ReachingExperiment/1";
 #define LGA_REACHING_SINCE(type, name, value, rule, since, doc) \
@@ -100,6 +101,12 @@ ArmParams arm_params(const ReachingParams& p) {
   return a;
 }
 
+RenderParams render_params(const ReachingParams& p) {
+  RenderParams r;
+  r.hand_intensity = p.hand_intensity;
+  return r;
+}
+
 SaliencyParams saliency_params(const ReachingParams& p) {
   SaliencyParams s;
   s.sigma = p.saliency_sigma;
@@ -162,7 +169,7 @@ ReachingExperiment::ReachingExperiment(const ReachingParams& params, std::uint64
     : p_((params.validate(), params)),
       seed_(seed),
       arm_(arm_params(params)),
-      reward_(SceneRenderer(arm_), saliency_params(params)),
+      reward_(SceneRenderer(arm_, render_params(params)), saliency_params(params)),
       object_(object_params(params), derive_seed(seed, kStreamObject)),
       lga_(lga_params(params, seed)),
       gb_(gb_params(params, arm_, seed)),
@@ -346,10 +353,12 @@ ReachingParams get_params(ByteReader& r, int format) {
 #undef LGA_REACHING_GET
   return p;
 }
-// The format of a state: 3 (current), 2 (before distal_limit) or 1 (before gb_replay_passes).
+// The format of a state: 4 (current), 3 (before hand_intensity), 2 (before distal_limit) or 1 (before
+// gb_replay_passes).
 int read_tag(ByteReader& r) {
   const std::string got = r.get_string("tag");
   if (got == kTag) return kFormat;
+  if (got == kTagV3) return 3;
   if (got == kTagV2) return 2;
   if (got == kTagV1) return 1;
   r.fail("tag", msg("expected '", kTag, "', got '", got.substr(0, 40), "'"));

@@ -75,6 +75,8 @@ void RenderParams::validate() const {
           "object_radius_px must be finite, >= 0 and <= size, got ", object_radius_px);
   require(std::isfinite(arm_intensity) && arm_intensity >= 0.0, "arm_intensity must be finite and >= 0, got ",
           arm_intensity);
+  require(std::isfinite(hand_intensity) && hand_intensity >= 0.0, "hand_intensity must be finite and >= 0, got ",
+          hand_intensity);
   require(std::isfinite(object_intensity) && object_intensity >= 0.0, "object_intensity must be finite and >= 0, got ",
           object_intensity);
 }
@@ -103,6 +105,7 @@ void SceneRenderer::allocate() {
   const int n = params_.size;
   arm8_ = cv::Mat::zeros(n, n, CV_8UC1);
   prim8_ = cv::Mat::zeros(n, n, CV_8UC1);
+  hand8_ = cv::Mat::zeros(n, n, CV_8UC1);
   object8_ = cv::Mat::zeros(n, n, CV_8UC1);
   arm_f_ = cv::Mat::zeros(n, n, CV_32FC1);
   object_f_ = cv::Mat::zeros(n, n, CV_32FC1);
@@ -127,13 +130,17 @@ void SceneRenderer::draw_arm(const Joints& q) {
     cv::line(prim8_, fixed_point(a.x(), a.y()), fixed_point(b.x(), b.y()), cv::Scalar(255), 1, cv::LINE_AA, kShift);
     max_into(arm8_, prim8_);
   }
-  // Hand disk of radius 2.5 px.
+  // Hand disk of radius 2.5 px: into the segments' buffer when it shares their intensity (one
+  // coverage, one scale), else into its own, which compose() scales by the hand's intensity.
+  const bool own_layer = separate_hand();
+  if (own_layer) clear(hand8_);
   const Eigen::Vector2d h = to_pixel(p.col(3));
   if (params_.hand_radius_px > 0.0 && disk_visible(h, params_.hand_radius_px, n)) {
-    clear(prim8_);
-    cv::circle(prim8_, fixed_point(h.x(), h.y()), static_cast<int>(std::lround(params_.hand_radius_px * kScale)),
+    cv::Mat& target = own_layer ? hand8_ : prim8_;
+    if (!own_layer) clear(prim8_);
+    cv::circle(target, fixed_point(h.x(), h.y()), static_cast<int>(std::lround(params_.hand_radius_px * kScale)),
                cv::Scalar(255), cv::FILLED, cv::LINE_AA, kShift);
-    max_into(arm8_, prim8_);
+    if (!own_layer) max_into(arm8_, prim8_);
   }
 }
 
@@ -156,6 +163,16 @@ void SceneRenderer::compose() {
   float* B = object_f_.ptr<float>(0);
   float* I = image_.ptr<float>(0);
   const size_t n = image_.total();
+  if (separate_hand()) {  // A = max(segments · arm_intensity, hand disk · hand_intensity)
+    const float sh = static_cast<float>(params_.hand_intensity / 255.0);
+    const uchar* h8 = hand8_.ptr<uchar>(0);
+    for (size_t i = 0; i < n; ++i) {
+      A[i] = std::max(sa * a8[i], sh * h8[i]);
+      B[i] = so * o8[i];
+      I[i] = A[i] + B[i];
+    }
+    return;
+  }
   for (size_t i = 0; i < n; ++i) {
     A[i] = sa * a8[i];
     B[i] = so * o8[i];

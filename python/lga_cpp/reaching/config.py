@@ -67,6 +67,8 @@ class ReachingConfig:
     # arm and object motion (docs/design/reaching.md §1, §10)
     distal_limit: float = 3 * math.pi / 4  # q2, q3 in [-distal_limit, distal_limit]
     object_angle_exponent: float = 0.5  # γ of the target angle: 1 uniform, < 1 favours the region's ends
+    # camera image (docs/design/reaching.md §2)
+    hand_intensity: float = 0.5  # the hand disk's intensity (the segments': 0.5)
 
     @property
     def n_epochs(self) -> int:
@@ -97,7 +99,12 @@ def make_params(config: ReachingConfig):
 # Fields added to ReachingConfig after the first results.json / checkpoint format, with the value
 # every run of an older version used (a field is only ever added with the old behaviour as its
 # default): a results.json or checkpoint that lacks one is read with it.
-ADDED_FIELDS = {"gb_replay_passes": 0, "distal_limit": math.pi / 2, "object_angle_exponent": 1.0}
+ADDED_FIELDS = {
+    "gb_replay_passes": 0,
+    "distal_limit": math.pi / 2,
+    "object_angle_exponent": 1.0,
+    "hand_intensity": 0.5,
+}
 
 
 def with_added_fields(config_dict: dict) -> dict:

@@ -112,14 +112,17 @@ class ByteWriter;
   /* --- added in format 3 (docs/design/reaching.md §1, §10) --- */                                              \
   X(double, distal_limit, 3 * kPi / 4, positive, 3, "joint limits of q2, q3: [-distal_limit, distal_limit] [rad]") \
   X(double, object_angle_exponent, 0.5, positive, 3,                                                               \
-    "γ of the object's target angle (1 = uniform; < 1 visits the ends of the angle range more often)")
+    "γ of the object's target angle (1 = uniform; < 1 visits the ends of the angle range more often)")             \
+  /* --- added in format 4 (docs/design/reaching.md §2) --- */                                                    \
+  X(double, hand_intensity, 0.5, non_negative, 4, "intensity of the hand disk in the camera image (segments: 0.5)")
 
 // The value a field added after format 1 had before it existed (what a state of an older format is
 // read with; the field's default may differ): X(name, value).
-#define LGA_REACHING_LEGACY(X) \
-  X(gb_replay_passes, 0)       \
-  X(distal_limit, kPi / 2)     \
-  X(object_angle_exponent, 1.0)
+#define LGA_REACHING_LEGACY(X)  \
+  X(gb_replay_passes, 0)        \
+  X(distal_limit, kPi / 2)      \
+  X(object_angle_exponent, 1.0) \
+  X(hand_intensity, 0.5)
 
 struct ReachingParams {
 #define LGA_REACHING_MEMBER(type, name, value, rule, since, doc) type name = value;

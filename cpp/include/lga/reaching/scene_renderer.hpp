@@ -2,7 +2,8 @@
 // the planar arm and the object, background 0.
 //
 //   world → pixel: col = c0 + s·x, row = c0 − s·y   (c0 = size/2 = 24, s = 24 px per world unit)
-//   arm layer    A = max(3 segments as 1-px anti-aliased lines, hand disk of radius 2.5 px) · 0.5
+//   arm layer    A = max(3 segments as 1-px anti-aliased lines · 0.5, hand disk of radius 2.5 px · 0.5)
+//                (the hand's intensity is a parameter of its own, by default the segments')
 //   object layer B = object disk of radius 2.4 px · 1.0
 //   image        I = A + B        (additive: the hand over the object reaches 1.5; no occlusion)
 //
@@ -30,7 +31,8 @@ struct RenderParams {
   double pixels_per_unit = 24.0;  // s: pixels per world unit (> 0); [−1, 1]² fills the 48×48 image
   double hand_radius_px = 2.5;    // hand disk radius [px] (>= 0)
   double object_radius_px = 2.4;  // object disk radius [px] (>= 0), = 0.1 world units
-  double arm_intensity = 0.5;     // intensity of segments and hand disk (finite, >= 0)
+  double arm_intensity = 0.5;     // intensity of the segments (finite, >= 0)
+  double hand_intensity = 0.5;    // intensity of the hand disk (finite, >= 0); the arm's by default
   double object_intensity = 1.0;  // intensity of the object disk (finite, >= 0)
 
   // Throws std::invalid_argument naming the offending field.
@@ -72,11 +74,14 @@ class SceneRenderer {
   void draw_arm(const Joints& q);
   void draw_object(const Point* o);
   void compose();
+  // The hand disk is a layer of its own when its intensity differs from the segments'.
+  bool separate_hand() const noexcept { return params_.hand_intensity != params_.arm_intensity; }
 
   PlanarArm arm_;
   RenderParams params_;
   cv::Mat arm8_;      // CV_8U: max of the arm primitives (255 = full coverage)
   cv::Mat prim8_;     // CV_8U: scratch for one primitive
+  cv::Mat hand8_;     // CV_8U: hand disk, when it is drawn at an intensity other than the segments'
   cv::Mat object8_;   // CV_8U: object disk
   cv::Mat arm_f_;     // CV_32F arm layer
   cv::Mat object_f_;  // CV_32F object layer
