@@ -119,6 +119,11 @@ def test_reward_gap_samples_evenly_per_sector(run, pool):
     text = format_reward_gap("seed-0", rows).splitlines()
     assert text[0] == "seed-0: reward of the noise-free reach and the best hand-on-object reward minus it"
     assert len(text) == 2 + len(rows)
+    # the labels are the region's sectors (the turned scene: -90° ... 90°), 30° each
+    edges = np.degrees(np.linspace(*angles, 7))
+    for r, line in zip(rows, text[2:]):
+        assert (r["from_deg"], r["to_deg"]) == pytest.approx((edges[r["sector"]], edges[r["sector"] + 1]))
+        assert line.startswith(f"   {r['from_deg']:4.0f}-{r['to_deg']:3.0f} deg")
     with pytest.raises(ValueError, match="per_sector must be >= 1"):
         reward_gap(rec, t.experiment.params, pool, per_sector=0)
 
@@ -132,6 +137,11 @@ def test_latent_consistency_any_posture_is_at_least_as_close_as_a_true_reach(run
         assert np.isnan(r["d_true"]) or r["d_any"] <= r["d_true"] + 1e-12
     text = format_latent_consistency(t.name, t.epoch + 1, c).splitlines()
     assert text[0] == f"seed-0: epoch 7, latent spread {c['spread']:.3f}" and len(text) == 2 + len(c["rows"])
+    prm = t.experiment.params
+    edges = np.degrees(np.linspace(prm.object_angle_min, prm.object_angle_max, 7))
+    for r, line in zip(c["rows"], text[2:]):
+        assert (r["from_deg"], r["to_deg"]) == pytest.approx((edges[r["sector"]], edges[r["sector"] + 1]))
+        assert line.startswith(f"   {r['from_deg']:4.0f}-{r['to_deg']:3.0f} deg")
 
 
 def test_compare_of_a_run_with_itself_is_equal(run):

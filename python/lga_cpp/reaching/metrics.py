@@ -32,6 +32,7 @@ __all__ = [
     "pc1_nrmse",
     "epoch_metrics",
     "object_sectors",
+    "sector_edges_deg",
     "contact_by_sector",
     "clipped_share",
     "N_SECTORS",
@@ -200,6 +201,12 @@ def _sector_edges(n_sectors, angle_min, angle_max) -> np.ndarray:
     return np.linspace(float(angle_min), float(angle_max), int(n_sectors) + 1)
 
 
+def sector_edges_deg(n_sectors: int = N_SECTORS, angle_min: float = 0.0, angle_max: float = np.pi) -> np.ndarray:
+    """The n_sectors + 1 edges (degrees) of the equal angle sectors of [angle_min, angle_max]
+    (radians): the sectors of object_sectors."""
+    return np.round(np.degrees(_sector_edges(n_sectors, angle_min, angle_max)), 9)
+
+
 def object_sectors(objects, n_sectors: int = N_SECTORS, angle_min: float = 0.0, angle_max: float = np.pi) -> np.ndarray:
     """Index (0 … n_sectors−1) of the angle sector of atan2(o_y, o_x) ∈ [angle_min, angle_max]
     (radians, the object region's; default the upper half-annulus) of each object (N, 2): the
@@ -241,7 +248,7 @@ def contact_by_sector(
         if ih.shape != o.shape:
             raise ValueError(f"inverse_hand must have the shape of objects {o.shape}, got {ih.shape}")
         err = np.linalg.norm(ih - o, axis=1)
-    edges = np.round(np.degrees(_sector_edges(n_sectors, angle_min, angle_max)), 9)
+    edges = sector_edges_deg(n_sectors, angle_min, angle_max)
     rows = []
     for k in range(int(n_sectors)):
         m = idx == k

@@ -16,6 +16,7 @@ import warnings
 
 import numpy as np
 
+from ..metrics import sector_edges_deg
 from .trials import N_SECTORS, NEAR, sector_samples
 
 __all__ = ["format_latent_consistency", "latent_consistency"]
@@ -24,7 +25,7 @@ __all__ = ["format_latent_consistency", "latent_consistency"]
 def latent_consistency(experiment, record: dict, pool: tuple, per_sector: int = 60) -> dict:
     """``experiment`` in the state right after the epoch of ``record`` (its f̂ is the one probed),
     the posture pool ``(Q, H)`` of :func:`random_postures`: {"spread", "rows": per non-empty sector
-    {"sector", "n", "d_inv", "d_true", "d_any", "hand"}}."""
+    {"sector", "from_deg", "to_deg", "n", "d_inv", "d_true", "d_any", "hand"}}."""
     if per_sector < 1:
         raise ValueError(f"per_sector must be >= 1, got {per_sector}")
     pool_q, pool_hand = pool
@@ -35,7 +36,9 @@ def latent_consistency(experiment, record: dict, pool: tuple, per_sector: int = 
     spread = float(np.sqrt(((goal - goal.mean(0)) ** 2).sum(1).mean()))
     rows = []
     prm = experiment.params
-    for k, idx in sector_samples(o, per_sector, angle_range=(prm.object_angle_min, prm.object_angle_max)):
+    angle_range = (prm.object_angle_min, prm.object_angle_max)
+    edges = sector_edges_deg(N_SECTORS, *angle_range)
+    for k, idx in sector_samples(o, per_sector, angle_range=angle_range):
         d_true, d_any = [], []
         for i in idx:
             dist = np.linalg.norm(x_pool - goal[i], axis=1)
@@ -48,6 +51,8 @@ def latent_consistency(experiment, record: dict, pool: tuple, per_sector: int = 
         rows.append(
             {
                 "sector": k,
+                "from_deg": float(edges[k]),
+                "to_deg": float(edges[k + 1]),
                 "n": len(idx),
                 "d_inv": float(np.linalg.norm(x_inv[idx] - goal[idx], axis=1).mean()),
                 "d_true": mean_true,
@@ -60,15 +65,13 @@ def latent_consistency(experiment, record: dict, pool: tuple, per_sector: int = 
 
 def format_latent_consistency(trial: str, epoch: int, result: dict) -> str:
     """The text of one trial's :func:`latent_consistency` (``epoch``: the probed epoch)."""
-    width = 180 // N_SECTORS
     lines = [
         f"{trial}: epoch {epoch}, latent spread {result['spread']:.3f}",
         "   object angle  contexts  hand contact   d_inv  d_true   d_any",
     ]
     for r in result["rows"]:
-        lo = r["sector"] * width
         lines.append(
-            f"   {lo:4d}-{lo + width:3d} deg  {r['n']:8d}  {r['hand']:12.2f}  {r['d_inv']:6.3f}"
+            f"   {r['from_deg']:4.0f}-{r['to_deg']:3.0f} deg  {r['n']:8d}  {r['hand']:12.2f}  {r['d_inv']:6.3f}"
             f"  {r['d_true']:6.3f}  {r['d_any']:6.3f}"
         )
     return "\n".join(lines) + "\n"

@@ -13,6 +13,7 @@ import warnings
 
 import numpy as np
 
+from ..metrics import sector_edges_deg
 from .trials import N_SECTORS, NEAR, sector_samples
 
 __all__ = ["format_reward_gap", "reward_gap"]
@@ -21,7 +22,7 @@ __all__ = ["format_reward_gap", "reward_gap"]
 def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[dict]:
     """One epoch record (``run_epoch()``), the experiment's ``params`` (reward normaliser C and
     saliency σ) and the posture pool ``(Q, H)`` of :func:`random_postures`; per non-empty sector of
-    the object angle, ``per_sector`` evenly spaced samples: {"sector", "n", "hand", "arm_only",
+    the object angle, ``per_sector`` evenly spaced samples: {"sector", "from_deg", "to_deg", "n", "hand", "arm_only",
     "r_reach" (mean reward of g(ĥ(c))), "gap" (mean best hand-on-object reward minus it)}."""
     from ... import SaliencyReward
 
@@ -32,7 +33,9 @@ def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[
     o, q0 = record["object"], record["inverse_action"]
     hc, ac = record["hand_contact"] > 0, record["arm_contact"] > 0
     rows = []
-    for k, idx in sector_samples(o, per_sector, angle_range=(params.object_angle_min, params.object_angle_max)):
+    angle_range = (params.object_angle_min, params.object_angle_max)
+    edges = sector_edges_deg(N_SECTORS, *angle_range)
+    for k, idx in sector_samples(o, per_sector, angle_range=angle_range):
         r_reach = sal.rewards(q0[idx], o[idx])
         best = np.full(len(idx), np.nan)
         for j, i in enumerate(idx):
@@ -45,6 +48,8 @@ def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[
         rows.append(
             {
                 "sector": k,
+                "from_deg": float(edges[k]),
+                "to_deg": float(edges[k + 1]),
                 "n": len(idx),
                 "hand": float(hc[idx].mean()),
                 "arm_only": float((ac & ~hc)[idx].mean()),
@@ -57,15 +62,13 @@ def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[
 
 def format_reward_gap(trial: str, rows: list) -> str:
     """The text of one trial's :func:`reward_gap` rows."""
-    width = 180 // N_SECTORS
     lines = [
         f"{trial}: reward of the noise-free reach and the best hand-on-object reward minus it",
         "   object angle   reaches  hand contact  arm only  reward(reach)  best - reward(reach)",
     ]
     for r in rows:
-        lo = r["sector"] * width
         lines.append(
-            f"   {lo:4d}-{lo + width:3d} deg   {r['n']:7d}  {r['hand']:12.2f}  {r['arm_only']:8.2f}"
+            f"   {r['from_deg']:4.0f}-{r['to_deg']:3.0f} deg   {r['n']:7d}  {r['hand']:12.2f}  {r['arm_only']:8.2f}"
             f"  {r['r_reach']:13.3f}  {r['gap']:19.3f}"
         )
     return "\n".join(lines) + "\n"
