@@ -46,13 +46,15 @@ def test_agrees_with_opencv_python(rng):
         assert all(u.shape == (48, 48) for u in m["upsampled"])
 
 
-# The scenes of the acceptance tests: (object angle range, distal joint limit). The upper
-# half-annulus with ±π/2 is the paper-era scene; the turned region −90°…90° is the default of
-# `lga reach` (docs/design/reaching.md §1), with ±π/2 and with ±3π/4.
+# The scenes of the acceptance tests: (object angle range, distal joint limit, hand intensity, C).
+# The upper half-annulus with ±π/2 is the paper-era scene; the turned region −90°…90° is that of
+# `lga reach` (docs/design/reaching.md §1), with ±π/2 and with ±3π/4, and with the hand disk at the
+# segments' intensity 0.5 or at 1.0 with its own normaliser (§2, §3).
 SCENES = {
-    "upper, ±π/2": ((0.0, np.pi), np.pi / 2),
-    "turned, ±π/2": ((-np.pi / 2, np.pi / 2), np.pi / 2),
-    "turned, ±3π/4": ((-np.pi / 2, np.pi / 2), 3 * np.pi / 4),
+    "upper, ±π/2": ((0.0, np.pi), np.pi / 2, 0.5, SALIENCY_NORMALISER),
+    "turned, ±π/2": ((-np.pi / 2, np.pi / 2), np.pi / 2, 0.5, SALIENCY_NORMALISER),
+    "turned, ±3π/4": ((-np.pi / 2, np.pi / 2), 3 * np.pi / 4, 0.5, SALIENCY_NORMALISER),
+    "turned, ±3π/4, bright hand": ((-np.pi / 2, np.pi / 2), 3 * np.pi / 4, 1.0, 0.8564),
 }
 
 
@@ -60,10 +62,10 @@ SCENES = {
 def test_acceptance_best_posture_has_the_hand_in_the_object(scene):
     """Spec: for 50 random objects the best of 5000 random postures has ‖hand − o‖ <= 0.1 for >= 48;
     median reward hand contact > elbow/wrist-only contact > no contact; rewards in [0, 1.1]."""
-    (lo, hi), limit = SCENES[scene]
+    (lo, hi), limit, hand_intensity, C = SCENES[scene]
     rng = np.random.default_rng(2026)
     arm = PlanarArm(lower=[-np.pi, -limit, -limit], upper=[np.pi, limit, limit])
-    s = SaliencyReward()
+    s = SaliencyReward(SceneRenderer(arm, hand_intensity=hand_intensity), normaliser=C)
     objs = sample_objects(50, rng, angle_min=lo, angle_max=hi)
     inside = 0
     hand, armonly, none_ = [], [], []
@@ -84,17 +86,20 @@ def test_acceptance_best_posture_has_the_hand_in_the_object(scene):
     assert 0.85 < mh < 1.0  # C puts hand-contact rewards just below 1
 
 
+@pytest.mark.parametrize("hand_intensity", [0.5, 1.0])
 @pytest.mark.parametrize("o", [[0.3, 0.6], [0.6, -0.3]])  # in the upper and in the turned region
-def test_reward_decreases_with_hand_object_distance(rng, o):
+def test_reward_decreases_with_hand_object_distance(rng, o, hand_intensity):
     from scipy.stats import spearmanr
 
     arm = PlanarArm()
-    s = SaliencyReward()
+    s = SaliencyReward(SceneRenderer(arm, hand_intensity=hand_intensity))
     o = np.array(o)
     Q = rng.uniform(arm.lower, arm.upper, size=(3000, 3))
     r = s.rewards(Q, o)
     d = np.linalg.norm(arm.hand(Q) - o, axis=1)
-    assert spearmanr(r, d)[0] < -0.9
+    # A brighter hand is salient on its own as well, more so away from the image border, so the
+    # ordering by distance is a little weaker (measured: -0.89 here, median -0.944 over 50 objects)
+    assert spearmanr(r, d)[0] < (-0.9 if hand_intensity == 0.5 else -0.85)
 
 
 def test_batched_rewards_match_single_and_broadcast(rng):
