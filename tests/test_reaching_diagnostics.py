@@ -184,7 +184,7 @@ def test_epoch_records_of_a_stopped_run_come_from_its_checkpoints(tmp_path):
 
 def test_reward_landscape_peaks_at_the_object():
     objects = np.array([[0.6, 0.3], [-0.2, 0.7]])
-    L, edges = reward_landscape(objects, ReachingConfig().reward_normaliser, n_postures=30_000, grid=20, seed=1)
+    L, edges = reward_landscape(objects, ReachingConfig(), n_postures=30_000, grid=20, seed=1)
     assert L.shape == (2, 20, 20) and edges[0] == -1.0 and edges[-1] == 1.0
     centres = 0.5 * (edges[:-1] + edges[1:])
     for land, o in zip(L, objects):
@@ -196,10 +196,10 @@ def test_reward_landscape_peaks_at_the_object():
     # the shoulder cell: reached with today's distal limits ±3π/4, not with ±π/2 (radius ≥ 1/3)
     assert np.isfinite(L[0, 10, 10])
     narrow = ([-np.pi, -np.pi / 2, -np.pi / 2], [np.pi, np.pi / 2, np.pi / 2])
-    Ln, _ = reward_landscape(objects[:1], 0.6, n_postures=30_000, grid=20, seed=1, joint_limits=narrow)
+    Ln, _ = reward_landscape(objects[:1], ReachingConfig(), n_postures=30_000, grid=20, seed=1, joint_limits=narrow)
     assert np.isnan(Ln[0, 10, 10])
     with pytest.raises(ValueError, match="n_postures must be >= 1"):
-        reward_landscape(objects, 0.6, n_postures=0)
+        reward_landscape(objects, ReachingConfig(), n_postures=0)
 
 
 def test_figures_of_a_short_run(tmp_path):
@@ -210,7 +210,7 @@ def test_figures_of_a_short_run(tmp_path):
     worst, best = pick_contexts(rec)
     miss = np.linalg.norm(rec["inverse_hand"] - rec["object"], axis=1)
     assert miss[worst] >= miss[best]
-    p1 = plot_reward_landscape(rec, tmp_path / "land.png", cfg.reward_normaliser, n_postures=5000, grid=16)
+    p1 = plot_reward_landscape(rec, tmp_path / "land.png", cfg, n_postures=5000, grid=16)
     p2 = plot_goal_map(rec, tmp_path / "goal.png")
     data = {
         "config": {"epoch_samples": 250},

@@ -242,3 +242,18 @@ def test_a_state_of_format_2_loads_with_the_legacy_arm_and_motion():
     wide = lga_cpp.ReachingExperiment(make_params(dataclasses.replace(cfg, distal_limit=3 * math.pi / 4)), 2)
     with pytest.raises(ValueError, match="different ReachingParams"):
         wide.load(old)
+
+
+@pytest.mark.parametrize("hand_intensity", [0.5, 1.0])
+def test_experiment_reward_is_the_loops_reward(hand_intensity):
+    # The probes' reward (experiment_reward) scores the executed actions exactly as the C++ loop did.
+    from lga_cpp.reaching.perception import experiment_reward
+
+    cfg = ReachingConfig(**FAST, hand_intensity=hand_intensity, reward_normaliser=0.7)
+    exp = lga_cpp.ReachingExperiment(make_params(cfg), 5)
+    rec = exp.run_epoch()
+    for params in (cfg, exp.params):
+        r = experiment_reward(params).rewards(rec["action"], rec["object"])
+        np.testing.assert_array_equal(r, rec["reward"])
+    other = dataclasses.replace(cfg, hand_intensity=1.5 - hand_intensity)
+    assert not np.array_equal(experiment_reward(other).rewards(rec["action"], rec["object"]), rec["reward"])

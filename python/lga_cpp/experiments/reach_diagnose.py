@@ -139,8 +139,7 @@ class DiagnoseResult(ExperimentResult):
             "reward_landscape": dg.plot_reward_landscape(
                 record,
                 out / f"fig_reward_landscape_seed-{s}.png",
-                params.reward_normaliser,
-                params.saliency_sigma,
+                params,
                 n_postures=self.options.postures,
                 title=f"reward landscape, {tag}",
                 joint_limits=_joint_limits(params),

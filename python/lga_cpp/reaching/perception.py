@@ -25,8 +25,20 @@ __all__ = [
     "PlanarArm",
     "SaliencyReward",
     "SceneRenderer",
+    "experiment_reward",
     "sample_objects",
 ]
+
+
+def experiment_reward(params) -> SaliencyReward:
+    """The saliency reward a reaching experiment computes, for its ``params`` (a ReachingParams or
+    ReachingConfig): the scene drawn with its hand intensity, normalised by its C, blurred with its
+    σ. The probes that score postures outside the loop use it, so that they see the run's reward."""
+    return SaliencyReward(
+        SceneRenderer(hand_intensity=params.hand_intensity),
+        normaliser=params.reward_normaliser,
+        sigma=params.saliency_sigma,
+    )
 
 
 def sample_objects(

@@ -39,8 +39,7 @@ LEARNERS = ("h", "f", "ec", "ea", "g")
 
 def reward_landscape(
     objects,
-    reward_normaliser: float,
-    saliency_sigma: float = 10.0,
+    params,
     n_postures: int = 100_000,
     grid: int = 48,
     seed: int = 0,
@@ -50,13 +49,14 @@ def reward_landscape(
     the joint limits, seeded) whose hand lies in each cell of a ``grid``×``grid`` partition of
     [−1, 1]²: returns (L, edges) with L of shape (K, grid, grid) — row i = y cell from the top, as in
     the image; NaN where no posture put its hand — and the cell edges. joint_limits: the run's
-    (lower, upper), as in :func:`random_postures`."""
-    from ... import SaliencyReward
+    (lower, upper), as in :func:`random_postures`. params: the run's ReachingParams or
+    ReachingConfig (its reward: hand intensity, C, σ)."""
+    from ..perception import experiment_reward
 
     objects = np.asarray(objects, dtype=float).reshape(-1, 2)
     if n_postures < 1 or grid < 2:
         raise ValueError(f"n_postures must be >= 1 and grid >= 2, got {n_postures} and {grid}")
-    sal = SaliencyReward(normaliser=reward_normaliser, sigma=saliency_sigma)
+    sal = experiment_reward(params)
     Q, H = random_postures(n_postures, seed, joint_limits)
     edges = np.linspace(-1.0, 1.0, grid + 1)
     col = np.clip(np.searchsorted(edges, H[:, 0], side="right") - 1, 0, grid - 1)
@@ -88,8 +88,7 @@ def pick_contexts(record: dict, n_sectors: int = 6) -> list[int]:
 def plot_reward_landscape(
     record: dict,
     path,
-    reward_normaliser: float,
-    saliency_sigma: float = 10.0,
+    params,
     samples: list | None = None,
     n_postures: int = 100_000,
     grid: int = 48,
@@ -101,7 +100,7 @@ def plot_reward_landscape(
     idx = pick_contexts(record) if samples is None else [int(i) for i in samples]
     o = np.asarray(record["object"])[idx]
     reach = np.asarray(record["inverse_hand"])[idx]
-    L, edges = reward_landscape(o, reward_normaliser, saliency_sigma, n_postures, grid, joint_limits=joint_limits)
+    L, edges = reward_landscape(o, params, n_postures, grid, joint_limits=joint_limits)
     fig, axes = plt.subplots(1, len(idx), figsize=(5.2 * len(idx), 4.6), constrained_layout=True, squeeze=False)
     for ax, land, ok, rk, i in zip(axes[0], L, o, reach, idx):
         im = ax.imshow(

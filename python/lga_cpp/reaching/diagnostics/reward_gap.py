@@ -20,16 +20,16 @@ __all__ = ["format_reward_gap", "reward_gap"]
 
 
 def reward_gap(record: dict, params, pool: tuple, per_sector: int = 40) -> list[dict]:
-    """One epoch record (``run_epoch()``), the experiment's ``params`` (reward normaliser C and
-    saliency σ) and the posture pool ``(Q, H)`` of :func:`random_postures`; per non-empty sector of
+    """One epoch record (``run_epoch()``), the experiment's ``params`` (its reward: hand intensity,
+    normaliser C and saliency σ) and the posture pool ``(Q, H)`` of :func:`random_postures`; per non-empty sector of
     the object angle, ``per_sector`` evenly spaced samples: {"sector", "from_deg", "to_deg", "n", "hand", "arm_only",
     "r_reach" (mean reward of g(ĥ(c))), "gap" (mean best hand-on-object reward minus it)}."""
-    from ... import SaliencyReward
+    from ..perception import experiment_reward
 
     if per_sector < 1:
         raise ValueError(f"per_sector must be >= 1, got {per_sector}")
     pool_q, pool_hand = pool
-    sal = SaliencyReward(normaliser=params.reward_normaliser, sigma=params.saliency_sigma)
+    sal = experiment_reward(params)
     o, q0 = record["object"], record["inverse_action"]
     hc, ac = record["hand_contact"] > 0, record["arm_contact"] > 0
     rows = []
