@@ -63,6 +63,7 @@ E& idle(E& e, const char* what) {
 void bind_reaching_experiment(py::module_& m) {
   using lga::ReachingExperiment;
   using lga::ReachingParams;
+  m.attr("REACHING_REWARD_NORMALISER") = lga::kReachingRewardNormaliser;
   auto P = py::class_<ReachingParams>(
       m, "ReachingParams",
       "Every parameter of the reaching experiment; defaults = the paper's values or docs/design/reaching.md's.");

@@ -34,9 +34,11 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     assert (cfg.radius_h, cfg.radius_f, cfg.radius_ec, cfg.radius_ea) == (2.0, 0.25, 0.5, 0.5)
     assert cfg.consolidation is True
     # The turned scene with its home posture and the distal limits ±3π/4 (docs/design/reaching.md §1)
-    assert (cfg.object_angle_min, cfg.object_angle_max, cfg.home_q1) == (-math.pi / 2, math.pi / 2, -math.pi / 2)
+    assert (cfg.object_angle_min, cfg.object_angle_max) == (-math.pi / 2, math.pi / 2)
+    assert (cfg.home_q1, cfg.home_q2, cfg.home_q3) == (-math.pi / 4, math.pi / 4, math.pi / 4)  # hand at 0°
     assert cfg.distal_limit == 3 * math.pi / 4 and cfg.object_angle_exponent == 0.5
-    assert cfg.hand_intensity == 0.5  # the hand disk drawn like the segments (docs/design/reaching.md §2)
+    # the hand disk brighter than the segments, with the scene's C (docs/design/reaching.md §2, §3)
+    assert cfg.hand_intensity == 1.0 and cfg.reward_normaliser == lga_cpp.REACHING_REWARD_NORMALISER == 0.8564
     assert cfg.gb_replay_passes == 0  # g is not consolidated (the paper; an option, see docs/reaching.md)
 
 
@@ -215,7 +217,7 @@ def _as_format_2(state: bytes) -> bytes:
 
 def test_a_state_of_format_3_loads_with_the_hand_at_the_arms_intensity():
     # A state saved before hand_intensity existed drew the hand at the segments' 0.5.
-    cfg = ReachingConfig(**FAST)
+    cfg = ReachingConfig(**FAST, hand_intensity=0.5)
     exp = lga_cpp.ReachingExperiment(make_params(cfg), 3)
     exp.run_epoch()
     old = _as_format_3(exp.save())
@@ -231,7 +233,7 @@ def test_a_state_of_format_3_loads_with_the_hand_at_the_arms_intensity():
 def test_a_state_of_format_2_loads_with_the_legacy_arm_and_motion():
     # A state saved before distal_limit and object_angle_exponent existed is one of the ±π/2 arm
     # and the uniform target angle: it loads with those values, and only into such an experiment.
-    cfg = ReachingConfig(**FAST, distal_limit=math.pi / 2, object_angle_exponent=1.0)
+    cfg = ReachingConfig(**FAST, distal_limit=math.pi / 2, object_angle_exponent=1.0, hand_intensity=0.5)
     exp = lga_cpp.ReachingExperiment(make_params(cfg), 2)
     exp.run_epoch()
     old = _as_format_2(exp.save())

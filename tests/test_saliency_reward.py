@@ -9,7 +9,7 @@ import cv2  # opencv-python-headless (the peers extra): the agreement peer
 import numpy as np
 import pytest
 
-from lga_cpp import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
+from lga_cpp import REACHING_REWARD_NORMALISER, PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 from lga_cpp.reaching.perception import SALIENCY_NORMALISER
 
 
@@ -54,7 +54,7 @@ SCENES = {
     "upper, ±π/2": ((0.0, np.pi), np.pi / 2, 0.5, SALIENCY_NORMALISER),
     "turned, ±π/2": ((-np.pi / 2, np.pi / 2), np.pi / 2, 0.5, SALIENCY_NORMALISER),
     "turned, ±3π/4": ((-np.pi / 2, np.pi / 2), 3 * np.pi / 4, 0.5, SALIENCY_NORMALISER),
-    "turned, ±3π/4, bright hand": ((-np.pi / 2, np.pi / 2), 3 * np.pi / 4, 1.0, 0.8564),
+    "turned, ±3π/4, bright hand": ((-np.pi / 2, np.pi / 2), 3 * np.pi / 4, 1.0, REACHING_REWARD_NORMALISER),
 }
 
 

@@ -11,7 +11,7 @@ from . import _core
 from ._core import GoalBabbling, LocalLinearMap, ObjectMotion, OnlineLGA, ReachingExperiment, ReachingParams
 from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
-from .reaching.perception import PlanarArm, SaliencyReward, SceneRenderer, sample_objects
+from .reaching.perception import REACHING_REWARD_NORMALISER, PlanarArm, SaliencyReward, SceneRenderer, sample_objects
 from .recommend import ClickLog, RecommenderMethods, model_recommend, model_recommend_many, nctr
 from .recommend.r6b import R6BBatch, R6BReader, n_features, read_r6b
 from .recommend.simulator import SimulatorConfig, SimulatorTruth, simulate_r6b

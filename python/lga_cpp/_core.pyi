@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'VisitPlan', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_low_rank_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'REACHING_REWARD_NORMALISER', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'VisitPlan', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_low_rank_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -861,7 +861,7 @@ class ReachingParams:
     @property
     def home_q1(self) -> float:
         """
-        a_home, joint 1 [rad]
+        a_home, joint 1 [rad] (its hand at the region's middle)
         """
     @home_q1.setter
     def home_q1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1631,6 +1631,7 @@ def solve_statistics_min_norm(statistics: ..., ridge: typing.SupportsFloat | typ
 HAND_RADIUS: float = 0.10416666666666667
 OBJECT_RADIUS: float = 0.1
 R6B_N_FEATURES: int = 136
+REACHING_REWARD_NORMALISER: float = 0.8564
 SALIENCY_NORMALISER: float = 0.644
 SEGMENT_MARGIN: float = 0.020833333333333332
 __version__: str = '0.1.0'

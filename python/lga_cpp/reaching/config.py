@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .. import _core
-from .._core import SALIENCY_NORMALISER as _SALIENCY_NORMALISER
+from .._core import REACHING_REWARD_NORMALISER as _REWARD_NORMALISER
 
 __all__ = ["ADDED_FIELDS", "ReachingConfig", "config_key", "make_params", "with_added_fields"]
 
@@ -35,7 +35,7 @@ class ReachingConfig:
     noise_dims: int = 2  # ε ∈ R² in c = (o; x_{t−1}; ε)
     noise_std: float = 0.5  # ε_i ~ N(0, 0.5²) (paper's "N(0.5, 0)" read as intended)
     # reward
-    reward_normaliser: float = _SALIENCY_NORMALISER  # C, measured for the renderer (docs/saliency.md)
+    reward_normaliser: float = _REWARD_NORMALISER  # C of this scene (docs/design/reaching.md §3)
     saliency_sigma: float = 10.0  # σ of the visual field [px]
     # online LGA (paper values)
     latent_dim: int = 2  # n
@@ -53,7 +53,7 @@ class ReachingConfig:
     gb_radius: float = 0.06
     gb_sigma: float = 0.15
     gb_sigma_delta_ratio: float = 0.1
-    home_q1: float = -math.pi / 2  # a_home turned with the region: hand at -45°
+    home_q1: float = -math.pi / 4  # a_home with its hand at the region's middle, 0°
     home_q2: float = math.pi / 4
     home_q3: float = math.pi / 4
     home_probability: float = 0.0
@@ -68,7 +68,7 @@ class ReachingConfig:
     distal_limit: float = 3 * math.pi / 4  # q2, q3 in [-distal_limit, distal_limit]
     object_angle_exponent: float = 0.5  # γ of the target angle: 1 uniform, < 1 favours the region's ends
     # camera image (docs/design/reaching.md §2)
-    hand_intensity: float = 0.5  # the hand disk's intensity (the segments': 0.5)
+    hand_intensity: float = 1.0  # the hand disk's intensity (the segments': 0.5)
 
     @property
     def n_epochs(self) -> int:

@@ -10,6 +10,7 @@ import numpy as np
 from .._core import (
     HAND_RADIUS,
     OBJECT_RADIUS,
+    REACHING_REWARD_NORMALISER,
     SALIENCY_NORMALISER,
     SEGMENT_MARGIN,
     PlanarArm,
@@ -20,6 +21,7 @@ from .._core import (
 __all__ = [
     "HAND_RADIUS",
     "OBJECT_RADIUS",
+    "REACHING_REWARD_NORMALISER",
     "SALIENCY_NORMALISER",
     "SEGMENT_MARGIN",
     "PlanarArm",

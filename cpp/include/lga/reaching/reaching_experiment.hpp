@@ -50,6 +50,15 @@ namespace lga {
 class ByteReader;
 class ByteWriter;
 
+// C of the experiment's scene (the turned region, distal limits ±3π/4, the hand disk at intensity
+// 1.0; docs/design/reaching.md §3). studies/saliency_normaliser.py --objects 400 --postures 2000
+// --hand-intensity 1.0 measures the 99th percentile of max Ŝ over its hand-contact scenes as 0.8907;
+// C is that times 0.644 / 0.6698, the ratio of kSaliencyNormaliser to the same measurement of the
+// scene with the hand at 0.5 (whose rewards every earlier run used). The rewards thus keep that
+// scale (median with hand contact 0.937 against 0.943, without contact 0.691 against 0.685): the
+// brighter hand changes how the reward orders hand against forearm contact, not its range.
+inline constexpr double kReachingRewardNormaliser = 0.8564;
+
 // The fields of ReachingParams, one line each, in declaration order (= the order of the saved state, of
 // the Python properties and of ReachingParams.field_names):
 //   X(type, name, default, rule, since, doc)
@@ -77,7 +86,7 @@ class ByteWriter;
   X(Index, noise_dims, 2, noise_dims_range, 1, "number of noise dimensions: ε ∈ R^noise_dims in the context")      \
   X(double, noise_std, 0.5, non_negative, 1, "ε_i ~ N(0, noise_std²) (paper: \"N(0.5, 0)\", a typo)")              \
   /* --- reward (docs/design/reaching.md §3); the geometry of SceneRenderer/SaliencyReward defaults --- */        \
-  X(double, reward_normaliser, kSaliencyNormaliser, positive, 1, "C of r = max(Ŝ) / C")                            \
+  X(double, reward_normaliser, kReachingRewardNormaliser, positive, 1, "C of r = max(Ŝ) / C")                      \
   X(double, saliency_sigma, 10.0, positive, 1, "blur of the visual field [px]")                                    \
   /* --- online LGA (docs/design/reaching.md §4) --- */                                                           \
   X(Index, latent_dim, 2, latent_plane, 1, "n, the dimension of the latent goal/outcome space")                    \
@@ -96,7 +105,7 @@ class ByteWriter;
     "LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)")                                           \
   X(double, gb_sigma, 0.15, non_negative, 1, "exploration amplitude σ")                                            \
   X(double, gb_sigma_delta_ratio, 0.1, non_negative, 1, "σ_Δ / σ")                                                 \
-  X(double, home_q1, -kPi / 2, home_joint, 1, "a_home, joint 1 [rad]")                                             \
+  X(double, home_q1, -kPi / 4, home_joint, 1, "a_home, joint 1 [rad] (its hand at the region's middle)")           \
   X(double, home_q2, kPi / 4, home_joint, 1, "a_home, joint 2 [rad]")                                              \
   X(double, home_q3, kPi / 4, home_posture, 1, "a_home, joint 3 [rad]")                                            \
   X(double, home_probability, 0.0, probability, 1,                                                                 \
@@ -114,7 +123,7 @@ class ByteWriter;
   X(double, object_angle_exponent, 0.5, positive, 3,                                                               \
     "γ of the object's target angle (1 = uniform; < 1 visits the ends of the angle range more often)")             \
   /* --- added in format 4 (docs/design/reaching.md §2) --- */                                                    \
-  X(double, hand_intensity, 0.5, non_negative, 4, "intensity of the hand disk in the camera image (segments: 0.5)")
+  X(double, hand_intensity, 1.0, non_negative, 4, "intensity of the hand disk in the camera image (segments: 0.5)")
 
 // The value a field added after format 1 had before it existed (what a state of an older format is
 // read with; the field's default may differ): X(name, value).
