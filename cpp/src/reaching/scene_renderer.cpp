@@ -130,18 +130,12 @@ void SceneRenderer::draw_arm(const Joints& q) {
     cv::line(prim8_, fixed_point(a.x(), a.y()), fixed_point(b.x(), b.y()), cv::Scalar(255), 1, cv::LINE_AA, kShift);
     max_into(arm8_, prim8_);
   }
-  // Hand disk of radius 2.5 px: into the segments' buffer when it shares their intensity (one
-  // coverage, one scale), else into its own, which compose() scales by the hand's intensity.
-  const bool own_layer = separate_hand();
-  if (own_layer) clear(hand8_);
+  // Hand disk of radius 2.5 px, in its own buffer: compose() scales it by the hand's intensity.
+  clear(hand8_);
   const Eigen::Vector2d h = to_pixel(p.col(3));
-  if (params_.hand_radius_px > 0.0 && disk_visible(h, params_.hand_radius_px, n)) {
-    cv::Mat& target = own_layer ? hand8_ : prim8_;
-    if (!own_layer) clear(prim8_);
-    cv::circle(target, fixed_point(h.x(), h.y()), static_cast<int>(std::lround(params_.hand_radius_px * kScale)),
+  if (params_.hand_radius_px > 0.0 && disk_visible(h, params_.hand_radius_px, n))
+    cv::circle(hand8_, fixed_point(h.x(), h.y()), static_cast<int>(std::lround(params_.hand_radius_px * kScale)),
                cv::Scalar(255), cv::FILLED, cv::LINE_AA, kShift);
-    if (!own_layer) max_into(arm8_, prim8_);
-  }
 }
 
 void SceneRenderer::draw_object(const Point* o) {
@@ -154,7 +148,7 @@ void SceneRenderer::draw_object(const Point* o) {
 }
 
 void SceneRenderer::compose() {
-  // A = 0.5 · arm coverage, B = 1.0 · object coverage, I = A + B (into the preallocated buffers).
+  // B = 1.0 · object coverage, I = A + B (into the preallocated buffers).
   const float sa = static_cast<float>(params_.arm_intensity / 255.0);
   const float so = static_cast<float>(params_.object_intensity / 255.0);
   const uchar* a8 = arm8_.ptr<uchar>(0);
@@ -163,18 +157,12 @@ void SceneRenderer::compose() {
   float* B = object_f_.ptr<float>(0);
   float* I = image_.ptr<float>(0);
   const size_t n = image_.total();
-  if (separate_hand()) {  // A = max(segments · arm_intensity, hand disk · hand_intensity)
-    const float sh = static_cast<float>(params_.hand_intensity / 255.0);
-    const uchar* h8 = hand8_.ptr<uchar>(0);
-    for (size_t i = 0; i < n; ++i) {
-      A[i] = std::max(sa * a8[i], sh * h8[i]);
-      B[i] = so * o8[i];
-      I[i] = A[i] + B[i];
-    }
-    return;
-  }
+  // A = max(segments · arm_intensity, hand disk · hand_intensity). At equal intensities this is
+  // the scaled max of the two coverages, bit for bit (scaling by a positive float is monotone).
+  const float sh = static_cast<float>(params_.hand_intensity / 255.0);
+  const uchar* h8 = hand8_.ptr<uchar>(0);
   for (size_t i = 0; i < n; ++i) {
-    A[i] = sa * a8[i];
+    A[i] = std::max(sa * a8[i], sh * h8[i]);
     B[i] = so * o8[i];
     I[i] = A[i] + B[i];
   }

@@ -10,7 +10,7 @@
 // Drawing uses OpenCV's cv::line / cv::circle with LINE_AA and 4 fractional bits (sub-pixel
 // precision). OpenCV's anti-aliasing only works on 8-bit images (on CV_32F LINE_AA silently falls
 // back to aliased 8-connected drawing), so every primitive is drawn at 255 into its own 8-bit
-// buffer, the arm primitives are combined by a per-pixel max, and the layers are scaled by
+// buffer, the segments are combined by a per-pixel max, the hand disk is kept apart, and they are scaled by
 // intensity/255 into the float image. Primitives are clipped in double precision first, so any
 // finite posture or object position (also far outside the image) is safe.
 //
@@ -74,14 +74,12 @@ class SceneRenderer {
   void draw_arm(const Joints& q);
   void draw_object(const Point* o);
   void compose();
-  // The hand disk is a layer of its own when its intensity differs from the segments'.
-  bool separate_hand() const noexcept { return params_.hand_intensity != params_.arm_intensity; }
 
   PlanarArm arm_;
   RenderParams params_;
-  cv::Mat arm8_;      // CV_8U: max of the arm primitives (255 = full coverage)
+  cv::Mat arm8_;      // CV_8U: max of the segments (255 = full coverage)
   cv::Mat prim8_;     // CV_8U: scratch for one primitive
-  cv::Mat hand8_;     // CV_8U: hand disk, when it is drawn at an intensity other than the segments'
+  cv::Mat hand8_;     // CV_8U: hand disk
   cv::Mat object8_;   // CV_8U: object disk
   cv::Mat arm_f_;     // CV_32F arm layer
   cv::Mat object_f_;  // CV_32F object layer
