@@ -96,7 +96,8 @@ def test_sector_counts_add_up_to_the_samples(run):
     assert d["models"] == t.experiment.model_counts()
     text = format_sector_diagnosis(d).splitlines()
     assert text[0].startswith("seed-0: epochs 7-8, hand contact ") and f"models {d['models']}" in text[0]
-    assert len(text) == 2 + 6 + 1 + len(d["radii"]) and text[2].split()[:3] == ["0-", "30", "deg"]
+    assert text[1].startswith(f"   goal NRMSE {d['goal_nrmse']:.3f} (affine in x*)")
+    assert len(text) == 3 + 6 + 1 + len(d["radii"]) and text[3].split()[:3] == ["0-", "30", "deg"]
     assert format_sector_diagnosis({"trial": "seed-9", "error": "x: no valid checkpoint"}) == "x: no valid checkpoint\n"
 
 

@@ -144,3 +144,23 @@ def test_sectors_of_the_turned_region_and_their_minimum():
         object_sectors(o, 6, 1.0, 1.0)
     with pytest.raises(ValueError, match="lower and upper must have 3 entries"):
         epoch_metrics(1, 8, rec, limits=([0.0], [1.0]))
+
+
+def test_goal_nrmse_parts_separate_a_curved_map_from_the_previous_hand(rng):
+    from lga_cpp.reaching.metrics import goal_nrmse_parts
+
+    o = rng.uniform(-1, 1, (4000, 2))
+    rest = rng.uniform(-1, 1, (4000, 4))  # (x_{t−1}; ε)
+    # A curved but faithful goal map: x̂* = D(o) with D cubic and invertible.
+    curved = np.c_[o[:, 0] + 0.3 * o[:, 1] ** 2, o[:, 1] + 0.2 * o[:, 0] ** 3]
+    p = goal_nrmse_parts(curved, o, rest)
+    assert (
+        p["linear"] > 0.05 and p["cubic"] < 0.5 * p["linear"] and p["with_rest"] == pytest.approx(p["linear"], abs=0.01)
+    )
+    # A linear map that mixes in the previous hand position: only the fit with it is exact.
+    mixed = o @ np.array([[1.0, 0.2], [-0.3, 0.8]]) + 0.4 * rest[:, :2]
+    p = goal_nrmse_parts(mixed, o, rest)
+    assert p["linear"] > 0.1 and p["with_rest"] < 1e-10 and p["cubic_with_rest"] < 1e-10
+    assert p["linear"] == linear_fit_nrmse(mixed, o)
+    with pytest.raises(ValueError, match="same number of rows"):
+        goal_nrmse_parts(mixed, o, rest[:10])

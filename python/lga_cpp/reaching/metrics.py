@@ -30,6 +30,7 @@ __all__ = [
     "linear_fit_nrmse",
     "linear_fit_residuals",
     "pc1_nrmse",
+    "goal_nrmse_parts",
     "epoch_metrics",
     "object_sectors",
     "sector_edges_deg",
@@ -130,6 +131,34 @@ def pc1_nrmse(internal, actual_y) -> float:
     else:
         p = PCA(n_components=1, svd_solver="full").fit_transform(X)
     return linear_fit_nrmse(p, y)
+
+
+def goal_nrmse_parts(goal, actual, context_rest) -> dict:
+    """What the goal NRMSE (the best affine fit x̂* → o) is made of, as NRMSEs of richer fits of o.
+
+    ``goal`` (N×n) is x̂* = ĥ(c), ``actual`` (N×2) the object position o and ``context_rest``
+    (N×k) the rest of the context, c = (o; x_{t−1}; ε) without o. Returns
+    ``linear`` (the paper's NRMSE), ``with_rest`` (affine in (x̂*, x_{t−1}, ε): what remains once
+    ĥ's use of the previous hand position and the noise is accounted for), ``cubic`` (a cubic
+    polynomial of x̂*: what remains once x̂* may be a curved image of o) and ``cubic_with_rest``
+    (both). ``linear − cubic`` is the share of a curved but faithful goal map, ``linear −
+    with_rest`` the share of the previous hand position (the trap of docs/design/reaching.md §8).
+    """
+    from sklearn.preprocessing import PolynomialFeatures
+
+    g = _as_2d(goal, "goal")
+    rest = _as_2d(context_rest, "context_rest")
+    if rest.shape[0] != g.shape[0]:
+        raise ValueError(
+            f"goal and context_rest must have the same number of rows, got {g.shape[0]} and {rest.shape[0]}"
+        )
+    cubic = PolynomialFeatures(3, include_bias=False).fit_transform(g)
+    return {
+        "linear": linear_fit_nrmse(g, actual),
+        "with_rest": linear_fit_nrmse(np.c_[g, rest], actual),
+        "cubic": linear_fit_nrmse(cubic, actual),
+        "cubic_with_rest": linear_fit_nrmse(np.c_[cubic, rest], actual),
+    }
 
 
 def clipped_share(actions, lower, upper) -> float:

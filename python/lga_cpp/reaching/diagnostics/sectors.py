@@ -8,7 +8,9 @@ Over a few continued epochs of a trial:
     (x̂ = f̂(a_t) of the executed action, x its true hand position): which of the two
     representations is off where reaching fails;
   * the goal-detection NRMSE of those epochs, and how much of x̂* = ĥ(c) the previous hand position
-    x_{t−1} explains (NRMSE of the best linear fit from x_{t−1} alone, from o alone).
+    x_{t−1} explains (NRMSE of the best linear fit from x_{t−1} alone, from o alone);
+  * what that NRMSE is made of (:func:`lga_cpp.reaching.metrics.goal_nrmse_parts`): the fit of o
+    with the rest of the context as well, and with a cubic of x̂* (a curved goal map).
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..figures import _pyplot, _save
-from ..metrics import contact_by_sector, linear_fit_nrmse, linear_fit_residuals, object_sectors
+from ..metrics import contact_by_sector, goal_nrmse_parts, linear_fit_nrmse, linear_fit_residuals, object_sectors
 from .trials import N_SECTORS
 
 __all__ = ["N_SECTORS", "format_sector_diagnosis", "plot_sectors", "sector_diagnosis"]
@@ -33,7 +35,7 @@ def sector_diagnosis(
     epochs after ``after_epoch``), ``models`` the model counts after them; ``angle_range`` (radians)
     is the object region's, cut into the sectors. Returns
     {"trial", "from_epoch", "to_epoch", "hand_contact", "goal_nrmse", "goal_nrmse_from_previous_hand",
-    "previous_hand_nrmse", "models", "sectors": [contact_by_sector rows + "goal_residual",
+    "previous_hand_nrmse", "goal_nrmse_parts" (goal_nrmse_parts), "models", "sectors": [contact_by_sector rows + "goal_residual",
     "self_residual"], "radii": [{"from", "to", "n", "hand_contact", "reach_radius", "object_radius"}]}."""
     if not records:
         raise ValueError("records must hold at least one epoch record")
@@ -77,6 +79,7 @@ def sector_diagnosis(
         "goal_nrmse": linear_fit_nrmse(goal, o),
         "goal_nrmse_from_previous_hand": linear_fit_nrmse(goal, prev_hand),
         "previous_hand_nrmse": linear_fit_nrmse(prev_hand, o),
+        "goal_nrmse_parts": goal_nrmse_parts(goal, o, c[:, 2:]),  # c = (o; x_{t−1}; ε)
         "models": models,
         "sectors": rows,
         "radii": radii,
@@ -87,10 +90,13 @@ def format_sector_diagnosis(d: dict) -> str:
     """The text of one trial's :func:`sector_diagnosis` (or of ``{"trial", "error"}``: the error)."""
     if "error" in d:
         return d["error"] + "\n"
+    parts = d["goal_nrmse_parts"]
     lines = [
         f"{d['trial']}: epochs {d['from_epoch']}-{d['to_epoch']}, hand contact {d['hand_contact']:.3f}, "
         f"goal NRMSE from o {d['goal_nrmse']:.3f}, from x_(t-1) alone {d['goal_nrmse_from_previous_hand']:.3f}"
         f" (x_(t-1) -> o NRMSE {d['previous_hand_nrmse']:.3f}); models {d['models']}",
+        f"   goal NRMSE {parts['linear']:.3f} (affine in x*); with x_(t-1), eps as well {parts['with_rest']:.3f};"
+        f" cubic in x* {parts['cubic']:.3f}; both {parts['cubic_with_rest']:.3f}",
         "   object angle   samples  hand contact  |hand(g(h(c))) - o|  goal |L(x*) - o|  self |L_f(x^) - x|",
     ]
     for r in d["sectors"]:
