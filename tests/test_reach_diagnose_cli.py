@@ -38,7 +38,7 @@ def test_sub_commands_are_discovered():
 def test_default_probe_is_sectors_and_out_holds_stdout(run, tmp_path, capsys):
     rc, out, _ = _lga(capsys, "reach-diagnose", run, "--epochs", "2")
     assert rc == 0 and out.startswith("seed-0: epochs 7-8, hand contact ")
-    assert out.count("   object angle ") == 2
+    assert out.count("   object angle ") == 2 and out.count("|dh/dx_(t-1)| / |dh/do| ") == 2
     rc, out2, err = _lga(capsys, "reach-diagnose", run, "--sectors", "--epochs", "2", "--out", tmp_path)
     assert rc == 0 and out2 == out and (tmp_path / "sectors.txt").read_text() == out
     assert f"wrote {tmp_path / 'sectors.txt'}" in err

@@ -239,3 +239,56 @@ def test_posture_pool_spans_the_joint_limits_it_is_given():
     assert np.abs(Qe[:, 1:]).max() <= 1.0
     with pytest.raises(ValueError):
         random_postures(10, joint_limits=([0.0, 0.0, 0.0], [-1.0, -1.0, -1.0]))
+
+
+class _LinearGoal:
+    """A stand-in experiment whose goal detection is ĥ(c) = J_o o + J_x x_{t−1} + 0.3 ε₁."""
+
+    def __init__(self, jo, jx):
+        self.jo, self.jx = np.asarray(jo), np.asarray(jx)
+
+    def goal(self, c):
+        return self.jo @ c[:2] + self.jx @ c[2:4] + 0.3 * c[4]
+
+
+def test_previous_hand_gain_of_a_known_linear_goal_detection():
+    from lga_cpp.reaching.diagnostics import previous_hand_gain
+
+    jo = np.array([[0.0, -1.2], [1.1, 0.1]])
+    jx = np.array([[-0.1, 0.4], [-0.2, 0.0]])
+    C = np.random.default_rng(0).uniform(-1, 1, (7, 6))
+    d = previous_hand_gain(_LinearGoal(jo, jx), C)
+    np.testing.assert_allclose(d["gain"], np.linalg.solve(jo, jx), atol=1e-8)
+    assert d["ratio"] == pytest.approx(np.linalg.norm(jx) / np.linalg.norm(jo), rel=1e-8) and d["contexts"] == 7
+    zero = previous_hand_gain(_LinearGoal(jo, np.zeros((2, 2))), C)
+    assert zero["ratio"] < 1e-9 and np.abs(zero["gain"]).max() < 1e-9
+    assert np.isnan(previous_hand_gain(_LinearGoal(np.zeros((2, 2)), jx), C)["gain"]).all()  # J_o singular
+    with pytest.raises(ValueError, match="contexts must be a non-empty"):
+        previous_hand_gain(_LinearGoal(jo, jx), np.zeros((0, 6)))
+    with pytest.raises(ValueError, match="step must be"):
+        previous_hand_gain(_LinearGoal(jo, jx), C, step=0.0)
+
+
+def test_previous_hand_gain_of_a_trial_matches_its_goal_detection(run):
+    # x̂* ≈ D(o + A x_{t−1}): moving x_{t−1} by Δ and o by −AΔ leaves ĥ unchanged to first order,
+    # so what remains shrinks with Δ², while moving x_{t−1} alone changes ĥ in proportion to Δ.
+    from lga_cpp.reaching.diagnostics import previous_hand_gain
+
+    t = next(continued_trials(run, 1))
+    exp = t.experiment
+    c = np.asarray(t.records[0]["context"])[100].copy()
+    a = np.asarray(previous_hand_gain(exp, c[None, :])["gain"])
+    g0 = np.asarray(exp.goal(c))
+
+    def change(delta, compensate):
+        moved = c.copy()
+        moved[2:4] += delta
+        if compensate:
+            moved[:2] -= a @ delta
+        return np.linalg.norm(np.asarray(exp.goal(moved)) - g0)
+
+    big, small = np.array([1e-4, -2e-4]), np.array([1e-5, -2e-5])
+    assert change(small, False) > 1e-9  # ĥ does depend on x_{t−1} here
+    assert change(small, True) < 1e-2 * change(small, False)
+    assert change(big, True) > 30 * change(small, True)  # second order
+    assert change(big, False) == pytest.approx(10 * change(small, False), rel=1e-3)  # first order

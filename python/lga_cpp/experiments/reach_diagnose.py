@@ -256,7 +256,10 @@ def run_diagnose(
                 models = trial.experiment.model_counts()
                 prm = trial.experiment.params
                 angles = (prm.object_angle_min, prm.object_angle_max)
-                report("sectors", dg.sector_diagnosis(recs, models, trial.name, trial.epoch, angles))
+                d = dg.sector_diagnosis(recs, models, trial.name, trial.epoch, angles)
+                # ĥ's use of x_{t−1} at every 10th context of the last continued epoch
+                d["previous_hand"] = dg.previous_hand_gain(trial.experiment, recs[-1]["context"][::10])
+                report("sectors", d)
         if options.reward_gap:
             report("reward_gap", gap)
         if options.consistency:

@@ -9,6 +9,7 @@ Every probe works on the trials of a run directory (the ``--out`` of ``lga reach
 * :mod:`.reward_gap`: the reward of the reach against the best hand-on-object posture;
 * :mod:`.consistency`: g's inverse error against the learned f̂, and how far f̂ puts a true reach
   from the goal;
+* :mod:`.previous_hand`: how the goal detection uses the previous hand position;
 * :mod:`.compare`: a run against a reference, trial by trial (from the epoch records);
 * :mod:`.plots`: the reward landscape, the goal map and the model counts.
 """
@@ -24,6 +25,7 @@ from .plots import (
     plot_reward_landscape,
     reward_landscape,
 )
+from .previous_hand import previous_hand_gain
 from .reward_gap import format_reward_gap, reward_gap
 from .sectors import format_sector_diagnosis, plot_sectors, sector_diagnosis
 from .trials import (
@@ -55,6 +57,7 @@ __all__ = [
     "plot_model_counts",
     "plot_reward_landscape",
     "plot_sectors",
+    "previous_hand_gain",
     "random_postures",
     "reward_gap",
     "reward_landscape",

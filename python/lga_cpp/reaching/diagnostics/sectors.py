@@ -97,8 +97,14 @@ def format_sector_diagnosis(d: dict) -> str:
         f" (x_(t-1) -> o NRMSE {d['previous_hand_nrmse']:.3f}); models {d['models']}",
         f"   goal NRMSE {parts['linear']:.3f} (affine in x*); with x_(t-1), eps as well {parts['with_rest']:.3f};"
         f" cubic in x* {parts['cubic']:.3f}; both {parts['cubic_with_rest']:.3f}",
-        "   object angle   samples  hand contact  |hand(g(h(c))) - o|  goal |L(x*) - o|  self |L_f(x^) - x|",
     ]
+    if "previous_hand" in d:  # added by lga reach-diagnose: previous_hand_gain
+        a = np.asarray(d["previous_hand"]["gain"])
+        lines.append(
+            f"   |dh/dx_(t-1)| / |dh/do| {d['previous_hand']['ratio']:.3f}; x* ~ D(o + A x_(t-1)) with"
+            f" A = [[{a[0, 0]:.3f}, {a[0, 1]:.3f}], [{a[1, 0]:.3f}, {a[1, 1]:.3f}]]"
+        )
+    lines.append("   object angle   samples  hand contact  |hand(g(h(c))) - o|  goal |L(x*) - o|  self |L_f(x^) - x|")
     for r in d["sectors"]:
         lines.append(
             f"   {r['from_deg']:5.0f}-{r['to_deg']:3.0f} deg  {r['n']:8d}  {r['hand_contact']:12.3f}  {r['hand_error']:18.3f}"
