@@ -380,8 +380,8 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--sectors",
         action="store_true",
-        help="hand contact, inverse error and fit residuals by object-angle sector and radius "
-        "(with --plots also fig_sectors.png)",
+        help="hand contact, inverse error and fit residuals by object-angle sector and radius, and "
+        "what the goal NRMSE is made of (with --plots also fig_sectors.png)",
     )
     p.add_argument(
         "--reward-gap",
