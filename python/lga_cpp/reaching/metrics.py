@@ -142,7 +142,7 @@ def goal_nrmse_parts(goal, actual, context_rest) -> dict:
     ĥ's use of the previous hand position and the noise is accounted for), ``cubic`` (a cubic
     polynomial of x̂*: what remains once x̂* may be a curved image of o) and ``cubic_with_rest``
     (both). ``linear − cubic`` is the share of a curved but faithful goal map, ``linear −
-    with_rest`` the share of the previous hand position (the trap of docs/design/reaching.md §8).
+    with_rest`` the share of the previous hand position (the trap of docs/design/reaching.md §8, §13).
     """
     from sklearn.preprocessing import PolynomialFeatures
 

@@ -35,8 +35,10 @@ def sector_diagnosis(
     epochs after ``after_epoch``), ``models`` the model counts after them; ``angle_range`` (radians)
     is the object region's, cut into the sectors. Returns
     {"trial", "from_epoch", "to_epoch", "hand_contact", "goal_nrmse", "goal_nrmse_from_previous_hand",
-    "previous_hand_nrmse", "goal_nrmse_parts" (goal_nrmse_parts), "models", "sectors": [contact_by_sector rows + "goal_residual",
-    "self_residual"], "radii": [{"from", "to", "n", "hand_contact", "reach_radius", "object_radius"}]}."""
+    "previous_hand_nrmse", "goal_nrmse_parts" (goal_nrmse_parts), "models",
+    "sectors": [contact_by_sector rows + "goal_residual", "self_residual"],
+    "radii": [{"from", "to", "n", "hand_contact", "reach_radius", "object_radius"}]}.
+    ``lga reach-diagnose`` adds "previous_hand" (previous_hand_gain), which the text shows too."""
     if not records:
         raise ValueError("records must hold at least one epoch record")
 
