@@ -64,6 +64,7 @@ void bind_reaching_experiment(py::module_& m) {
   using lga::ReachingExperiment;
   using lga::ReachingParams;
   m.attr("REACHING_REWARD_NORMALISER") = lga::kReachingRewardNormaliser;
+  m.attr("REACHING_SIGMA_DELTA_RATIO") = lga::kReachingSigmaDeltaRatio;
   auto P = py::class_<ReachingParams>(
       m, "ReachingParams",
       "Every parameter of the reaching experiment; defaults = the paper's values or docs/design/reaching.md's.");

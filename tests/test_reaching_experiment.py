@@ -40,6 +40,8 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     # the hand disk brighter than the segments, with the scene's C (docs/design/reaching.md §2, §3)
     assert cfg.hand_intensity == 1.0 and cfg.reward_normaliser == lga_cpp.REACHING_REWARD_NORMALISER == 0.8564
     assert cfg.gb_replay_passes == 0  # g is not consolidated (the paper; an option, see docs/reaching.md)
+    # fast-changing exploratory noise (docs/design/reaching.md §14); GoalBabbling's own default stays 0.1
+    assert cfg.gb_sigma_delta_ratio == lga_cpp.REACHING_SIGMA_DELTA_RATIO == 3.0
 
 
 def test_config_fields_are_the_cpp_fields_in_order_with_the_same_defaults():

@@ -8,7 +8,15 @@ two experiments of the paper as command-line drivers (``lga recommend``, ``lga r
 from __future__ import annotations
 
 from . import _core
-from ._core import GoalBabbling, LocalLinearMap, ObjectMotion, OnlineLGA, ReachingExperiment, ReachingParams
+from ._core import (
+    REACHING_SIGMA_DELTA_RATIO,
+    GoalBabbling,
+    LocalLinearMap,
+    ObjectMotion,
+    OnlineLGA,
+    ReachingExperiment,
+    ReachingParams,
+)
 from .exceptions import NotFittedError, ParseError
 from .lga import GoalSpaceProblem, LatentGoalAnalysis, solve_goal_space_lbfgs, solve_goal_space_paper
 from .reaching.perception import REACHING_REWARD_NORMALISER, PlanarArm, SaliencyReward, SceneRenderer, sample_objects

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import scipy.sparse
 import typing
-__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'REACHING_REWARD_NORMALISER', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'VisitPlan', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_low_rank_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
+__all__: list[str] = ['BilinearRewardModel', 'GoalBabbling', 'GoalSpaceProblem', 'HAND_RADIUS', 'LocalLinearMap', 'OBJECT_RADIUS', 'ObjectMotion', 'OnlineLGA', 'PlanarArm', 'QuadraticRewardModel', 'R6BReader', 'R6BWriter', 'R6B_N_FEATURES', 'REACHING_REWARD_NORMALISER', 'REACHING_SIGMA_DELTA_RATIO', 'ReachingExperiment', 'ReachingParams', 'RewardStatistics', 'SALIENCY_NORMALISER', 'SEGMENT_MARGIN', 'SaliencyReward', 'SceneRenderer', 'VisitPlan', 'numerical_rank', 'recommend_from_scores', 'recommend_linear', 'recommend_linear_many', 'recommend_low_rank_many', 'recommend_matches', 'ridge_penalty', 'solve_goal_space_lbfgs', 'solve_goal_space_paper', 'solve_min_norm', 'solve_statistics_min_norm']
 class GoalBabbling:
     """
     Goal babbling of the inverse model g: latent goal x^* -> action a (a local linear map).
@@ -829,7 +829,7 @@ class ReachingParams:
     @property
     def gb_sigma_delta_ratio(self) -> float:
         """
-        σ_Δ / σ
+        σ_Δ / σ (GoalBabbling's: 0.1)
         """
     @gb_sigma_delta_ratio.setter
     def gb_sigma_delta_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1632,6 +1632,7 @@ HAND_RADIUS: float = 0.10416666666666667
 OBJECT_RADIUS: float = 0.1
 R6B_N_FEATURES: int = 136
 REACHING_REWARD_NORMALISER: float = 0.8564
+REACHING_SIGMA_DELTA_RATIO: float = 3.0
 SALIENCY_NORMALISER: float = 0.644
 SEGMENT_MARGIN: float = 0.020833333333333332
 __version__: str = '0.1.0'

@@ -10,6 +10,7 @@ import numpy as np
 
 from .. import _core
 from .._core import REACHING_REWARD_NORMALISER as _REWARD_NORMALISER
+from .._core import REACHING_SIGMA_DELTA_RATIO as _SIGMA_DELTA_RATIO
 
 __all__ = ["ADDED_FIELDS", "ReachingConfig", "config_key", "make_params", "with_added_fields"]
 
@@ -52,7 +53,7 @@ class ReachingConfig:
     gb_eta: float = 0.02
     gb_radius: float = 0.06
     gb_sigma: float = 0.15
-    gb_sigma_delta_ratio: float = 0.1
+    gb_sigma_delta_ratio: float = _SIGMA_DELTA_RATIO  # σ_Δ/σ = 3: fast-changing noise (docs/design/reaching.md §14)
     home_q1: float = -math.pi / 4  # a_home with its hand at the region's middle, 0°
     home_q2: float = math.pi / 4
     home_q3: float = math.pi / 4

@@ -59,6 +59,13 @@ class ByteWriter;
 // brighter hand changes how the reward orders hand against forearm contact, not its range.
 inline constexpr double kReachingRewardNormaliser = 0.8564;
 
+// σ_Δ / σ of the experiment's exploratory noise (docs/design/reaching.md §6, §14): 3.0, so that
+// each step keeps ν = 0.32 of the noise map and it decorrelates within a few steps, instead of
+// GoalBabblingParams' 0.1 (ν = 0.995, ≈ 200 steps). With the persistent noise the hand's offset from
+// the object recurs from step to step, and the goal detection learns to shift the goal against it
+// through x_{t−1} in the context; the goal NRMSE then stays ≈ 0.09 instead of the paper's 0.05.
+inline constexpr double kReachingSigmaDeltaRatio = 3.0;
+
 // The fields of ReachingParams, one line each, in declaration order (= the order of the saved state, of
 // the Python properties and of ReachingParams.field_names):
 //   X(type, name, default, rule, since, doc)
@@ -104,7 +111,7 @@ inline constexpr double kReachingRewardNormaliser = 0.8564;
   X(double, gb_radius, GoalBabblingParams::kDefaultRadius, positive, 1,                                            \
     "LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)")                                           \
   X(double, gb_sigma, 0.15, non_negative, 1, "exploration amplitude σ")                                            \
-  X(double, gb_sigma_delta_ratio, 0.1, non_negative, 1, "σ_Δ / σ")                                                 \
+  X(double, gb_sigma_delta_ratio, kReachingSigmaDeltaRatio, non_negative, 1, "σ_Δ / σ (GoalBabbling's: 0.1)")      \
   X(double, home_q1, -kPi / 4, home_joint, 1, "a_home, joint 1 [rad] (its hand at the region's middle)")           \
   X(double, home_q2, kPi / 4, home_joint, 1, "a_home, joint 2 [rad]")                                              \
   X(double, home_q3, kPi / 4, home_posture, 1, "a_home, joint 3 [rad]")                                            \
