@@ -29,7 +29,7 @@ Goal babbling of the inverse model g: latent goal x^* -> action a (a local linea
 E_t(x) = A_t x + b_t (entries N(0, sigma^2), each step e <- nu (e + N(0, (0.1 sigma)^2)));
 ``train(x_hat, x_hat_prev, goal, goal_prev, a, a_prev)`` steps g toward a at x_hat with weight
 w = w_dir * w_eff. g starts as the constant ``home`` = (0, pi/4, pi/4). Radius default 0.06 (latent
-units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, too coarse at the learned latent scale).
+units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, which the reaching experiment uses).
 ``lower``/``upper``: joint limits (None = unbounded).
 )doc");
   cls.def(py::init([](lga::Index latent_dim, lga::Index action_dim, double radius, double eta, double sigma,

@@ -42,6 +42,9 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     assert cfg.gb_replay_passes == 0  # g is not consolidated (the paper; an option, see docs/reaching.md)
     # fast-changing exploratory noise (docs/design/reaching.md §14); GoalBabbling's own default stays 0.1
     assert cfg.gb_sigma_delta_ratio == lga_cpp.REACHING_SIGMA_DELTA_RATIO == 3.0
+    # the paper's radius of g (docs/design/reaching.md §14); GoalBabbling's own default stays 0.06
+    assert cfg.gb_radius == lga_cpp.GoalBabbling.PAPER_RADIUS == 0.15
+    assert lga_cpp.ReachingParams().gb_radius == 0.15
 
 
 def test_config_fields_are_the_cpp_fields_in_order_with_the_same_defaults():

@@ -269,9 +269,11 @@ TEST(ReachingExperiment, SavedTagParamsAndSeedAreByteIdenticalToFormat4) {
     EXPECT_EQ(object_tag, "ObjectMotion/2");  // the object's part follows the seed
     return std::make_pair(n, lga::fnv1a64(state.data(), n));
   };
-  // The pinned bytes hold the parameter values too: σ_Δ/σ is set to its value when they were pinned.
+  // The pinned bytes hold the parameter values too: σ_Δ/σ and g's radius are set to their values when
+  // they were pinned.
   ReachingParams p0;
   p0.gb_sigma_delta_ratio = 0.1;
+  p0.gb_radius = 0.06;
   const auto initial = prefix_of(ReachingExperiment(p0).save());
   EXPECT_EQ(initial.first, 317u);
   EXPECT_EQ(initial.second, 0xf6112aea2792d38eULL);

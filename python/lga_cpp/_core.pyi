@@ -16,7 +16,7 @@ class GoalBabbling:
     E_t(x) = A_t x + b_t (entries N(0, sigma^2), each step e <- nu (e + N(0, (0.1 sigma)^2)));
     ``train(x_hat, x_hat_prev, goal, goal_prev, a, a_prev)`` steps g toward a at x_hat with weight
     w = w_dir * w_eff. g starts as the constant ``home`` = (0, pi/4, pi/4). Radius default 0.06 (latent
-    units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, too coarse at the learned latent scale).
+    units; the paper's 0.15 is ``GoalBabbling.PAPER_RADIUS``, which the reaching experiment uses).
     ``lower``/``upper``: joint limits (None = unbounded).
     """
     DEFAULT_RADIUS: typing.ClassVar[float] = 0.06
@@ -805,7 +805,7 @@ class ReachingParams:
     @property
     def gb_radius(self) -> float:
         """
-        LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)
+        LLM radius of g, the paper's 0.15 latent (GoalBabbling's: 0.06, docs/design/reaching.md §14)
         """
     @gb_radius.setter
     def gb_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:

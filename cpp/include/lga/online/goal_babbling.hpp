@@ -18,6 +18,9 @@
 // not fix; in a prototype of the loop the latent space came out at ~0.4 x world units, so 0.15 latent
 // ~ 0.37 world was far too coarse (1-3 models for 50 epochs) and 0.06 latent (~0.15 world) improved
 // every metric. Default radius = 0.06 (kDefaultRadius); the paper's value is kPaperRadius = 0.15.
+// The reaching experiment (ReachingParams::gb_radius) uses kPaperRadius: its latent space has about
+// one latent unit per world unit, and with its fast-changing noise 0.15 reaches in every trial
+// (docs/design/reaching.md §14).
 //
 // Consolidation of g (off in the reaching experiment by default; docs/design/reaching.md §6):
 // replay() trains g on stored pairs again, each row one training pair with its predecessor

@@ -108,8 +108,8 @@ inline constexpr double kReachingSigmaDeltaRatio = 3.0;
   X(double, cutoff, 3.0, above_one, 1, "LLM neighbour cutoff (units of radius)")                                   \
   /* --- goal babbling (docs/design/reaching.md §6) --- */                                                        \
   X(double, gb_eta, 0.02, positive, 1, "η of goal babbling")                                                       \
-  X(double, gb_radius, GoalBabblingParams::kDefaultRadius, positive, 1,                                            \
-    "LLM radius of g, 0.06 latent (paper: 0.15, see goal_babbling.hpp)")                                           \
+  X(double, gb_radius, GoalBabblingParams::kPaperRadius, positive, 1,                                              \
+    "LLM radius of g, the paper's 0.15 latent (GoalBabbling's: 0.06, docs/design/reaching.md §14)")                \
   X(double, gb_sigma, 0.15, non_negative, 1, "exploration amplitude σ")                                            \
   X(double, gb_sigma_delta_ratio, kReachingSigmaDeltaRatio, non_negative, 1, "σ_Δ / σ (GoalBabbling's: 0.1)")      \
   X(double, home_q1, -kPi / 4, home_joint, 1, "a_home, joint 1 [rad] (its hand at the region's middle)")           \
