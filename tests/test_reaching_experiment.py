@@ -41,7 +41,7 @@ def test_config_defaults_equal_the_cpp_defaults_and_the_paper():
     assert cfg.hand_intensity == 1.0 and cfg.reward_normaliser == lga_cpp.REACHING_REWARD_NORMALISER == 0.8564
     assert cfg.gb_replay_passes == 0  # g is not consolidated (the paper; an option, see docs/reaching.md)
     # fast-changing exploratory noise (docs/design/reaching.md §14); GoalBabbling's own default stays 0.1
-    assert cfg.gb_sigma_delta_ratio == lga_cpp.REACHING_SIGMA_DELTA_RATIO == 3.0
+    assert cfg.gb_sigma_delta_ratio == lga_cpp.REACHING_SIGMA_DELTA_RATIO == 10.0
     # the paper's radius of g (docs/design/reaching.md §14); GoalBabbling's own default stays 0.06
     assert cfg.gb_radius == lga_cpp.GoalBabbling.PAPER_RADIUS == 0.15
     assert lga_cpp.ReachingParams().gb_radius == 0.15

@@ -29,9 +29,7 @@ CLI_ORDER = 31  # right after `lga reach`
 __all__ = ["DiagnoseOptions", "DiagnoseResult", "MergeResult", "PROBES", "add_parser", "merge_runs", "run_diagnose"]
 
 PROBES = ("sectors", "reward_gap", "consistency", "compare")  # the text reports, in this order
-DEFAULT_REFERENCE = Path(
-    "docs/results/reaching/fast_noise_gb_radius_0.15/seeds_0-4/results.json"
-)  # the defaults' reference run
+DEFAULT_REFERENCE = Path("docs/results/reaching/sigma_delta_10/seeds_0-4/results.json")  # the defaults' reference run
 PER_SECTOR = {"reward_gap": 40, "consistency": 60}  # samples per sector unless per_sector is given
 
 

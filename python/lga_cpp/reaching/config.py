@@ -56,7 +56,7 @@ class ReachingConfig:
     gb_eta: float = 0.02
     gb_radius: float = _GB_RADIUS
     gb_sigma: float = 0.15
-    gb_sigma_delta_ratio: float = _SIGMA_DELTA_RATIO  # σ_Δ/σ = 3: fast-changing noise (docs/design/reaching.md §14)
+    gb_sigma_delta_ratio: float = _SIGMA_DELTA_RATIO  # σ_Δ/σ = 10: fast-changing noise (docs/design/reaching.md §14)
     home_q1: float = -math.pi / 4  # a_home with its hand at the region's middle, 0°
     home_q2: float = math.pi / 4
     home_q3: float = math.pi / 4

@@ -59,12 +59,13 @@ class ByteWriter;
 // brighter hand changes how the reward orders hand against forearm contact, not its range.
 inline constexpr double kReachingRewardNormaliser = 0.8564;
 
-// σ_Δ / σ of the experiment's exploratory noise (docs/design/reaching.md §6, §14): 3.0, so that
-// each step keeps ν = 0.32 of the noise map and it decorrelates within a few steps, instead of
-// GoalBabblingParams' 0.1 (ν = 0.995, ≈ 200 steps). With the persistent noise the hand's offset from
-// the object recurs from step to step, and the goal detection learns to shift the goal against it
-// through x_{t−1} in the context; the goal NRMSE then stays ≈ 0.09 instead of the paper's 0.05.
-inline constexpr double kReachingSigmaDeltaRatio = 3.0;
+// σ_Δ / σ of the experiment's exploratory noise (docs/design/reaching.md §6, §14): 10, so that each
+// step keeps ν = 0.1 of the noise map and consecutive steps explore nearly independent
+// perturbations, instead of GoalBabblingParams' 0.1 (ν = 0.995, ≈ 200 steps). With persistent noise
+// the hand's offset from the object recurs from step to step, and the goal detection learns to shift
+// the goal against it through x_{t−1} in the context; the goal NRMSE then stays ≈ 0.09 instead of
+// the paper's 0.05 (at σ_Δ/σ = 3, ν = 0.32, a share of that shift is still left).
+inline constexpr double kReachingSigmaDeltaRatio = 10.0;
 
 // The fields of ReachingParams, one line each, in declaration order (= the order of the saved state, of
 // the Python properties and of ReachingParams.field_names):
