@@ -129,6 +129,36 @@ TEST(GoalBabbling, NoiseProcessKeepsVarianceSigmaSquared) {
   EXPECT_NEAR(num / den, std::sqrt(1 / 1.01), 0.01);
 }
 
+TEST(GoalBabbling, FastNoiseKeepsItsVarianceAndDecorrelatesAtNu) {
+  // The reaching experiment's σ_Δ/σ = 10 (and the earlier 3): each step keeps ν = 1/sqrt(1 + ratio²)
+  // of every entry, and the variance stays σ². Lag-1 correlation over 20000 steps of one stream
+  // (standard error ≈ 0.007); variance over 400 streams at t = 400 (standard error ≈ 2.4%).
+  const double sigma = 0.15;
+  for (double ratio : {3.0, 10.0}) {
+    const double nu = 1.0 / std::sqrt(1.0 + ratio * ratio);
+    GoalBabblingParams p;
+    p.sigma_delta_ratio = ratio;
+    GoalBabbling gb(p);
+    double num = 0, den = 0;
+    for (int t = 0; t < 20000; ++t) {
+      const double before = gb.noise_matrix()(1, 0);
+      gb.advance_noise();
+      num += before * gb.noise_matrix()(1, 0);
+      den += before * before;
+    }
+    EXPECT_NEAR(num / den, nu, 0.03) << "ratio " << ratio;
+    double s2 = 0;
+    int n = 0;
+    for (int seed = 0; seed < 400; ++seed) {
+      p.seed = seed;
+      GoalBabbling g(p);
+      for (int t = 0; t < 400; ++t) g.advance_noise();
+      for (Index i = 0; i < 3; ++i, ++n) s2 += g.noise_offset()[i] * g.noise_offset()[i];
+    }
+    EXPECT_NEAR(s2 / n / (sigma * sigma), 1.0, 0.1) << "ratio " << ratio;
+  }
+}
+
 TEST(GoalBabbling, HomeReturnIsAStraightNoiseFreePath) {
   GoalBabblingParams p;
   p.home_probability = 1.0;
