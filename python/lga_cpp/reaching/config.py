@@ -13,8 +13,6 @@ from .._core import REACHING_REWARD_NORMALISER as _REWARD_NORMALISER
 from .._core import REACHING_SIGMA_DELTA_RATIO as _SIGMA_DELTA_RATIO
 from .._core import GoalBabbling as _GoalBabbling
 
-_GB_RADIUS = _GoalBabbling.PAPER_RADIUS
-
 __all__ = ["ADDED_FIELDS", "ReachingConfig", "config_key", "make_params", "with_added_fields"]
 
 
@@ -54,7 +52,7 @@ class ReachingConfig:
     cutoff: float = 3.0
     # goal babbling (paper values: η 0.02, radius 0.15 latent, σ 0.15; docs/design/reaching.md §6, §14)
     gb_eta: float = 0.02
-    gb_radius: float = _GB_RADIUS
+    gb_radius: float = _GoalBabbling.PAPER_RADIUS
     gb_sigma: float = 0.15
     gb_sigma_delta_ratio: float = _SIGMA_DELTA_RATIO  # σ_Δ/σ = 10: fast-changing noise (docs/design/reaching.md §14)
     home_q1: float = -math.pi / 4  # a_home with its hand at the region's middle, 0°
