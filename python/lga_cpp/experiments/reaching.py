@@ -394,14 +394,14 @@ def add_parser(sub) -> None:
         help="reaching experiment (paper Sec. V, Fig. 5): goals from visual saliency",
         description="Online LGA + goal babbling on a 3-joint planar arm with a visual-saliency "
         "reward. Writes results.json, fig5_curves.png, fig5_arm_*.png and fig5_reaching.gif. "
-        "Paper reproduction: --trials 5 --samples 1000000 --workers 5 (about 9 min on 2 idle cores).",
+        "Paper reproduction: --trials 5 --samples 1000000 --workers 5 (about 14 min on 2 idle cores).",
     )
     p.add_argument("--trials", type=int, default=2, help="independent trials (paper: 5; default 2)")
     p.add_argument(
         "--samples",
         type=int,
-        default=60_000,
-        help="samples per trial (paper: 1000000; default 60000, ~1-2 min per trial, reaching emerges)",
+        default=150_000,
+        help="samples per trial (paper: 1000000; default 150000, ~1 min per trial: reaching emerges and settles)",
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the first trial (trial i uses seed+i)")
     p.add_argument("--out", default="out/reach", help="output directory (default out/reach)")
