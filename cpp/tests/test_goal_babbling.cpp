@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "lga/byte_stream.hpp"
 #include "lga/online/goal_babbling.hpp"
@@ -91,71 +92,70 @@ TEST(GoalBabbling, StartsAtHomeAndActionIsClippedInversePlusNoise) {
   EXPECT_EQ(gb.n_actions(), 200);
 }
 
-TEST(GoalBabbling, NoiseProcessKeepsVarianceSigmaSquared) {
-  // Entries of A_t, b_t at t = 0 and t = 400 over 400 independent streams: variance sigma^2
-  // (standard error of the estimate about 2.4% with 3600 samples; tolerance 10%).
-  const double sigma = 0.15;
-  for (int t_end : {0, 400}) {
-    double s2 = 0, s1 = 0;
-    int n = 0;
-    for (int seed = 0; seed < 400; ++seed) {
-      GoalBabblingParams p;
-      p.seed = seed;
-      GoalBabbling gb(p);
-      for (int t = 0; t < t_end; ++t) gb.advance_noise();
-      for (Index i = 0; i < 3; ++i) {
-        for (Index j = 0; j < 2; ++j) {
-          s2 += gb.noise_matrix()(i, j) * gb.noise_matrix()(i, j);
-          s1 += gb.noise_matrix()(i, j);
-          ++n;
-        }
-        s2 += gb.noise_offset()[i] * gb.noise_offset()[i];
-        s1 += gb.noise_offset()[i];
-        ++n;
+namespace {
+// Over 400 independent streams (seeds 0..399) of GoalBabbling(p), every entry of A_t and b_t at
+// t = t_end: the mean of the squares and the mean (3600 samples; the standard error of the
+// variance estimate is about 2.4%).
+std::pair<double, double> noise_moments(GoalBabblingParams p, int t_end) {
+  double s2 = 0, s1 = 0;
+  int n = 0;
+  for (int seed = 0; seed < 400; ++seed) {
+    p.seed = seed;
+    GoalBabbling gb(p);
+    for (int t = 0; t < t_end; ++t) gb.advance_noise();
+    for (Index i = 0; i < 3; ++i) {
+      for (Index j = 0; j < 2; ++j, ++n) {
+        s2 += gb.noise_matrix()(i, j) * gb.noise_matrix()(i, j);
+        s1 += gb.noise_matrix()(i, j);
       }
+      s2 += gb.noise_offset()[i] * gb.noise_offset()[i];
+      s1 += gb.noise_offset()[i];
+      ++n;
     }
-    EXPECT_NEAR(s2 / n / (sigma * sigma), 1.0, 0.1) << "t = " << t_end;
-    EXPECT_NEAR(s1 / n, 0.0, 0.02);
   }
-  // Slowly varying: lag-1 correlation nu = sqrt(1 / 1.01).
-  GoalBabbling gb;
+  return {s2 / n, s1 / n};
+}
+
+// The lag-1 correlation of one entry of the noise (entry(gb) reads it) over 20000 steps of one stream.
+template <class Entry>
+double noise_lag1(const GoalBabblingParams& p, Entry entry) {
+  GoalBabbling gb(p);
   double num = 0, den = 0;
   for (int t = 0; t < 20000; ++t) {
-    const double before = gb.noise_offset()[0];
+    const double before = entry(gb);
     gb.advance_noise();
-    num += before * gb.noise_offset()[0];
+    num += before * entry(gb);
     den += before * before;
   }
-  EXPECT_NEAR(num / den, std::sqrt(1 / 1.01), 0.01);
+  return num / den;
+}
+}  // namespace
+
+TEST(GoalBabbling, NoiseProcessKeepsVarianceSigmaSquared) {
+  // Entries of A_t, b_t at t = 0 and t = 400 over 400 independent streams: variance sigma^2
+  // (tolerance 10%).
+  const double sigma = 0.15;
+  for (int t_end : {0, 400}) {
+    const auto [sq, mean] = noise_moments(GoalBabblingParams{}, t_end);
+    EXPECT_NEAR(sq / (sigma * sigma), 1.0, 0.1) << "t = " << t_end;
+    EXPECT_NEAR(mean, 0.0, 0.02);
+  }
+  // Slowly varying: lag-1 correlation nu = sqrt(1 / 1.01).
+  EXPECT_NEAR(noise_lag1(GoalBabblingParams{}, [](const GoalBabbling& g) { return g.noise_offset()[0]; }),
+              std::sqrt(1 / 1.01), 0.01);
 }
 
 TEST(GoalBabbling, FastNoiseKeepsItsVarianceAndDecorrelatesAtNu) {
   // The reaching experiment's σ_Δ/σ = 10 (and the earlier 3): each step keeps ν = 1/sqrt(1 + ratio²)
-  // of every entry, and the variance stays σ². Lag-1 correlation over 20000 steps of one stream
-  // (standard error ≈ 0.007); variance over 400 streams at t = 400 (standard error ≈ 2.4%).
+  // of every entry (lag-1 standard error ≈ 0.007), and the variance stays σ² at t = 400.
   const double sigma = 0.15;
   for (double ratio : {3.0, 10.0}) {
-    const double nu = 1.0 / std::sqrt(1.0 + ratio * ratio);
     GoalBabblingParams p;
     p.sigma_delta_ratio = ratio;
-    GoalBabbling gb(p);
-    double num = 0, den = 0;
-    for (int t = 0; t < 20000; ++t) {
-      const double before = gb.noise_matrix()(1, 0);
-      gb.advance_noise();
-      num += before * gb.noise_matrix()(1, 0);
-      den += before * before;
-    }
-    EXPECT_NEAR(num / den, nu, 0.03) << "ratio " << ratio;
-    double s2 = 0;
-    int n = 0;
-    for (int seed = 0; seed < 400; ++seed) {
-      p.seed = seed;
-      GoalBabbling g(p);
-      for (int t = 0; t < 400; ++t) g.advance_noise();
-      for (Index i = 0; i < 3; ++i, ++n) s2 += g.noise_offset()[i] * g.noise_offset()[i];
-    }
-    EXPECT_NEAR(s2 / n / (sigma * sigma), 1.0, 0.1) << "ratio " << ratio;
+    const double nu = 1.0 / std::sqrt(1.0 + ratio * ratio);
+    EXPECT_NEAR(noise_lag1(p, [](const GoalBabbling& g) { return g.noise_matrix()(1, 0); }), nu, 0.03)
+        << "ratio " << ratio;
+    EXPECT_NEAR(noise_moments(p, 400).first / (sigma * sigma), 1.0, 0.1) << "ratio " << ratio;
   }
 }
 
